@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(mesocontact VERSION 0.1.0 DESCRIPTION "Contact laws, binary collisions and closed forms for granular matter" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MESOCONTACT_WERROR "Treat compiler warnings as errors" ON)
+option(MESOCONTACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MESOCONTACT_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(MESOCONTACT_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(MESOCONTACT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Dependencies: Debian 12 packages only (see README).
+find_package(Threads REQUIRED)
+find_package(GSL REQUIRED)  # libgsl-dev
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h)  # libsundials-dev
+find_library(SUNDIALS_CVODE_LIB sundials_cvode)
+find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial)
+find_library(SUNDIALS_FIXEDPOINT_LIB sundials_sunnonlinsolfixedpoint)
+if(NOT SUNDIALS_INCLUDE_DIR OR NOT SUNDIALS_CVODE_LIB OR NOT SUNDIALS_NVECSERIAL_LIB OR NOT SUNDIALS_FIXEDPOINT_LIB)
+  message(FATAL_ERROR "SUNDIALS CVODE not found: install Debian's libsundials-dev")
+endif()
+add_library(mesocontact_sundials INTERFACE)
+target_include_directories(mesocontact_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(mesocontact_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_FIXEDPOINT_LIB})
+
+add_subdirectory(contact)
+add_subdirectory(analytics)
+add_subdirectory(collision)
+add_subdirectory(bulk)
+add_subdirectory(bindings)
+
+if(MESOCONTACT_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

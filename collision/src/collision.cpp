@@ -1,0 +1,322 @@
+// The collision driver: one event loop over the law's branches, shared by the
+// CVODE and the exact integrators; and the velocity-Verlet collision that calls
+// the law's explicit update as a bulk DEM does.
+#include "mesocontact/collision/collision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "cvode.hpp"
+#include "exact.hpp"
+
+namespace mesocontact::collision {
+namespace {
+
+using contact::SwitchKind;
+using detail::Hit;
+using detail::Role;
+using detail::Root;
+using detail::Segment;
+
+void check_velocity(double v) {
+  if (!std::isfinite(v) || !(v > 0.0))
+    throw std::invalid_argument("collide: impact velocity v = " + std::to_string(v) + " m/s must be finite and > 0");
+}
+
+// Units of the driver: T = sqrt(m_r/k1), v_ref = speed at contact, L = v_ref T.
+struct Scales {
+  double time, velocity, length;
+};
+
+template <class Model>
+Scales scales_of(const Model& model, const Pair& pair, double v_inf) {
+  const auto& adh = model.adhesion();
+  double v2 = v_inf * v_inf;
+  if (adh.acts_outside_contact(false)) v2 += adh.force * adh.force / (adh.stiffness * pair.reduced_mass);  // eq. 3.18
+  const double T = std::sqrt(pair.reduced_mass / model.elastic().softest_stiffness());
+  const double v = std::sqrt(v2);
+  return {T, v, v * T};
+}
+
+// Duration after which a branch without switch counts as at rest: many
+// oscillation periods, plus many over-damped decay times where damping acts.
+double time_limit(double K, double c) {
+  double limit = 1e3 * 2 * std::numbers::pi * (1.0 + (K != 0.0 ? 1.0 / std::sqrt(std::fabs(K)) : 0.0));
+  if (c > 0.0) limit += 50.0 * (K > 0.0 ? c / K + 1.0 / c : 1.0 / c);
+  return limit;
+}
+
+template <class Model>
+struct Recording final : detail::Recorder {
+  const Model* model;
+  const typename Model::State* state;
+  double m, T, V, L;
+  std::vector<Sample>* out;
+  void operator()(double t, double d, double v) override { push(t * T, d * L, v * V); }
+  void push(double t, double d, double v) {
+    const contact::Line line = model->line(*state);
+    out->push_back({t, d, v, line.force(d, v), 0.5 * m * v * v, model->potential(*state, d),
+                    model->available_energy(*state, d)});
+  }
+};
+
+// Bookkeeping common to every integrator.
+struct Tally {
+  double v_inf, v_contact = 0, v_separation = 0, t_contact_start = 0;
+  bool contact_open = false;
+  void contact_started(Result& r, double t, double v) {
+    if (v_contact == 0.0) {
+      v_contact = v;
+      r.e_i = v / v_inf;
+    }
+    t_contact_start = t;
+    contact_open = true;
+  }
+  void contact_ended(Result& r, double t, double v) {
+    r.contact_time += t - t_contact_start;
+    contact_open = false;
+    v_separation = -v;
+    r.e_n = v_separation / v_contact;
+  }
+  void stuck(Result& r, double t, double d) {
+    if (contact_open) r.contact_time += t - t_contact_start;
+    r.stuck = true;
+    r.delta_stick = d;
+    r.e = 0;
+    r.e_o = 0;
+    if (contact_open) r.e_n = 0;
+  }
+  void separated(Result& r, double v) {
+    r.e = -v / v_inf;
+    r.e_o = -v / v_separation;
+  }
+};
+
+// The initial state: at the outer edge of the interaction range, moving inwards.
+template <class Model>
+typename Model::State initial_state(const Model& model, double& d) {
+  using Phase = typename Model::Phase;
+  const auto far = model.far_apart();
+  const contact::Switch entry = *model.switches(far).begin();
+  d = entry.at;
+  auto s = model.transition(far, entry, d);
+  (void)Phase::apart;
+  return s;
+}
+
+template <class Model, class Advance>
+Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Advance&& advance) {
+  using Phase = typename Model::Phase;
+  check_velocity(v_inf);
+  const Scales sc = scales_of(model, pair, v_inf);
+  Result r;
+  Tally tally{v_inf};
+  double d = 0, v = v_inf, t = 0;
+  auto s = initial_state(model, d);
+  Recording<Model> rec;
+  rec.model = &model;
+  rec.state = &s;
+  rec.m = pair.reduced_mass;
+  rec.T = sc.time;
+  rec.V = sc.velocity;
+  rec.L = sc.length;
+  rec.out = &r.trajectory;
+  if (s.phase == Phase::in_contact) tally.contact_started(r, 0.0, v);
+  const double force_scale = sc.time * sc.time / (pair.reduced_mass * sc.length);
+  for (int guard = 0; guard < 100000; ++guard) {
+    // The branch, its switches, and the driver's own roots, in priority order.
+    const contact::Line line = model.line(s);
+    const contact::Switches sw = model.switches(s);
+    Segment seg;
+    seg.stiffness = line.stiffness * sc.time * sc.time / pair.reduced_mass;
+    seg.offset = line.offset * force_scale;
+    seg.damping = line.damping * sc.time / pair.reduced_mass;
+    seg.time_limit = time_limit(seg.stiffness, seg.damping);
+    if (s.touched) seg.roots[seg.n_roots++] = {SwitchKind::turning_point, 0, +1, Role::stuck, -1};
+    bool has_turn = false;
+    for (std::size_t i = 0; i < sw.size; ++i) {
+      const contact::Switch& x = sw.item[i];
+      has_turn |= x.kind == SwitchKind::turning_point && x.direction < 0;
+      seg.roots[seg.n_roots++] = {x.kind, x.at / sc.length, x.direction, Role::change, static_cast<int>(i)};
+    }
+    if (!has_turn) seg.roots[seg.n_roots++] = {SwitchKind::turning_point, 0, -1, Role::observe, -1};
+
+    bool restart = true;
+    Hit hit;
+    for (;;) {
+      if (record) rec.push(t, d, v);
+      hit = advance(seg, t / sc.time, d / sc.length, v / sc.velocity, restart, record ? &rec : nullptr);
+      t = hit.t * sc.time;
+      d = hit.d * sc.length;
+      v = hit.v * sc.velocity;
+      r.delta_max = std::max(r.delta_max, d);
+      if (hit.root < 0 || seg.roots[hit.root].role != Role::observe) break;
+      restart = false;  // a turning point inside a branch: same branch, go on
+    }
+    if (hit.root < 0 || seg.roots[hit.root].role == Role::stuck) {
+      if (hit.root >= 0) v = 0.0;
+      tally.stuck(r, t, d);
+      if (record) rec.push(t, d, v);
+      return r;
+    }
+    const contact::Switch x = sw.item[seg.roots[hit.root].law_index];
+    if (x.kind == SwitchKind::overlap) d = x.at;
+    else v = 0.0;
+    if (record) rec.push(t, d, v);
+    if (x.target == Model::contact_start) tally.contact_started(r, t, v);
+    if (x.target == Model::contact_end) tally.contact_ended(r, t, v);
+    s = model.transition(s, x, d);
+    ++r.switches;
+    if (s.phase == Phase::apart && s.touched) {
+      tally.separated(r, v);
+      return r;
+    }
+  }
+  throw std::runtime_error("collide: more than 1e5 branch switches in one collision");
+}
+
+template <class Model>
+Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double dt, bool record) {
+  using Phase = typename Model::Phase;
+  check_velocity(v_inf);
+  if (!std::isfinite(dt) || !(dt > 0.0))
+    throw std::invalid_argument("collide(method=verlet): time step dt = " + std::to_string(dt) + " s must be > 0");
+  const double m = pair.reduced_mass;
+  const double t_c = std::numbers::pi * std::sqrt(m / model.elastic().stiffest_stiffness());
+  if (dt > t_c / 5.0)
+    throw std::invalid_argument("collide(method=verlet): dt = " + std::to_string(dt) +
+                                " s exceeds t_c/5 = " + std::to_string(t_c / 5) + " s of the stiffest branch");
+  Result r;
+  Tally tally{v_inf};
+  double d = 0, v = v_inf, t = 0;
+  auto s = initial_state(model, d);
+  if (s.phase == Phase::in_contact) tally.contact_started(r, 0.0, v);
+  auto line = model.line(s);
+  double f = line.force(d, v);
+  auto push = [&] {
+    if (record)
+      r.trajectory.push_back({t, d, v, f, 0.5 * m * v * v, model.potential(s, d), model.available_energy(s, d)});
+  };
+  push();
+  const Scales sc = scales_of(model, pair, v_inf);
+  const long max_steps = static_cast<long>(std::ceil(2e4 * 2 * std::numbers::pi * sc.time / dt)) + 1000000;
+  for (long step = 0; step < max_steps; ++step) {
+    const double d_old = d, v_old = v;
+    const Phase phase_old = s.phase;
+    const double v_half = v - 0.5 * dt * f / m;
+    d += dt * v_half;
+    s = model.update(s, d);
+    f = model.line(s).force(d, v_half);
+    v = v_half - 0.5 * dt * f / m;
+    t += dt;
+    push();
+    r.delta_max = std::max(r.delta_max, d);
+    // Crossing times and velocities by linear interpolation within the step.
+    auto at_zero = [&](double& tz, double& vz) {
+      const double w = d_old / (d_old - d);
+      tz = t - dt + w * dt;
+      vz = v_old + w * (v - v_old);
+    };
+    if (phase_old != Phase::in_contact && s.phase == Phase::in_contact) {
+      double tz, vz;
+      at_zero(tz, vz);
+      tally.contact_started(r, tz, vz);
+    }
+    if (phase_old == Phase::in_contact && s.phase != Phase::in_contact) {
+      double tz, vz;
+      at_zero(tz, vz);
+      tally.contact_ended(r, tz, vz);
+    }
+    if (s.touched && v_old < 0.0 && v >= 0.0) {
+      tally.stuck(r, t, d);
+      return r;
+    }
+    if (s.phase == Phase::apart && s.touched) {
+      tally.separated(r, v);
+      return r;
+    }
+  }
+  tally.stuck(r, t, d);  // never left: at rest inside the range
+  return r;
+}
+
+}  // namespace
+
+template <class Model>
+Result collide(const Model& model, const Pair& pair, double impact_velocity, const Options& o) {
+  switch (o.method) {
+    case Method::cvode: {
+      if (!(o.rtol > 0.0 && o.rtol < 1.0) || !(o.atol > 0.0))
+        throw std::invalid_argument("collide(method=cvode): rtol must be in (0, 1) and atol > 0");
+      const detail::CvodeSettings cs{o.rtol, o.atol};
+      return drive(model, pair, impact_velocity, o.record,
+                   [&](const Segment& seg, double t0, double d0, double v0, bool restart, detail::Recorder* rec) {
+                     return detail::advance_cvode(seg, t0, d0, v0, restart, cs, rec);
+                   });
+    }
+    case Method::exact: {
+      if (o.samples_per_branch < 1) throw std::invalid_argument("collide(method=exact): samples_per_branch must be >= 1");
+      return drive(model, pair, impact_velocity, o.record,
+                   [&](const Segment& seg, double t0, double d0, double v0, bool, detail::Recorder* rec) {
+                     return detail::advance_exact(seg, t0, d0, v0, rec, o.samples_per_branch);
+                   });
+    }
+    case Method::verlet: return collide_verlet(model, pair, impact_velocity, o.dt, o.record);
+  }
+  throw std::invalid_argument("collide: unknown method");
+}
+
+void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& body) {
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)));
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(threads);
+  std::vector<std::thread> pool;
+  pool.reserve(threads);
+  for (unsigned w = 0; w < threads; ++w) {
+    pool.emplace_back([&, w] {
+      try {
+        for (std::size_t i = w; i < n; i += threads) body(i);  // interleaved: balances sticking/non-sticking
+      } catch (...) {
+        errors[w] = std::current_exception();
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+template <class Model>
+std::vector<Result> sweep(const Model& model, const Pair& pair, std::span<const double> v, const Options& o,
+                          unsigned threads) {
+  std::vector<Result> out(v.size());
+  parallel_for(v.size(), threads, [&](std::size_t i) { out[i] = collide(model, pair, v[i], o); });
+  return out;
+}
+
+template <class Model>
+std::vector<Result> sweep_models(std::span<const Model> models, const Pair& pair, double v, const Options& o,
+                                 unsigned threads) {
+  std::vector<Result> out(models.size());
+  parallel_for(models.size(), threads, [&](std::size_t i) { out[i] = collide(models[i], pair, v, o); });
+  return out;
+}
+
+#define MESOCONTACT_INSTANTIATE(M)                                                                              \
+  template Result collide<M>(const M&, const Pair&, double, const Options&);                                   \
+  template std::vector<Result> sweep<M>(const M&, const Pair&, std::span<const double>, const Options&, unsigned); \
+  template std::vector<Result> sweep_models<M>(std::span<const M>, const Pair&, double, const Options&, unsigned);
+
+MESOCONTACT_INSTANTIATE(contact::SpringDashpotModel)
+MESOCONTACT_INSTANTIATE(contact::LudingModel)
+#undef MESOCONTACT_INSTANTIATE
+
+}  // namespace mesocontact::collision

@@ -1,0 +1,7 @@
+# The contact laws: header-only, no dependencies.
+add_library(mesocontact_contact INTERFACE)
+add_library(mesocontact::contact ALIAS mesocontact_contact)
+target_include_directories(mesocontact_contact INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_features(mesocontact_contact INTERFACE cxx_std_20)
+install(DIRECTORY include/ DESTINATION include)

@@ -1,0 +1,95 @@
+#pragma once
+// The common shape of every normal law in mesocontact (spec §9).
+//
+// Every law is piecewise linear in the overlap d [m]: on its active branch the
+// normal force is
+//     f = stiffness * d + offset + damping * v            [N]
+// with v = dd/dt [m/s] the approach velocity (positive while approaching) and f
+// positive when repulsive, so that the relative motion obeys m_r d'' = -f.
+//
+// A law leaves its branch when one of its switching functions crosses zero in
+// the stated direction:
+//   * an overlap switch:   g = d - at   (the overlap reaches `at`)
+//   * a turning point:     g = v        (the relative velocity changes sign)
+// `direction` is +1 when g increases through zero, -1 when it decreases.
+//
+// For a turning point, `at` is the overlap the history currently tracks (the
+// maximum overlap on the plastic loading branch, the current tensile overlap on
+// the tensile branch). A velocity crossing zero in direction s is the same event
+// as the overlap moving away from `at` in direction s; that is how the explicit
+// stepper (`settle`) sees it. One list of switches thus serves the event-driven
+// integrators (as root functions) and the time stepper (as position tests).
+#include <array>
+#include <cstddef>
+
+namespace mesocontact::contact {
+
+struct Line {
+  double stiffness = 0.0;  // K  [N/m]
+  double offset = 0.0;     // F0 [N]
+  double damping = 0.0;    // gamma0 [kg/s]
+
+  [[nodiscard]] constexpr double elastic(double d) const { return stiffness * d + offset; }
+  [[nodiscard]] constexpr double force(double d, double v) const { return elastic(d) + damping * v; }
+};
+
+enum class SwitchKind : unsigned char { overlap, turning_point };
+
+struct Switch {
+  SwitchKind kind = SwitchKind::overlap;
+  double at = 0.0;    // [m]
+  int direction = 0;  // +1 or -1
+  int target = 0;     // law-specific: what the transition does
+
+  // The switching function value for the event-driven integrators.
+  [[nodiscard]] constexpr double value(double d, double v) const {
+    return kind == SwitchKind::overlap ? d - at : v;
+  }
+  // The same event seen by an explicit stepper that only knows the new overlap.
+  [[nodiscard]] constexpr bool crossed_by(double d) const { return direction * (d - at) > 0.0; }
+};
+
+// A short fixed-capacity list (no allocation on the hot path).
+struct Switches {
+  static constexpr std::size_t capacity = 4;
+  std::array<Switch, capacity> item{};
+  std::size_t size = 0;
+
+  constexpr void add(const Switch& s) { item[size++] = s; }
+  [[nodiscard]] constexpr const Switch* begin() const { return item.data(); }
+  [[nodiscard]] constexpr const Switch* end() const { return item.data() + size; }
+};
+
+// Potential energy of motion on a line, zero at the line's force-free point:
+// U = K (d - d*)^2 / 2 with d* = -F0/K, so that m_r v^2/2 + U is conserved on the
+// branch when gamma0 = 0 (the thesis's "potential energy", appendix 3.B).
+[[nodiscard]] constexpr double line_potential(const Line& l, double d) {
+  if (l.stiffness == 0.0) return l.offset * d;
+  const double shifted = d + l.offset / l.stiffness;
+  return 0.5 * l.stiffness * shifted * shifted;
+}
+
+// The explicit-stepper update derived from a law's branch definitions:
+// apply every switch that the new overlap has crossed, entering each new branch
+// at its switching point, then let the history follow the overlap on the branch
+// finally reached (plastic loading: d_max = d; tensile: the re-loading history).
+// Model must provide switches(State), transition(State, Switch, d_at), track(State, d).
+template <class Model>
+[[nodiscard]] typename Model::State settle(const Model& model, typename Model::State state, double d) {
+  // A step can cross at most every branch once; more means inconsistent input.
+  for (int pass = 0; pass < 16; ++pass) {
+    const Switch* fired = nullptr;
+    for (const Switch& s : model.switches(state)) {
+      if (s.crossed_by(d)) {
+        fired = &s;
+        break;
+      }
+    }
+    if (fired == nullptr) return model.track(state, d);
+    const Switch sw = *fired;
+    state = model.transition(state, sw, sw.at);
+  }
+  return model.track(state, d);
+}
+
+}  // namespace mesocontact::contact

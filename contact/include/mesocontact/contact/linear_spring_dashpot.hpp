@@ -1,0 +1,42 @@
+#pragma once
+// Linear spring (the elastic part of the linear spring-dashpot, eq. 3.3-3.5).
+//
+//   f = k d          for d > 0 (one branch, no history)
+//
+// The dashpot gamma0 v is the viscosity of the composed NormalModel (eq. 3.3),
+// added on every contact branch; contact ends when the overlap returns to zero,
+// where the force may be attractive (-gamma0 |v|), as in the closed form
+// t_c = pi/omega, e_n = exp(-eta0 t_c).
+// Units: k [N/m], d [m].
+#include "mesocontact/contact/branch.hpp"
+#include "mesocontact/contact/validate.hpp"
+
+namespace mesocontact::contact {
+
+class LinearSpringDashpot {
+ public:
+  struct State {};
+
+  explicit LinearSpringDashpot(double stiffness) : stiffness_(stiffness) {
+    check::positive("LinearSpringDashpot", "stiffness k", stiffness_);
+  }
+
+  [[nodiscard]] double stiffness() const { return stiffness_; }
+
+  [[nodiscard]] State contact_start() const { return {}; }
+  [[nodiscard]] Line line(const State&) const { return {stiffness_, 0.0, 0.0}; }  // eq. 3.3
+  [[nodiscard]] Switches switches(const State&) const { return {}; }
+  [[nodiscard]] State transition(const State& s, const Switch&, double) const { return s; }
+  [[nodiscard]] State track(const State& s, double) const { return s; }
+  // Stiffness of the line one would un- or re-load along from (s, d).
+  [[nodiscard]] double unloading_stiffness(const State&, double) const { return stiffness_; }
+  // Softest and stiffest branch stiffness (time scales, time-step limits).
+  [[nodiscard]] double softest_stiffness() const { return stiffness_; }
+  [[nodiscard]] double stiffest_stiffness() const { return stiffness_; }
+  [[nodiscard]] static constexpr const char* name() { return "linear spring-dashpot"; }
+
+ private:
+  double stiffness_;
+};
+
+}  // namespace mesocontact::contact

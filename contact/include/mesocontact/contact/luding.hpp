@@ -1,0 +1,210 @@
+#pragma once
+// Adhesive elasto-plastic contact law (Luding), thesis eq. 3.6-3.14, spec §3.
+//
+// Parameters (units):
+//   k1  loading_stiffness   [N/m]  plastic (virgin) loading slope
+//   kp  limit_stiffness     [N/m]  elastic slope once d_max >= d_max^p; kp > k1
+//   kc  adhesive_stiffness  [N/m]  slope of the irreversible tensile branch -kc d; kc >= 0
+//   phi_f plasticity_depth  [-]    d_max^p = kp/(kp-k1) phi_f r12            (eq. 3.11)
+//   interpolation                  of the unloading stiffness k2(d_max):
+//       linear       k2 = k1 + (kp-k1) d_max/d_max^p                         (eq. 3.10)
+//       square_root  k2 = k1 (1 + eta sqrt(d_max/d_max^p)), eta=(kp-k1)/k1   (eq. 3.44)
+//       constant     k2 = kp for every d_max, no plastic limit (Walton-Braun, eq. 3.7)
+//     and k2 = kp for d_max >= d_max^p (the limit branch).
+// History per contact: d_max, the largest overlap of the current loading cycle.
+//
+// Branches of the elastic force (spec §3), with d0 = (1 - k1/k2) d_max (3.8) and
+// d_min = (k2-k1)/(k2+kc) d_max (3.9):
+//   loading   f = k1 d,              d_max follows d;   leaves at a turning point
+//             (v: + -> -) onto `unloading`, or at d = d_max^p onto `limit`.
+//   unloading f = k2 (d - d0);       leaves at d = d_max (up) onto `loading`,
+//             or at d = d_min (down) onto `tensile`.
+//   limit     f = kp (d - d0^p),     d0^p = (1-k1/kp) d_max^p, for all d >= d_min^p;
+//             leaves at d = d_min^p (down) onto `tensile`. k2, d0, d_min frozen.
+//   tensile   f = -kc d;             irreversible; leaves at a turning point
+//             (v: - -> +) onto the k2 line re-loading from the tensile branch,
+//             or at d = 0 (contact loss, handled by NormalModel).
+// Re-loading rule (thesis: the re-loading stiffness is matched to unloading): a
+// contact leaving the tensile branch at overlap d continues on the k2 line whose
+// d_min equals d, i.e. the history becomes the d_max* solving
+// d_min(d_max*) = d (a quadratic for the linear interpolation, a cubic in
+// sqrt(d_max*) for the square-root one). On the tensile branch the history
+// follows d by this rule, so the force stays continuous whichever way the
+// contact moves next.
+#include <cmath>
+#include <limits>
+
+#include "mesocontact/contact/branch.hpp"
+#include "mesocontact/contact/validate.hpp"
+
+namespace mesocontact::contact {
+
+class Luding {
+ public:
+  enum class Interpolation : unsigned char { linear, square_root, constant };
+  enum class Branch : unsigned char { loading, unloading, limit, tensile };
+
+  struct Params {
+    double loading_stiffness = 0.0;   // k1 [N/m]
+    double limit_stiffness = 0.0;     // kp [N/m]
+    double adhesive_stiffness = 0.0;  // kc [N/m]
+    double plasticity_depth = 0.0;    // phi_f [-]
+    Interpolation interpolation = Interpolation::linear;
+
+    void validate() const {
+      constexpr const char* law = "Luding";
+      check::positive(law, "loading_stiffness k1", loading_stiffness);
+      check::finite(law, "limit_stiffness kp", limit_stiffness);
+      if (!(limit_stiffness > loading_stiffness))
+        check::fail(law, "limit_stiffness kp", limit_stiffness, "it must exceed loading_stiffness k1");
+      check::non_negative(law, "adhesive_stiffness kc", adhesive_stiffness);
+      if (interpolation != Interpolation::constant) check::positive(law, "plasticity_depth phi_f", plasticity_depth);
+    }
+  };
+
+  struct State {
+    Branch branch = Branch::loading;
+    double max_overlap = 0.0;  // d_max [m] (tracked on `loading`; re-loading history on `tensile`)
+  };
+
+  Luding(const Params& p, double reduced_radius) : p_(p) {
+    p_.validate();
+    check::positive("Luding", "reduced_radius r12", reduced_radius);
+    k1_ = p.loading_stiffness;
+    kp_ = p.limit_stiffness;
+    kc_ = p.adhesive_stiffness;
+    limit_overlap_ = p.interpolation == Interpolation::constant
+                         ? std::numeric_limits<double>::infinity()
+                         : kp_ / (kp_ - k1_) * p.plasticity_depth * reduced_radius;  // eq. 3.11
+  }
+
+  [[nodiscard]] const Params& params() const { return p_; }
+  [[nodiscard]] double plasticity() const { return (kp_ - k1_) / k1_; }  // eta (3.26)
+  [[nodiscard]] double adhesivity() const { return kc_ / k1_; }          // beta (3.26)
+  [[nodiscard]] double plastic_limit_overlap() const { return limit_overlap_; }  // d_max^p (3.11)
+
+  // k2(d_max), eq. 3.10 / 3.44; kp on the limit branch.
+  [[nodiscard]] double unloading_stiffness(double max_overlap) const {
+    if (max_overlap >= limit_overlap_) return kp_;
+    const double x = max_overlap / limit_overlap_;
+    switch (p_.interpolation) {
+      case Interpolation::linear: return k1_ + (kp_ - k1_) * x;
+      case Interpolation::square_root: return k1_ + (kp_ - k1_) * std::sqrt(x);
+      case Interpolation::constant: break;
+    }
+    return kp_;
+  }
+  [[nodiscard]] double loading_limit(double max_overlap) const { return std::fmin(max_overlap, limit_overlap_); }
+  // d0 = (1 - k1/k2) d_max, eq. 3.8
+  [[nodiscard]] double force_free_overlap(double max_overlap) const {
+    const double k2 = unloading_stiffness(max_overlap);
+    return (k2 - k1_) / k2 * loading_limit(max_overlap);
+  }
+  // d_min = (k2 - k1)/(k2 + kc) d_max, eq. 3.9
+  [[nodiscard]] double tensile_limit_overlap(double max_overlap) const {
+    const double k2 = unloading_stiffness(max_overlap);
+    return (k2 - k1_) / (k2 + kc_) * loading_limit(max_overlap);
+  }
+  // The re-loading history d_max* with d_min(d_max*) = d (spec §3, re-loading rule).
+  [[nodiscard]] double reloading_max_overlap(double d) const {
+    if (!(d > 0.0)) return 0.0;
+    const double a = kp_ - k1_;
+    const double b = k1_ + kc_;
+    switch (p_.interpolation) {
+      case Interpolation::constant: return d * (kp_ + kc_) / a;
+      case Interpolation::linear: {
+        // a D x^2 - a d x - b d = 0 with x = d_max*/D
+        const double D = limit_overlap_;
+        const double x = (a * d + std::sqrt(a * a * d * d + 4.0 * a * D * b * d)) / (2.0 * a * D);
+        return x * D;
+      }
+      case Interpolation::square_root: {
+        // a D s^3 - a d s - b d = 0 with s = sqrt(d_max*/D): convex for s > 0,
+        // so Newton from a point right of the root decreases monotonically.
+        const double D = limit_overlap_;
+        const double c3 = a * D, c1 = a * d, c0 = b * d;
+        auto f = [&](double s) { return (c3 * s * s - c1) * s - c0; };
+        double s = 1.0;
+        while (f(s) < 0.0) s *= 2.0;
+        for (int it = 0; it < 200; ++it) {
+          const double step = f(s) / (3.0 * c3 * s * s - c1);
+          const double next = s - step;
+          if (!(next < s)) break;
+          s = next;
+        }
+        return s * s * D;
+      }
+    }
+    return 0.0;
+  }
+
+  // ---- the branch interface (branch.hpp) ----
+  enum Target : int { to_loading = 0, to_unloading = 1, to_limit = 2, to_tensile = 3 };
+
+  [[nodiscard]] State contact_start() const { return {Branch::loading, 0.0}; }
+
+  [[nodiscard]] Line line(const State& s) const {
+    switch (s.branch) {
+      case Branch::loading: return {k1_, 0.0, 0.0};  // eq. 3.6, k1 d
+      case Branch::unloading: {                      // eq. 3.6, k2 (d - d0)
+        const double k2 = unloading_stiffness(s.max_overlap);
+        return {k2, -(k2 - k1_) * s.max_overlap, 0.0};
+      }
+      case Branch::limit: return {kp_, -(kp_ - k1_) * limit_overlap_, 0.0};  // kp (d - d0^p)
+      case Branch::tensile: return {-kc_, 0.0, 0.0};                           // eq. 3.6, -kc d
+    }
+    return {};
+  }
+
+  [[nodiscard]] Switches switches(const State& s) const {
+    Switches out;
+    switch (s.branch) {
+      case Branch::loading:
+        out.add({SwitchKind::turning_point, s.max_overlap, -1, to_unloading});
+        if (std::isfinite(limit_overlap_)) out.add({SwitchKind::overlap, limit_overlap_, +1, to_limit});
+        break;
+      case Branch::unloading:
+        out.add({SwitchKind::overlap, s.max_overlap, +1, to_loading});
+        out.add({SwitchKind::overlap, tensile_limit_overlap(s.max_overlap), -1, to_tensile});
+        break;
+      case Branch::limit: out.add({SwitchKind::overlap, tensile_limit_overlap(limit_overlap_), -1, to_tensile}); break;
+      case Branch::tensile:
+        out.add({SwitchKind::turning_point, tensile_limit_overlap(s.max_overlap), +1, to_unloading});
+        break;
+    }
+    return out;
+  }
+
+  [[nodiscard]] State transition(const State& s, const Switch& sw, double d_at) const {
+    const State here = track(s, d_at);
+    switch (sw.target) {
+      case to_loading: return {Branch::loading, here.max_overlap};
+      case to_unloading:
+        return {here.max_overlap >= limit_overlap_ ? Branch::limit : Branch::unloading, here.max_overlap};
+      case to_limit: return {Branch::limit, limit_overlap_};
+      case to_tensile: return {Branch::tensile, here.max_overlap};
+      default: return here;
+    }
+  }
+
+  [[nodiscard]] State track(const State& s, double d) const {
+    switch (s.branch) {
+      case Branch::loading: return {Branch::loading, d};
+      case Branch::tensile: return {Branch::tensile, reloading_max_overlap(d)};
+      default: return s;
+    }
+  }
+
+  [[nodiscard]] double unloading_stiffness(const State& s, double d) const {
+    return unloading_stiffness(track(s, d).max_overlap);
+  }
+  [[nodiscard]] double softest_stiffness() const { return k1_; }
+  [[nodiscard]] double stiffest_stiffness() const { return kp_; }
+  [[nodiscard]] static constexpr const char* name() { return "Luding adhesive elasto-plastic"; }
+
+ private:
+  Params p_;
+  double k1_ = 0, kp_ = 0, kc_ = 0, limit_overlap_ = 0;
+};
+
+}  // namespace mesocontact::contact

@@ -1,0 +1,126 @@
+#pragma once
+// A normal interaction composed of parts (spec §3, §4, appendix 3.A.1):
+//   elastic law (LinearSpringDashpot or Luding/WaltonBraun) in contact (d > 0)
+// + non-contact adhesion (-f_a in contact, the attractive range outside)
+// + viscous damping gamma0 v on every contact branch.
+//
+// Phases and their switches:
+//   apart       no force. Enters the attractive range at d = d_a (up) when the
+//               adhesion acts outside contact, else starts contact at d = 0 (up).
+//   in_range    f = -kc_a d - f_a (d_a < d < 0). Starts contact at d = 0 (up),
+//               leaves the range at d = d_a (down).
+//   in_contact  f = elastic(d) - f_a + gamma0 v, with the elastic law's own
+//               branches and switches; ends at d = 0 (down). Contact loss resets
+//               the elastic history (a new contact starts virgin, as in most codes)
+//               and marks the pair as touched (jump-in -> reversible).
+// The branch logic acts on the elastic part only.
+#include "mesocontact/contact/branch.hpp"
+#include "mesocontact/contact/linear_spring_dashpot.hpp"
+#include "mesocontact/contact/luding.hpp"
+#include "mesocontact/contact/non_contact_adhesion.hpp"
+#include "mesocontact/contact/validate.hpp"
+
+namespace mesocontact::contact {
+
+template <class Elastic>
+class NormalModel {
+ public:
+  enum class Phase : unsigned char { apart, in_range, in_contact };
+  struct State {
+    Phase phase = Phase::apart;
+    bool touched = false;
+    typename Elastic::State elastic{};
+  };
+  // Targets of the composite's own switches (the elastic law's are below 100).
+  enum Target : int { contact_start = 100, contact_end = 101, enter_range = 102, leave_range = 103 };
+
+  NormalModel(Elastic elastic, double viscosity, NonContactAdhesion adhesion = {})
+      : elastic_(elastic), adhesion_(adhesion), viscosity_(viscosity) {
+    check::non_negative("NormalModel", "viscosity gamma0", viscosity_);
+    adhesion_.validate();
+  }
+
+  [[nodiscard]] const Elastic& elastic() const { return elastic_; }
+  [[nodiscard]] const NonContactAdhesion& adhesion() const { return adhesion_; }
+  [[nodiscard]] double viscosity() const { return viscosity_; }
+
+  // A pair far apart that has never touched.
+  [[nodiscard]] State far_apart() const { return {Phase::apart, false, elastic_.contact_start()}; }
+
+  [[nodiscard]] Line line(const State& s) const {
+    switch (s.phase) {
+      case Phase::apart: return {};
+      case Phase::in_range: return {-adhesion_.stiffness, -adhesion_.force, 0.0};  // eq. 3.15
+      case Phase::in_contact: {
+        Line l = elastic_.line(s.elastic);
+        l.offset -= adhesion_.force;
+        l.damping = viscosity_;
+        return l;
+      }
+    }
+    return {};
+  }
+
+  [[nodiscard]] Switches switches(const State& s) const {
+    Switches out;
+    switch (s.phase) {
+      case Phase::apart:
+        if (adhesion_.acts_outside_contact(s.touched)) out.add({SwitchKind::overlap, adhesion_.range(), +1, enter_range});
+        else out.add({SwitchKind::overlap, 0.0, +1, contact_start});
+        break;
+      case Phase::in_range:
+        out.add({SwitchKind::overlap, 0.0, +1, contact_start});
+        out.add({SwitchKind::overlap, adhesion_.range(), -1, leave_range});
+        break;
+      case Phase::in_contact:
+        for (const Switch& e : elastic_.switches(s.elastic)) out.add(e);
+        out.add({SwitchKind::overlap, 0.0, -1, contact_end});
+        break;
+    }
+    return out;
+  }
+
+  [[nodiscard]] State transition(const State& s, const Switch& sw, double d_at) const {
+    switch (sw.target) {
+      case contact_start: return {Phase::in_contact, true, elastic_.contact_start()};
+      case contact_end:
+        return {adhesion_.active() ? Phase::in_range : Phase::apart, true, elastic_.contact_start()};
+      case enter_range: return {Phase::in_range, s.touched, s.elastic};
+      case leave_range: return {Phase::apart, s.touched, s.elastic};
+      default: return {s.phase, s.touched, elastic_.transition(s.elastic, sw, d_at)};
+    }
+  }
+
+  [[nodiscard]] State track(const State& s, double d) const {
+    if (s.phase != Phase::in_contact) return s;
+    return {s.phase, s.touched, elastic_.track(s.elastic, d)};
+  }
+
+  // The explicit-stepper update of a bulk DEM: history + new overlap -> new history,
+  // then force = line(new).force(d, v).
+  [[nodiscard]] State update(const State& s, double d) const { return settle(*this, s, d); }
+
+  // Energies of appendix 3.B [J]: the branch potential (elastic branch plus the
+  // adhesion energy) and the "available" elastic energy f_el^2/(2 k2), the energy
+  // the contact would return if it un- or re-loaded along k2 from here.
+  [[nodiscard]] double potential(const State& s, double d) const {
+    double u = adhesion_.acts_outside_contact(s.touched) || s.phase == Phase::in_contact ? adhesion_.potential(d) : 0.0;
+    if (s.phase == Phase::in_contact) u += line_potential(elastic_.line(s.elastic), d);
+    return u;
+  }
+  [[nodiscard]] double available_energy(const State& s, double d) const {
+    if (s.phase != Phase::in_contact) return 0.0;
+    const double f = elastic_.line(elastic_.track(s.elastic, d)).elastic(d);
+    return 0.5 * f * f / elastic_.unloading_stiffness(s.elastic, d);
+  }
+
+ private:
+  Elastic elastic_;
+  NonContactAdhesion adhesion_;
+  double viscosity_;
+};
+
+using SpringDashpotModel = NormalModel<LinearSpringDashpot>;
+using LudingModel = NormalModel<Luding>;
+
+}  // namespace mesocontact::contact

@@ -1,0 +1,55 @@
+#pragma once
+// Tangential spring with Coulomb sliding (spec §8; the bulk runs of chapters 4-6).
+//
+//   f_t = -kt xi - gamma_t v_t,     |f_t| <= mu_p |f_n|
+// xi [m] is the accumulated tangential displacement of the contact point (the
+// per-contact history), v_t [m/s] the tangential relative velocity of the
+// contact point, f_n [N] the normal force. History rule per time step dt:
+//   1. rotate xi into the current tangent plane (normal n), keeping its length;
+//   2. xi += v_t dt;
+//   3. trial force f_t = -kt xi - gamma_t v_t;
+//   4. sliding if |f_t| > mu_p |f_n|: f_t is scaled to mu_p |f_n| and the spring
+//      is rescaled to match it, xi = -(f_t + gamma_t v_t)/kt.
+// The thesis's runs use kt = 2/7 kn, gamma_t = gamma_n/4. Units: kt [N/m],
+// gamma_t [kg/s], mu_p [-].
+#include "mesocontact/contact/validate.hpp"
+#include "mesocontact/contact/vec3.hpp"
+
+namespace mesocontact::contact {
+
+struct CoulombFriction {
+  double stiffness = 0.0;  // kt [N/m]
+  double damping = 0.0;    // gamma_t [kg/s]
+  double friction = 0.0;   // mu_p [-]
+
+  void validate() const {
+    check::positive("CoulombFriction", "stiffness kt", stiffness);
+    check::non_negative("CoulombFriction", "damping gamma_t", damping);
+    check::non_negative("CoulombFriction", "friction mu_p", friction);
+  }
+
+  struct Result {
+    Vec3 force;         // f_t [N]
+    Vec3 displacement;  // new history xi [m]
+    bool sliding = false;
+  };
+
+  // normal: unit contact normal; tangential_velocity: v_t (already in the tangent plane).
+  [[nodiscard]] Result update(Vec3 displacement, const Vec3& normal, const Vec3& tangential_velocity, double dt,
+                              double normal_force) const {
+    const double length = norm(displacement);
+    displacement -= dot(displacement, normal) * normal;  // step 1
+    const double projected = norm(displacement);
+    if (projected > 0.0) displacement *= length / projected;
+    displacement += dt * tangential_velocity;  // step 2
+    Vec3 force = -stiffness * displacement - damping * tangential_velocity;  // step 3
+    const double limit = friction * std::fabs(normal_force);
+    const double magnitude = norm(force);
+    if (magnitude <= limit) return {force, displacement, false};
+    force *= magnitude > 0.0 ? limit / magnitude : 0.0;  // step 4
+    displacement = (-1.0 / stiffness) * (force + damping * tangential_velocity);
+    return {force, displacement, true};
+  }
+};
+
+}  // namespace mesocontact::contact

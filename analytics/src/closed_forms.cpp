@@ -132,8 +132,8 @@ double stick_overlap(double eta, double beta, double chi, Interpolation interpol
   return std::sqrt(dc2);
 }
 
-double stick_overlap_thesis(double eta, double beta, double chi) {
-  const double e2 = restitution_squared(eta, beta, chi);
+double stick_overlap_thesis(double eta, double beta, double chi, Interpolation interpolation) {
+  const double e2 = restitution_squared(eta, beta, chi, interpolation);
   if (!(e2 < 0.0)) throw std::domain_error("stick_overlap_thesis: the pair does not stick");
   return chi * std::sqrt(-e2 / beta);  // eq. 3.33
 }

@@ -140,6 +140,8 @@ Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Ad
     bool has_turn = false;
     for (std::size_t i = 0; i < sw.size; ++i) {
       const contact::Switch& x = sw.item[i];
+      // A separating pair turning back is stuck: the stuck root stands for that switch.
+      if (s.touched && x.kind == SwitchKind::turning_point && x.direction > 0) continue;
       has_turn |= x.kind == SwitchKind::turning_point && x.direction < 0;
       seg.roots[seg.n_roots++] = {x.kind, x.at / sc.length, x.direction, Role::change, static_cast<int>(i)};
     }
@@ -153,6 +155,8 @@ Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Ad
       t = hit.t * sc.time;
       d = hit.d * sc.length;
       v = hit.v * sc.velocity;
+      if (!std::isfinite(d) || !std::isfinite(v))
+        throw std::runtime_error("collide: the integration left the finite range (internal error)");
       r.delta_max = std::max(r.delta_max, d);
       if (hit.root < 0 || seg.roots[hit.root].role != Role::observe) break;
       restart = false;  // a turning point inside a branch: same branch, go on

@@ -1,7 +1,13 @@
 // CVODE path: Adams-Moulton with fixed-point iteration (the branches are smooth
 // and non-stiff in the scaled units), one workspace per thread re-initialised at
 // every branch switch; the switching functions are CVODE root functions with
-// their crossing directions set per branch.
+// their crossing directions set per branch. The root-function count is fixed
+// (unused ones are constant) so no root memory is reallocated at a switch, and a
+// turning point inside a branch (an observer root) continues without re-init.
+// Measured (tests/bench): Newton with a dense 2x2 Jacobian, fused vector
+// kernels, the maximum order and a prescribed initial step all changed the cost
+// by < 10%; the cost is the order ramp-up after each re-init (~70 steps per
+// branch at rtol ~1e-13), which a multistep method cannot avoid.
 #include "cvode.hpp"
 
 #include <cvode/cvode.h>
@@ -40,6 +46,7 @@ class Workspace {
     ensure(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
     ensure(CVodeRootInit(mem_, kRoots, &Workspace::roots), "CVodeRootInit");
     ensure(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
+    ensure(CVodeSetMaxNumSteps(mem_, 10000), "CVodeSetMaxNumSteps");
   }
   ~Workspace() {
     CVodeFree(&mem_);
@@ -68,8 +75,12 @@ class Workspace {
       ensure(CVodeSetStopTime(mem_, t0 + s.time_limit), "CVodeSetStopTime");
     }
     sunrealtype t = t0;
-    for (long step = 0; step < 10'000'000; ++step) {
-      const int flag = CVode(mem_, t0 + s.time_limit, y_, &t, CV_ONE_STEP);
+    // CV_NORMAL takes up to 10^4 internal steps per call; 100 calls bound a segment.
+    const int task = recorder != nullptr ? CV_ONE_STEP : CV_NORMAL;
+    const long calls = task == CV_ONE_STEP ? 1'000'000 : 100;
+    for (long call = 0; call < calls; ++call) {
+      const int flag = CVode(mem_, t0 + s.time_limit, y_, &t, task);
+      if (flag == CV_TOO_MUCH_WORK) continue;
       ensure(flag, "CVode");
       const double d = NV_Ith_S(y_, 0), v = NV_Ith_S(y_, 1);
       if (recorder != nullptr) (*recorder)(t, d, v);
@@ -81,7 +92,7 @@ class Workspace {
       }
       if (flag == CV_TSTOP_RETURN) return {t, d, v, -1};
     }
-    throw std::runtime_error("CVODE: no switch after 1e7 steps on one branch");
+    throw std::runtime_error("CVODE: no branch switch after 1e6 steps on one branch (tolerances too tight?)");
   }
 
  private:

@@ -152,8 +152,11 @@ double g_of(double t, void* p) {
 }
 
 // Bracketed root of a monotone g on [a, b] with dir*g(a) < 0 <= dir*g(b); returns
-// the end of the final bracket on the far side of the switch.
+// the end of the final bracket on the far side of the switch. When rounding in
+// the closed form already puts g(a) past the switch (a crossing within rounding
+// of a, as for a pair at rest on a switch), the answer is a itself.
 double refine(const Basis& basis, const Fn& g, double a, double b, int dir) {
+  if (dir * eval(basis, g, a) >= 0.0) return a;
   thread_local Brent brent;
   Target target{&basis, &g};
   gsl_function fn{&g_of, &target};
@@ -169,11 +172,12 @@ double refine(const Basis& basis, const Fn& g, double a, double b, int dir) {
   return dir * eval(basis, g, lo) >= 0.0 ? lo : hi;
 }
 
-// The first time in (0, limit] where g crosses zero in direction dir; -1 if none.
-double first_crossing(const Basis& basis, const Fn& g, int dir, double limit) {
+// The first time in [0, limit] where g crosses zero in direction dir; -1 if none.
+// g0 is the exact initial value (the closed form reproduces it only to rounding).
+double first_crossing(const Basis& basis, const Fn& g, double g0, int dir, double limit) {
   const Fn g1 = derivative(basis, g);
   auto crosses = [&](double a, double ga, double b, double gb) { return dir * ga < 0.0 && dir * gb >= 0.0 && b > a; };
-  double a = 0.0, ga = eval(basis, g, 0.0);
+  double a = 0.0, ga = g0;
   if (basis.kind == Kind::oscillatory) {
     const double sigma = basis.p, omega = basis.q;
     const double amplitude = std::hypot(g.c1, g.c2);
@@ -234,9 +238,9 @@ Hit advance_exact(const Segment& s, double t0, double d0, double v0, Recorder* r
   for (int i = 0; i < s.n_roots; ++i) {
     const Root& r = s.roots[i];
     const Fn g = r.kind == contact::SwitchKind::overlap ? combine(1.0, m.d, 0.0, m.v, -r.at) : m.v;
-    const double t = first_crossing(m.basis, g, r.direction, t_hit);
+    const double t = first_crossing(m.basis, g, r.value(d0, v0), r.direction, t_hit);
     // Strictly earlier wins; ties go to the earlier root (stuck > change > observe).
-    if (t > 0.0 && (t < t_hit || (t == t_hit && hit.root < 0))) {
+    if (t >= 0.0 && (t < t_hit || (t == t_hit && hit.root < 0))) {
       t_hit = t;
       hit.root = i;
     }

@@ -67,7 +67,7 @@ double chi_c2(double eta, double beta, Interpolation interpolation = Interpolati
 // domain_error if the pair does not stick.
 double stick_overlap(double eta, double beta, double chi, Interpolation interpolation = Interpolation::linear);
 // The thesis's eq. 3.33 alone (valid in case (a) only), for comparison.
-double stick_overlap_thesis(double eta, double beta, double chi);
+double stick_overlap_thesis(double eta, double beta, double chi, Interpolation interpolation = Interpolation::linear);
 // Asymptotics for beta = 0 (3.41-3.45): e_n ~ (eta chi)^(-1/2) (linear) or
 // (eta sqrt chi)^(-1/2) (square root) for eta chi >> 1 (resp. eta sqrt chi >> 1) and chi <= 1.
 double restitution_asymptotic(double eta, double chi, Interpolation interpolation = Interpolation::linear);

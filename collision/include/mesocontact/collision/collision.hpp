@@ -62,7 +62,7 @@ enum class Method { cvode, exact, verlet };
 
 struct Options {
   Method method = Method::cvode;
-  double rtol = 1e-12;  // cvode: relative tolerance
+  double rtol = 2e-13;  // cvode: relative tolerance (2e-13 keeps |de_n^2| below ~5e-11)
   double atol = 1e-15;  // cvode: absolute tolerance on the scaled overlap and velocity
   double dt = 0;        // verlet: time step [s] (required)
   bool record = false;  // keep the trajectory

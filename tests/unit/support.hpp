@@ -1,0 +1,34 @@
+#pragma once
+// Shared set-up for the tests: the thesis's particles and laws built from the
+// dimensionless (eta, beta) of eq. 3.26.
+#include "mesocontact/analytics/closed_forms.hpp"
+#include "mesocontact/collision/collision.hpp"
+#include "mesocontact/contact/normal_model.hpp"
+
+namespace test_support {
+
+using namespace mesocontact;
+
+inline contact::Pair thesis_pair() { return contact::Pair::equal_spheres(1.1e-3, 2000.0); }
+
+// k1 = 100 N/m, kp = k1 (1 + eta), kc = beta k1, phi_f = 0.05 (spec §7).
+inline contact::Luding luding_law(double eta, double beta,
+                                  contact::Luding::Interpolation interpolation = contact::Luding::Interpolation::linear,
+                                  double phi_f = 0.05) {
+  const double k1 = 100.0;
+  return contact::Luding({k1, k1 * (1.0 + eta), beta * k1, phi_f, interpolation}, thesis_pair().reduced_radius);
+}
+
+inline contact::LudingModel luding_model(double eta, double beta, double viscosity = 0.0,
+                                         contact::Luding::Interpolation interpolation =
+                                             contact::Luding::Interpolation::linear) {
+  return contact::LudingModel(luding_law(eta, beta, interpolation), viscosity);
+}
+
+inline collision::Options with(collision::Method m) {
+  collision::Options o;
+  o.method = m;
+  return o;
+}
+
+}  // namespace test_support

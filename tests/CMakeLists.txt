@@ -10,3 +10,4 @@ mesocontact_test(test_collision_vs_closed_forms)
 # Benchmarks: built, never run as tests.
 add_executable(bench_collision bench/bench_collision.cpp)
 target_link_libraries(bench_collision PRIVATE mesocontact::collision mesocontact::analytics)
+mesocontact_test(test_contact_laws)

@@ -144,7 +144,7 @@ class Luding {
   [[nodiscard]] State contact_start() const { return {Branch::loading, 0.0}; }
 
   [[nodiscard]] Line line(const State& s) const {
-    switch (s.branch) {
+    switch (effective(s)) {
       case Branch::loading: return {k1_, 0.0, 0.0};  // eq. 3.6, k1 d
       case Branch::unloading: {                      // eq. 3.6, k2 (d - d0)
         const double k2 = unloading_stiffness(s.max_overlap);
@@ -158,7 +158,7 @@ class Luding {
 
   [[nodiscard]] Switches switches(const State& s) const {
     Switches out;
-    switch (s.branch) {
+    switch (effective(s)) {
       case Branch::loading:
         out.add({SwitchKind::turning_point, s.max_overlap, -1, to_unloading});
         if (std::isfinite(limit_overlap_)) out.add({SwitchKind::overlap, limit_overlap_, +1, to_limit});
@@ -203,6 +203,11 @@ class Luding {
   [[nodiscard]] static constexpr const char* name() { return "Luding adhesive elasto-plastic"; }
 
  private:
+  // An un-/re-loading line whose history reached d_max^p is the limit line.
+  [[nodiscard]] Branch effective(const State& s) const {
+    return s.branch == Branch::unloading && s.max_overlap >= limit_overlap_ ? Branch::limit : s.branch;
+  }
+
   Params p_;
   double k1_ = 0, kp_ = 0, kc_ = 0, limit_overlap_ = 0;
 };

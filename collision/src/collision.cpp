@@ -184,7 +184,7 @@ Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Ad
 }
 
 template <class Model>
-Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double dt, bool record) {
+Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double dt, double phase, bool record) {
   using Phase = typename Model::Phase;
   check_velocity(v_inf);
   if (!std::isfinite(dt) || !(dt > 0.0))
@@ -194,10 +194,16 @@ Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double
   if (dt > t_c / 5.0)
     throw std::invalid_argument("collide(method=verlet): dt = " + std::to_string(dt) +
                                 " s exceeds t_c/5 = " + std::to_string(t_c / 5) + " s of the stiffest branch");
+  if (!(phase >= 0.0 && phase < 1.0))
+    throw std::invalid_argument("collide(method=verlet): phase = " + std::to_string(phase) + " must be in [0, 1)");
   Result r;
   Tally tally{v_inf};
   double d = 0, v = v_inf, t = 0;
   auto s = initial_state(model, d);
+  if (phase > 0.0) {  // free flight up to the first force, phase*dt into the first step
+    d -= phase * v_inf * dt;
+    s = model.far_apart();
+  }
   if (s.phase == Phase::in_contact) tally.contact_started(r, 0.0, v);
   auto line = model.line(s);
   double f = line.force(d, v);
@@ -269,7 +275,7 @@ Result collide(const Model& model, const Pair& pair, double impact_velocity, con
                      return detail::advance_exact(seg, t0, d0, v0, rec, o.samples_per_branch);
                    });
     }
-    case Method::verlet: return collide_verlet(model, pair, impact_velocity, o.dt, o.record);
+    case Method::verlet: return collide_verlet(model, pair, impact_velocity, o.dt, o.phase, o.record);
   }
   throw std::invalid_argument("collide: unknown method");
 }

@@ -176,7 +176,9 @@ double refine(const Basis& basis, const Fn& g, double a, double b, int dir) {
 // g0 is the exact initial value (the closed form reproduces it only to rounding).
 double first_crossing(const Basis& basis, const Fn& g, double g0, int dir, double limit) {
   const Fn g1 = derivative(basis, g);
-  auto crosses = [&](double a, double ga, double b, double gb) { return dir * ga < 0.0 && dir * gb >= 0.0 && b > a; };
+  // A strict sign change: touching zero (a grazing extremum, or a decaying mode
+  // that underflows to exactly zero) is not a switch.
+  auto crosses = [&](double a, double ga, double b, double gb) { return dir * ga < 0.0 && dir * gb > 0.0 && b > a; };
   double a = 0.0, ga = g0;
   if (basis.kind == Kind::oscillatory) {
     const double sigma = basis.p, omega = basis.q;

@@ -65,6 +65,7 @@ struct Options {
   double rtol = 2e-13;  // cvode: relative tolerance (2e-13 keeps |de_n^2| below ~5e-11)
   double atol = 1e-15;  // cvode: absolute tolerance on the scaled overlap and velocity
   double dt = 0;        // verlet: time step [s] (required)
+  double phase = 0;     // verlet: start phase*dt of free flight before the first force acts, in [0, 1)
   bool record = false;  // keep the trajectory
   int samples_per_branch = 64;  // exact: trajectory samples per branch segment
 };

@@ -78,16 +78,16 @@ template <class Model>
 [[nodiscard]] typename Model::State settle(const Model& model, typename Model::State state, double d) {
   // A step can cross at most every branch once; more means inconsistent input.
   for (int pass = 0; pass < 16; ++pass) {
+    const Switches switches = model.switches(state);
     const Switch* fired = nullptr;
-    for (const Switch& s : model.switches(state)) {
+    for (const Switch& s : switches) {
       if (s.crossed_by(d)) {
         fired = &s;
         break;
       }
     }
     if (fired == nullptr) return model.track(state, d);
-    const Switch sw = *fired;
-    state = model.transition(state, sw, sw.at);
+    state = model.transition(state, *fired, fired->at);
   }
   return model.track(state, d);
 }

@@ -36,8 +36,16 @@ SpringDashpot spring_dashpot_for(double restitution, double contact_time, double
 double walton_braun_restitution(double k1, double k2);
 
 // ---- adhesive elasto-plastic law, eq. 3.27-3.45 ------------------------------
-// All below: no viscosity, no non-contact adhesion (f_a -> 0); then exact for
-// every chi > 0 (the numerics agree to ~1e-15 in e_n^2, tests/).
+// Validity domain, measured against the integrators (tests/unit/
+// test_collision_vs_closed_forms.cpp, 3300 collisions per interpolation):
+//  * gamma0 = 0 and f_a = 0: exact for every eta in [0.1, 1000], beta in [0, 100],
+//    chi in [1e-4, 1e2], both interpolations: |de_n^2| <= 3e-15 (exact method),
+//    <= 6e-11 (CVODE); the sticking overlap to 2e-14 d_max^p.
+//  * viscosity breaks it at first order in gamma0: on the fig. 3.7 law e_n is lower
+//    by 0.02-0.03 for gamma0 = 5e-4 kg/s and 0.17-0.32 for 5e-3 kg/s (fig. 3.11).
+//  * non-contact adhesion f_a = 5e-7 N (fig. 3.5) changes e_n by <= 8.5e-4 for
+//    chi < 1 (the constant -f_a moves d_max) and by <= 3e-10 beyond the plastic
+//    limit, where the dissipation no longer depends on d_max.
 // k2/k1 at chi: 1 + eta chi (linear) or 1 + eta sqrt(chi) (square root) for chi < 1; 1 + eta beyond (3.27).
 double unloading_ratio(double eta, double chi, Interpolation interpolation = Interpolation::linear);
 // e_n^2 from the energy balance, eq. 3.28 (chi <= 1) and 3.29-3.30 (chi >= 1).
@@ -69,7 +77,8 @@ double stick_overlap(double eta, double beta, double chi, Interpolation interpol
 // The thesis's eq. 3.33 alone (valid in case (a) only), for comparison.
 double stick_overlap_thesis(double eta, double beta, double chi, Interpolation interpolation = Interpolation::linear);
 // Asymptotics for beta = 0 (3.41-3.45): e_n ~ (eta chi)^(-1/2) (linear) or
-// (eta sqrt chi)^(-1/2) (square root) for eta chi >> 1 (resp. eta sqrt chi >> 1) and chi <= 1.
+// (eta sqrt chi)^(-1/2) (square root) for chi <= 1; relative error 1/(2 x) + O(x^-2)
+// with x = eta chi (resp. eta sqrt chi), so within 1% for x > 50.
 double restitution_asymptotic(double eta, double chi, Interpolation interpolation = Interpolation::linear);
 
 // ---- re-tuning the plastic range, appendix 3.C, eq. 3.46-3.48 -----------------

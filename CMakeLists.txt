@@ -28,12 +28,16 @@ find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h)  # libsundials-dev
 find_library(SUNDIALS_CVODE_LIB sundials_cvode)
 find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial)
 find_library(SUNDIALS_FIXEDPOINT_LIB sundials_sunnonlinsolfixedpoint)
-if(NOT SUNDIALS_INCLUDE_DIR OR NOT SUNDIALS_CVODE_LIB OR NOT SUNDIALS_NVECSERIAL_LIB OR NOT SUNDIALS_FIXEDPOINT_LIB)
+find_library(SUNDIALS_LINSOLDENSE_LIB sundials_sunlinsoldense)
+find_library(SUNDIALS_MATRIXDENSE_LIB sundials_sunmatrixdense)
+if(NOT SUNDIALS_INCLUDE_DIR OR NOT SUNDIALS_CVODE_LIB OR NOT SUNDIALS_NVECSERIAL_LIB OR NOT SUNDIALS_FIXEDPOINT_LIB
+   OR NOT SUNDIALS_LINSOLDENSE_LIB OR NOT SUNDIALS_MATRIXDENSE_LIB)
   message(FATAL_ERROR "SUNDIALS CVODE not found: install Debian's libsundials-dev")
 endif()
 add_library(mesocontact_sundials INTERFACE)
 target_include_directories(mesocontact_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DIR})
-target_link_libraries(mesocontact_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_FIXEDPOINT_LIB})
+target_link_libraries(mesocontact_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_FIXEDPOINT_LIB}
+  ${SUNDIALS_LINSOLDENSE_LIB} ${SUNDIALS_MATRIXDENSE_LIB})
 
 add_subdirectory(contact)
 add_subdirectory(analytics)

@@ -13,3 +13,4 @@ target_link_libraries(bench_collision PRIVATE mesocontact::collision mesocontact
 mesocontact_test(test_contact_laws)
 mesocontact_test(test_collisions)
 mesocontact_test(test_analytics)
+mesocontact_test(test_robustness)

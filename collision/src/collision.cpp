@@ -27,7 +27,10 @@ void check_velocity(double v) {
     throw std::invalid_argument("collide: impact velocity v = " + std::to_string(v) + " m/s must be finite and > 0");
 }
 
-// Units of the driver: T = sqrt(m_r/k1), v_ref = speed at contact, L = v_ref T.
+// Units of the driver: T = sqrt(m_r/k1), v_ref, L = v_ref T, where v_ref^2 m_r/2
+// is the largest kinetic energy the pair can reach: the impact energy plus the
+// work of the non-contact range (eq. 3.18) and of -f_a down to the contact's
+// force-free overlap f_a/k1.
 struct Scales {
   double time, velocity, length;
 };
@@ -35,15 +38,20 @@ struct Scales {
 template <class Model>
 Scales scales_of(const Model& model, const Pair& pair, double v_inf) {
   const auto& adh = model.adhesion();
+  const double m = pair.reduced_mass, k = model.elastic().softest_stiffness();
   double v2 = v_inf * v_inf;
-  if (adh.acts_outside_contact(false)) v2 += adh.force * adh.force / (adh.stiffness * pair.reduced_mass);  // eq. 3.18
-  const double T = std::sqrt(pair.reduced_mass / model.elastic().softest_stiffness());
+  if (adh.active()) {
+    v2 += adh.force * adh.force / (k * m);
+    if (adh.acts_outside_contact(false)) v2 += adh.force * adh.force / (adh.stiffness * m);
+  }
+  const double T = std::sqrt(m / k);
   const double v = std::sqrt(v2);
   return {T, v, v * T};
 }
 
-// Duration after which a branch without switch counts as at rest: many
-// oscillation periods, plus many over-damped decay times where damping acts.
+// Duration (scaled) after which a branch without switch counts as at rest: many
+// oscillation (or run-away) times, plus many over-damped decay times where
+// damping acts. (The CVODE path also stops a segment once the pair is at rest.)
 double time_limit(double K, double c) {
   double limit = 1e3 * 2 * std::numbers::pi * (1.0 + (K != 0.0 ? 1.0 / std::sqrt(std::fabs(K)) : 0.0));
   if (c > 0.0) limit += 50.0 * (K > 0.0 ? c / K + 1.0 / c : 1.0 / c);

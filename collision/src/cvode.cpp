@@ -4,6 +4,7 @@
 // their crossing directions set per branch. The root-function count is fixed
 // (unused ones are constant) so no root memory is reallocated at a switch, and a
 // turning point inside a branch (an observer root) continues without re-init.
+// Over-damped (stiff) branches go to a second, BDF workspace.
 // Measured (tests/bench): Newton with a dense 2x2 Jacobian, fused vector
 // kernels, the maximum order and a prescribed initial step all changed the cost
 // by < 10%; the cost is the order ramp-up after each re-init (~70 steps per
@@ -13,9 +14,13 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <cvode/cvode_ls.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +28,7 @@ namespace mesocontact::collision::detail {
 namespace {
 
 constexpr int kRoots = 6;
+constexpr double kRest = 1e-12;  // scaled velocity and acceleration of a pair at rest
 
 void ensure(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed: " + CVodeGetReturnFlagName(flag));
@@ -32,25 +38,34 @@ void silent(int, const char*, const char*, char*, void*) {}
 
 class Workspace {
  public:
-  Workspace() {
+  // lmm: CV_ADAMS (fixed-point iteration) or CV_BDF (Newton, dense 2x2 Jacobian).
+  explicit Workspace(int lmm) {
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("CVODE: cannot create SUNContext");
     y_ = N_VNew_Serial(2, ctx_);
-    mem_ = CVodeCreate(CV_ADAMS, ctx_);
+    mem_ = CVodeCreate(lmm, ctx_);
     if (y_ == nullptr || mem_ == nullptr) throw std::runtime_error("CVODE: cannot allocate workspace");
     NV_Ith_S(y_, 0) = 0.0;
     NV_Ith_S(y_, 1) = 0.0;
     ensure(CVodeInit(mem_, &Workspace::rhs, 0.0, y_), "CVodeInit");
     ensure(CVodeSetErrHandlerFn(mem_, &silent, nullptr), "CVodeSetErrHandlerFn");
     ensure(CVodeSetUserData(mem_, this), "CVodeSetUserData");
-    nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
-    ensure(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
+    if (lmm == CV_ADAMS) {
+      nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
+      ensure(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
+    } else {
+      jacobian_ = SUNDenseMatrix(2, 2, ctx_);
+      linear_solver_ = SUNLinSol_Dense(y_, jacobian_, ctx_);
+      ensure(CVodeSetLinearSolver(mem_, linear_solver_, jacobian_), "CVodeSetLinearSolver");
+      ensure(CVodeSetJacFn(mem_, &Workspace::jacobian), "CVodeSetJacFn");
+    }
     ensure(CVodeRootInit(mem_, kRoots, &Workspace::roots), "CVodeRootInit");
     ensure(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
-    ensure(CVodeSetMaxNumSteps(mem_, 10000), "CVodeSetMaxNumSteps");
   }
   ~Workspace() {
     CVodeFree(&mem_);
-    SUNNonlinSolFree(nls_);
+    if (nls_ != nullptr) SUNNonlinSolFree(nls_);
+    if (linear_solver_ != nullptr) SUNLinSolFree(linear_solver_);
+    if (jacobian_ != nullptr) SUNMatDestroy(jacobian_);
     N_VDestroy(y_);
     SUNContext_Free(&ctx_);
   }
@@ -75,12 +90,8 @@ class Workspace {
       ensure(CVodeSetStopTime(mem_, t0 + s.time_limit), "CVodeSetStopTime");
     }
     sunrealtype t = t0;
-    // CV_NORMAL takes up to 10^4 internal steps per call; 100 calls bound a segment.
-    const int task = recorder != nullptr ? CV_ONE_STEP : CV_NORMAL;
-    const long calls = task == CV_ONE_STEP ? 1'000'000 : 100;
-    for (long call = 0; call < calls; ++call) {
-      const int flag = CVode(mem_, t0 + s.time_limit, y_, &t, task);
-      if (flag == CV_TOO_MUCH_WORK) continue;
+    for (long step = 0; step < 1'000'000; ++step) {
+      const int flag = CVode(mem_, t0 + s.time_limit, y_, &t, CV_ONE_STEP);
       ensure(flag, "CVode");
       const double d = NV_Ith_S(y_, 0), v = NV_Ith_S(y_, 1);
       if (recorder != nullptr) (*recorder)(t, d, v);
@@ -91,6 +102,9 @@ class Workspace {
           if (found[i] != 0) return {t, d, v, i};
       }
       if (flag == CV_TSTOP_RETURN) return {t, d, v, -1};
+      // At rest on the branch (kinetic energy and force below 1e-24 of the impact
+      // scale): where the velocity root functions would only chase round-off.
+      if (std::fabs(v) < kRest && std::fabs(s.acceleration(d, v)) < kRest) return {t, d, v, -1};
     }
     throw std::runtime_error("CVODE: no branch switch after 1e6 steps on one branch (tolerances too tight?)");
   }
@@ -101,6 +115,14 @@ class Workspace {
     const double d = NV_Ith_S(y, 0), v = NV_Ith_S(y, 1);
     NV_Ith_S(ydot, 0) = v;
     NV_Ith_S(ydot, 1) = w->segment_.acceleration(d, v);
+    return 0;
+  }
+  static int jacobian(sunrealtype, N_Vector, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector, N_Vector) {
+    const auto* w = static_cast<const Workspace*>(user);
+    SM_ELEMENT_D(J, 0, 0) = 0.0;
+    SM_ELEMENT_D(J, 0, 1) = 1.0;
+    SM_ELEMENT_D(J, 1, 0) = -w->segment_.stiffness;
+    SM_ELEMENT_D(J, 1, 1) = -w->segment_.damping;
     return 0;
   }
   static int roots(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
@@ -114,6 +136,8 @@ class Workspace {
   N_Vector y_ = nullptr;
   void* mem_ = nullptr;
   SUNNonlinearSolver nls_ = nullptr;
+  SUNMatrix jacobian_ = nullptr;
+  SUNLinearSolver linear_solver_ = nullptr;
   Segment segment_{};
   double rtol_ = -1, atol_ = -1;
 };
@@ -122,8 +146,11 @@ class Workspace {
 
 Hit advance_cvode(const Segment& segment, double t0, double d0, double v0, bool restart, const CvodeSettings& settings,
                   Recorder* recorder) {
-  thread_local Workspace workspace;
-  return workspace.advance(segment, t0, d0, v0, restart, settings, recorder);
+  // Over-damped branches (damping ratio > 5: a fast mode -c and a slow creep -K/c)
+  // are stiff; Adams would be stability-limited for the whole creep, BDF is not.
+  const bool stiff = segment.damping * segment.damping > 100.0 * std::fabs(segment.stiffness) && segment.damping > 10.0;
+  thread_local Workspace adams(CV_ADAMS), bdf(CV_BDF);
+  return (stiff ? bdf : adams).advance(segment, t0, d0, v0, restart, settings, recorder);
 }
 
 }  // namespace mesocontact::collision::detail

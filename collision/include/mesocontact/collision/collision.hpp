@@ -53,7 +53,8 @@ struct Result {
   bool stuck = false;
   double delta_max = 0;     // largest overlap [m]
   double delta_stick = 0;   // overlap at the sticking turning point [m] (0 if not stuck)
-  double contact_time = 0;  // time with d > 0 [s]; for a stuck pair up to the sticking point
+  double contact_time = 0;  // time with d > 0 [s]; for a stuck pair up to the sticking turning point,
+                            // or until the integrator finds a creeping pair at rest (method-dependent)
   int switches = 0;         // branch switches passed
   std::vector<Sample> trajectory;  // only when requested
 };

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -22,9 +23,16 @@ using detail::Role;
 using detail::Root;
 using detail::Segment;
 
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
 void check_velocity(double v) {
   if (!std::isfinite(v) || !(v > 0.0))
-    throw std::invalid_argument("collide: impact velocity v = " + std::to_string(v) + " m/s must be finite and > 0");
+    throw std::invalid_argument("collide: impact velocity v = " + num(v) + " m/s must be finite and > 0");
 }
 
 // Units of the driver: T = sqrt(m_r/k1), v_ref, L = v_ref T, where v_ref^2 m_r/2
@@ -58,6 +66,13 @@ double time_limit(double K, double c) {
   return limit;
 }
 
+// One trajectory sample with the energies of appendix 3.B.
+template <class Model>
+Sample sample_of(const Model& model, const typename Model::State& state, double m, double t, double d, double v) {
+  return {t, d, v, model.line(state).force(d, v), 0.5 * m * v * v, model.potential(state, d),
+          model.available_energy(state, d)};
+}
+
 template <class Model>
 struct Recording final : detail::Recorder {
   const Model* model;
@@ -65,11 +80,7 @@ struct Recording final : detail::Recorder {
   double m, T, V, L;
   std::vector<Sample>* out;
   void operator()(double t, double d, double v) override { push(t * T, d * L, v * V); }
-  void push(double t, double d, double v) {
-    const contact::Line line = model->line(*state);
-    out->push_back({t, d, v, line.force(d, v), 0.5 * m * v * v, model->potential(*state, d),
-                    model->available_energy(*state, d)});
-  }
+  void push(double t, double d, double v) { out->push_back(sample_of(*model, *state, m, t, d, v)); }
 };
 
 // Bookkeeping common to every integrator.
@@ -107,13 +118,10 @@ struct Tally {
 // The initial state: at the outer edge of the interaction range, moving inwards.
 template <class Model>
 typename Model::State initial_state(const Model& model, double& d) {
-  using Phase = typename Model::Phase;
   const auto far = model.far_apart();
   const contact::Switch entry = *model.switches(far).begin();
   d = entry.at;
-  auto s = model.transition(far, entry, d);
-  (void)Phase::apart;
-  return s;
+  return model.transition(far, entry, d);
 }
 
 template <class Model, class Advance>
@@ -196,14 +204,14 @@ Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double
   using Phase = typename Model::Phase;
   check_velocity(v_inf);
   if (!std::isfinite(dt) || !(dt > 0.0))
-    throw std::invalid_argument("collide(method=verlet): time step dt = " + std::to_string(dt) + " s must be > 0");
+    throw std::invalid_argument("collide(method=verlet): time step dt = " + num(dt) + " s must be > 0");
   const double m = pair.reduced_mass;
   const double t_c = std::numbers::pi * std::sqrt(m / model.elastic().stiffest_stiffness());
   if (dt > t_c / 5.0)
-    throw std::invalid_argument("collide(method=verlet): dt = " + std::to_string(dt) +
-                                " s exceeds t_c/5 = " + std::to_string(t_c / 5) + " s of the stiffest branch");
+    throw std::invalid_argument("collide(method=verlet): dt = " + num(dt) +
+                                " s exceeds t_c/5 = " + num(t_c / 5) + " s of the stiffest branch");
   if (!(phase >= 0.0 && phase < 1.0))
-    throw std::invalid_argument("collide(method=verlet): phase = " + std::to_string(phase) + " must be in [0, 1)");
+    throw std::invalid_argument("collide(method=verlet): phase = " + num(phase) + " must be in [0, 1)");
   Result r;
   Tally tally{v_inf};
   double d = 0, v = v_inf, t = 0;
@@ -216,8 +224,7 @@ Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double
   auto line = model.line(s);
   double f = line.force(d, v);
   auto push = [&] {
-    if (record)
-      r.trajectory.push_back({t, d, v, f, 0.5 * m * v * v, model.potential(s, d), model.available_energy(s, d)});
+    if (record) r.trajectory.push_back(sample_of(model, s, m, t, d, v));
   };
   push();
   const Scales sc = scales_of(model, pair, v_inf);

@@ -275,8 +275,9 @@ template <class Model>
 Result collide(const Model& model, const Pair& pair, double impact_velocity, const Options& o) {
   switch (o.method) {
     case Method::cvode: {
-      if (!(o.rtol > 0.0 && o.rtol < 1.0) || !(o.atol > 0.0))
-        throw std::invalid_argument("collide(method=cvode): rtol must be in (0, 1) and atol > 0");
+      if (!(o.rtol >= 1e-15 && o.rtol < 1.0) || !(o.atol > 0.0 && o.atol < 1.0))
+        throw std::invalid_argument("collide(method=cvode): rtol = " + num(o.rtol) + " must be in [1e-15, 1) and atol = " +
+                                    num(o.atol) + " in (0, 1) (atol is on the scaled overlap and velocity)");
       const detail::CvodeSettings cs{o.rtol, o.atol};
       return drive(model, pair, impact_velocity, o.record,
                    [&](const Segment& seg, double t0, double d0, double v0, bool restart, detail::Recorder* rec) {

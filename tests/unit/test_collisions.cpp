@@ -272,6 +272,8 @@ BOOST_AUTO_TEST_CASE(bad_input_is_rejected) {
   collision::Options c;
   c.rtol = 0;
   BOOST_CHECK_THROW(collision::collide(model, pair, 0.1, c), std::invalid_argument);
+  c.rtol = 1e-17;  // below what double precision can deliver
+  BOOST_CHECK_THROW(collision::collide(model, pair, 0.1, c), std::invalid_argument);
   c.rtol = 1e-10;
   c.atol = -1;
   BOOST_CHECK_THROW(collision::collide(model, pair, 0.1, c), std::invalid_argument);

@@ -179,8 +179,7 @@ class Luding {
     const State here = track(s, d_at);
     switch (sw.target) {
       case to_loading: return {Branch::loading, here.max_overlap};
-      case to_unloading:
-        return {here.max_overlap >= limit_overlap_ ? Branch::limit : Branch::unloading, here.max_overlap};
+      case to_unloading: return {elastic_branch(here.max_overlap), here.max_overlap};
       case to_limit: return {Branch::limit, limit_overlap_};
       case to_tensile: return {Branch::tensile, here.max_overlap};
       default: return here;
@@ -203,9 +202,12 @@ class Luding {
   [[nodiscard]] static constexpr const char* name() { return "Luding adhesive elasto-plastic"; }
 
  private:
-  // An un-/re-loading line whose history reached d_max^p is the limit line.
+  // The un-/re-loading line of a history: the limit line once d_max reached d_max^p.
+  [[nodiscard]] Branch elastic_branch(double max_overlap) const {
+    return max_overlap >= limit_overlap_ ? Branch::limit : Branch::unloading;
+  }
   [[nodiscard]] Branch effective(const State& s) const {
-    return s.branch == Branch::unloading && s.max_overlap >= limit_overlap_ ? Branch::limit : s.branch;
+    return s.branch == Branch::unloading ? elastic_branch(s.max_overlap) : s.branch;
   }
 
   Params p_;

@@ -14,3 +14,13 @@ mesocontact_test(test_contact_laws)
 mesocontact_test(test_collisions)
 mesocontact_test(test_analytics)
 mesocontact_test(test_robustness)
+
+# pytest: the Python API, calibration, the command line; and the notebooks, executed.
+if(TARGET mesocontact_python)
+  set(_py_env "PYTHONPATH=${MESOCONTACT_PYTHON_DIR};MPLBACKEND=Agg;PYDEVD_DISABLE_FILE_VALIDATION=1")
+  add_test(NAME pytest_api COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/test_notebooks.py)
+  add_test(NAME pytest_notebooks COMMAND ${Python3_EXECUTABLE} -m pytest -q -s -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python/test_notebooks.py)
+  set_tests_properties(pytest_api pytest_notebooks PROPERTIES ENVIRONMENT "${_py_env}")
+endif()

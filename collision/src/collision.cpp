@@ -63,6 +63,11 @@ Scales scales_of(const Model& model, const Pair& pair, double v_inf) {
 double time_limit(double K, double c) {
   double limit = 1e3 * 2 * std::numbers::pi * (1.0 + (K != 0.0 ? 1.0 / std::sqrt(std::fabs(K)) : 0.0));
   if (c > 0.0) limit += 50.0 * (K > 0.0 ? c / K + 1.0 / c : 1.0 / c);
+  // An unstable branch (K < 0, the tensile -kc d) grows at most like exp(sqrt(-K) t): 200
+  // e-foldings without a switch means the pair sits on the separatrix (e.g. chi = 1 at
+  // beta = beta*, where it reaches d = 0 with zero velocity only asymptotically); the
+  // segment then ends as "at rest" instead of overflowing.
+  if (K < 0.0) limit = std::fmin(limit, 200.0 / std::sqrt(-K));
   return limit;
 }
 

@@ -51,3 +51,25 @@ BOOST_AUTO_TEST_CASE(random_collisions_finish_and_agree) {
   BOOST_TEST(stuck > 50);
   BOOST_TEST(separated > 50);
 }
+
+// At beta = beta* the two sticking limits meet at chi = 1 (chi_c1 = chi_c2 = 1): the pair
+// reaches d = 0 on the unstable tensile branch with zero velocity, only asymptotically.
+// Both integrators must end that collision (stuck, at rest on the separatrix) instead of
+// following the exponential to overflow; just off it, e_n follows eq. 3.28-3.30.
+BOOST_AUTO_TEST_CASE(separatrix_at_beta_star_and_chi_1_ends_cleanly) {
+  using namespace test_support;
+  const double eta = 4.0, beta = analytics::beta_star(eta);
+  const auto model = luding_model(eta, beta);
+  const auto pair = thesis_pair();
+  const double vp = analytics::plastic_limit_velocity(model.elastic(), pair);
+  for (auto m : {collision::Method::exact, collision::Method::cvode}) {
+    const auto r = collision::collide(model, pair, vp, with(m));
+    BOOST_TEST(std::isfinite(r.contact_time));
+    BOOST_TEST(r.e_n < 1e-6);
+    for (double chi : {1.0 - 1e-6, 1.0 + 1e-6}) {
+      const auto s = collision::collide(model, pair, chi * vp, with(m));
+      const double e2 = analytics::restitution_squared(eta, beta, chi);
+      BOOST_TEST(std::fabs(s.e_n * s.e_n - std::max(e2, 0.0)) < 1e-9, "chi " << chi << " e_n " << s.e_n);
+    }
+  }
+}

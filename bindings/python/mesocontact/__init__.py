@@ -1,0 +1,47 @@
+"""mesocontact: contact laws, binary collisions and closed forms for granular matter.
+
+The compiled core (mesocontact._core, C++) provides the laws, pairs, single
+collisions and sweeps; this package adds re-tuning and calibration
+(mesocontact.tuning, mesocontact.calibration), the chapter-3 figures
+(mesocontact.figures) and the command line (python3 -m mesocontact).
+
+    >>> import mesocontact as mc
+    >>> law = mc.Luding(k1=1e2, kp=5e2, kc=1e2, phi_f=0.05)   # fig. 3.7: eta = 4, beta = 1
+    >>> pair = mc.Pair(radius=1.1e-3, density=2000)
+    >>> r = mc.collide(law, pair, 0.3 * law.v_p(pair), method="exact")
+    >>> round(r.e, 6)
+    0.5
+
+Units are SI: N/m, kg/s, m, kg, m/s.
+"""
+from ._core import (  # noqa: F401
+    CollisionResult,
+    Law,
+    LinearSpringDashpot,
+    Luding,
+    Pair,
+    SweepResult,
+    Trajectory,
+    WaltonBraun,
+    __version__,
+    collide,
+    sweep,
+)
+from . import analytics  # noqa: F401
+from .calibration import CalibrationResult, calibrate  # noqa: F401
+from .tuning import retune_law  # noqa: F401
+
+__all__ = [
+    "CollisionResult", "Law", "LinearSpringDashpot", "Luding", "Pair", "SweepResult", "Trajectory",
+    "WaltonBraun", "analytics", "calibrate", "CalibrationResult", "collide", "replace", "retune_law", "sweep",
+]
+
+
+def replace(law, **changes):
+    """A copy of `law` with some constructor arguments changed, e.g. replace(law, kc=50.0)."""
+    params = dict(law.parameters)
+    unknown = set(changes) - set(params)
+    if unknown:
+        raise ValueError(f"{type(law).__name__} has no parameter(s) {sorted(unknown)}; it has {sorted(params)}")
+    params.update(changes)
+    return type(law)(**params)

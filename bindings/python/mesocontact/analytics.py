@@ -1,0 +1,27 @@
+"""Closed forms of chapter 3, element-wise over numpy arrays (see mesocontact._core.analytics).
+
+eta = (kp-k1)/k1, beta = kc/k1, chi = v_i/v_p (eq. 3.26). Each form is exact for
+gamma0 = 0 and fa = 0 inside its stated domain; outside it a ValueError says why.
+"""
+from ._core import analytics as _a
+
+unloading_ratio = _a.unloading_ratio
+restitution_squared = _a.restitution_squared
+restitution = _a.restitution
+sticks = _a.sticks
+beta_star = _a.beta_star
+chi_c1 = _a.chi_c1
+chi_c2 = _a.chi_c2
+stick_overlap = _a.stick_overlap
+stick_overlap_thesis = _a.stick_overlap_thesis
+restitution_asymptotic = _a.restitution_asymptotic
+retune_kp = _a.retune_kp
+spring_dashpot_contact_time = _a.spring_dashpot_contact_time
+spring_dashpot_restitution = _a.spring_dashpot_restitution
+walton_braun_restitution = _a.walton_braun_restitution
+pull_in_restitution = _a.pull_in_restitution
+pull_off_restitution = _a.pull_off_restitution
+separation_speed_limit = _a.separation_speed_limit
+time_step = _a.time_step
+
+__all__ = [n for n in dir() if not n.startswith("_")]

@@ -1,0 +1,224 @@
+"""Command line: python3 -m mesocontact {figures,sweep} ... (build/mesocontact from the build tree).
+
+  figures   the chapter-3 figures (PNG + CSV), numerics and closed forms overlaid,
+            and the largest differences between them
+  sweep     a restitution sweep of your own law, from flags or a TOML/JSON config
+
+Config file (TOML shown; JSON with the same keys works too):
+
+    [law]
+    type = "Luding"          # or "LinearSpringDashpot", "WaltonBraun"
+    k1 = 100.0               # the law's constructor arguments [SI units]
+    kp = 500.0
+    kc = 100.0
+    phi_f = 0.05
+    [pair]
+    radius = 1.1e-3          # or [a1, a2]
+    density = 2000.0         # or [rho1, rho2]
+    [sweep]
+    chi = { min = 0.01, max = 100.0, points = 200 }   # or v = {...} in m/s
+    spacing = "log"          # or "linear"
+    method = "exact"         # "cvode", "exact", "verlet" (then dt = ... [s])
+    output = "sweep.csv"
+    plot = "sweep.png"       # optional
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+LAWS = ("Luding", "LinearSpringDashpot", "WaltonBraun")
+
+
+def _load_config(path):
+    if path.endswith(".json"):
+        with open(path) as f:
+            return json.load(f)
+    import tomllib
+
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+def _law_from(cfg):
+    import mesocontact as mc
+
+    cfg = dict(cfg)
+    kind = cfg.pop("type", "Luding")
+    if kind not in LAWS:
+        raise ValueError(f"law type must be one of {', '.join(LAWS)}, got {kind!r}")
+    try:
+        return getattr(mc, kind)(**cfg)
+    except TypeError as e:
+        raise ValueError(f"{kind}: {e}") from None
+
+
+def _range(spec, spacing):
+    try:
+        lo, hi, n = float(spec["min"]), float(spec["max"]), int(spec["points"])
+    except (KeyError, TypeError, ValueError):
+        raise ValueError("a range needs min, max and points, e.g. {min = 0.01, max = 100, points = 200}") from None
+    if not (0 < lo < hi) or n < 1:
+        raise ValueError(f"a range needs 0 < min < max and points >= 1, got min={lo}, max={hi}, points={n}")
+    if spacing == "log":
+        return np.geomspace(lo, hi, n)
+    if spacing == "linear":
+        return np.linspace(lo, hi, n)
+    raise ValueError(f"spacing must be 'log' or 'linear', got {spacing!r}")
+
+
+def run_sweep(cfg, out=None, plot=None, quiet=False):
+    """Runs a sweep described by a config dict (the layout of the module docstring); returns the SweepResult."""
+    import mesocontact as mc
+
+    unknown = set(cfg) - {"law", "pair", "sweep"}
+    if unknown:
+        raise ValueError(f"unknown config section(s) {sorted(unknown)}; expected law, pair, sweep")
+    law = _law_from(cfg.get("law", {}))
+    p = cfg.get("pair", {"radius": 1.1e-3, "density": 2000.0})
+    pair = mc.Pair(radius=p["radius"], density=p["density"]) if "radius" in p else mc.Pair.from_reduced(
+        p["reduced_mass"], p["reduced_radius"])
+    s = dict(cfg.get("sweep", {}))
+    spacing = s.get("spacing", "log")
+    if ("chi" in s) == ("v" in s):
+        raise ValueError("give the sweep range as exactly one of chi = {...} or v = {...}")
+    v = _range(s["chi"], spacing) * law.v_p(pair) if "chi" in s else _range(s["v"], spacing)
+    method = s.get("method", "exact")
+    kwargs = {}
+    if method == "verlet":
+        kwargs["dt"] = float(s.get("dt", law.time_step(pair)))
+    t0 = time.perf_counter()
+    r = mc.sweep(law, pair, v, method=method, threads=int(s.get("threads", 0)), **kwargs)
+    elapsed = time.perf_counter() - t0
+    out = out or s.get("output", "sweep.csv")
+    plot = plot or s.get("plot")
+    d = r.as_dict()
+    has_vp = isinstance(law, mc.Luding)
+    with open(out, "w", newline="") as f:
+        w = csv.writer(f)
+        f.write(f"# {law!r}, {pair!r}, method={method}\n")
+        cols = ["v"] + (["chi"] if has_vp else []) + ["e", "e_i", "e_n", "e_o", "stuck", "delta_max", "delta_stick",
+                                                      "contact_time", "switches"]
+        w.writerow(cols)
+        chi = d["v"] / law.v_p(pair) if has_vp else None
+        for i in range(len(v)):
+            row = [d["v"][i]] + ([chi[i]] if has_vp else [])
+            row += [d[k][i] for k in cols[(2 if has_vp else 1):]]
+            w.writerow([int(x) if isinstance(x, (np.bool_, bool)) else x for x in row])
+    if plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6, 4))
+        x = chi if has_vp else d["v"]
+        ax.semilogx(x, d["e"], "k.-", ms=3, label="e")
+        ax.semilogx(x, d["e_n"], "b--", label="e_n")
+        ax.set_xlabel("chi = v / v_p" if has_vp else "v [m/s]")
+        ax.set_ylabel("restitution")
+        ax.set_title(repr(law), fontsize=7)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(plot, dpi=110)
+        plt.close(fig)
+    if not quiet:
+        print(f"{len(v)} collisions ({method}) in {elapsed:.3g} s -> {out}" + (f", {plot}" if plot else ""))
+    return r
+
+
+def _figures(args):
+    from .figures import make_all
+
+    t0 = time.perf_counter()
+    only = args.only.split(",") if args.only else None
+    diffs = make_all(args.out, only)
+    print(f"chapter-3 figures written to {args.out}/ in {time.perf_counter() - t0:.1f} s "
+          "(fig<N>.png, fig<N>.csv, differences.csv)")
+    print("largest |numerics - closed form| per curve (closed forms exact for gamma0 = 0, f_a = 0; "
+          "rows marked * measure an effect outside that domain):")
+    print(f"  {'fig':5s} {'method':6s} {'max diff':>10s}  {'where':16s} curve / quantity")
+    for d in diffs:
+        flag = "*" if ("viscosity" in d.curve or "fa=" in d.curve and "fa=0" not in d.curve
+                       or "asymptote" in d.curve) else " "
+        print(f" {flag}{d.figure:5s} {d.method:6s} {d.max_abs:10.2e}  {d.at:16s} {d.curve} / {d.quantity}")
+    inside = [d for d in diffs if not ("viscosity" in d.curve or ("fa=" in d.curve and "fa=0" not in d.curve)
+                                       or "asymptote" in d.curve)]
+    if inside:
+        worst = max(inside, key=lambda d: d.max_abs)
+        print(f"worst inside the closed forms' domain: {worst.max_abs:.2e} (fig. {worst.figure}, {worst.curve}, "
+              f"{worst.method}, {worst.at})")
+    return 0
+
+
+def _sweep(args):
+    if args.config:
+        cfg = _load_config(args.config)
+    else:
+        cfg = {"law": {"type": args.law}, "sweep": {}}
+        for kv in args.param or []:
+            if "=" not in kv:
+                raise ValueError(f"--param takes name=value, got {kv!r}")
+            k, val = kv.split("=", 1)
+            try:
+                cfg["law"][k] = float(val)
+            except ValueError:
+                cfg["law"][k] = val
+        cfg["pair"] = {"radius": args.radius, "density": args.density}
+        key = "chi" if args.chi else "v"
+        lo, hi = (args.chi or args.v)
+        cfg["sweep"] = {key: {"min": lo, "max": hi, "points": args.points}, "spacing": args.spacing,
+                        "method": args.method}
+        if args.dt:
+            cfg["sweep"]["dt"] = args.dt
+    run_sweep(cfg, out=args.output, plot=args.plot)
+    return 0
+
+
+def _ringshear(args):
+    try:
+        from . import bulk
+    except ImportError as e:
+        raise ValueError(f"the bulk engine is not available in this build ({e})") from None
+    return bulk.main(args.rest)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="mesocontact", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    f = sub.add_parser("figures", help="the chapter-3 figures with closed forms overlaid (PNG + CSV)")
+    f.add_argument("--out", default="figures", help="output folder (default: figures)")
+    f.add_argument("--only", help="comma-separated figure numbers, e.g. 3.7,3.10")
+    f.set_defaults(run=_figures)
+    s = sub.add_parser("sweep", help="a restitution sweep from a config file or flags")
+    s.add_argument("config", nargs="?", help="TOML or JSON file (see python3 -m mesocontact --help)")
+    s.add_argument("--law", default="Luding", choices=LAWS)
+    s.add_argument("--param", "-p", action="append", metavar="NAME=VALUE",
+                   help="law parameter, e.g. -p k1=100 -p kp=500 -p kc=100 -p phi_f=0.05")
+    s.add_argument("--radius", type=float, default=1.1e-3, help="[m] (default 1.1e-3)")
+    s.add_argument("--density", type=float, default=2000.0, help="[kg/m^3] (default 2000)")
+    g = s.add_mutually_exclusive_group()
+    g.add_argument("--chi", nargs=2, type=float, metavar=("MIN", "MAX"), help="range of v/v_p")
+    g.add_argument("--v", nargs=2, type=float, metavar=("MIN", "MAX"), help="range of v [m/s]")
+    s.add_argument("--points", type=int, default=200)
+    s.add_argument("--spacing", default="log", choices=("log", "linear"))
+    s.add_argument("--method", default="exact", choices=("exact", "cvode", "verlet"))
+    s.add_argument("--dt", type=float, help="verlet time step [s] (default t_c/50)")
+    s.add_argument("--output", "-o", help="CSV file (default sweep.csv)")
+    s.add_argument("--plot", help="PNG file")
+    s.set_defaults(run=_sweep)
+    r = sub.add_parser("ringshear", help="split-bottom ring shear (bulk DEM); see ringshear --help", add_help=False)
+    r.add_argument("rest", nargs=argparse.REMAINDER)
+    r.set_defaults(run=_ringshear)
+    args = ap.parse_args(argv)
+    if args.command == "sweep" and not args.config and not (args.chi or args.v):
+        ap.error("sweep needs a config file or a range (--chi MIN MAX or --v MIN MAX)")
+    try:
+        return args.run(args)
+    except (ValueError, OSError) as e:
+        print(f"mesocontact {args.command}: error: {e}", file=sys.stderr)
+        return 2

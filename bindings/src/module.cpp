@@ -1,0 +1,498 @@
+// The compiled part of the Python package `mesocontact` (mesocontact._core).
+// Laws, pairs, single collisions, sweeps and the closed forms of chapter 3; the
+// Python package around it (bindings/python/mesocontact) adds calibration,
+// re-tuning, figures and the command line. Units are SI throughout.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "law.hpp"
+#include "mesocontact/analytics/closed_forms.hpp"
+#include "mesocontact/collision/collision.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+using namespace mesocontact;
+using bindings::Law;
+using bindings::Model;
+using contact::Pair;
+
+namespace {
+
+[[noreturn]] void value_error(const std::string& what) { throw std::invalid_argument(what); }
+
+contact::Luding::Interpolation interpolation_of(const std::string& name) {
+  if (name == "linear") return contact::Luding::Interpolation::linear;
+  if (name == "sqrt" || name == "square_root") return contact::Luding::Interpolation::square_root;
+  value_error("interpolation must be \"linear\" or \"sqrt\", got \"" + name + "\"");
+}
+const char* interpolation_name(contact::Luding::Interpolation i) {
+  switch (i) {
+    case contact::Luding::Interpolation::linear: return "linear";
+    case contact::Luding::Interpolation::square_root: return "sqrt";
+    case contact::Luding::Interpolation::constant: return "constant";
+  }
+  return "?";
+}
+contact::NonContactAdhesion::Mode mode_of(const std::string& name) {
+  if (name == "jump-in" || name == "jump_in") return contact::NonContactAdhesion::Mode::jump_in;
+  if (name == "reversible") return contact::NonContactAdhesion::Mode::reversible;
+  value_error("non_contact must be \"jump-in\" or \"reversible\", got \"" + name + "\"");
+}
+
+collision::Method method_of(const std::string& name) {
+  if (name == "cvode") return collision::Method::cvode;
+  if (name == "exact") return collision::Method::exact;
+  if (name == "verlet") return collision::Method::verlet;
+  value_error("method must be \"cvode\", \"exact\" or \"verlet\", got \"" + name + "\"");
+}
+
+collision::Options options_of(const std::string& method, double rtol, double atol, std::optional<double> dt,
+                              double phase, bool record) {
+  collision::Options o;
+  o.method = method_of(method);
+  o.rtol = rtol;
+  o.atol = atol;
+  o.phase = phase;
+  o.record = record;
+  if (o.method == collision::Method::verlet) {
+    if (!dt) value_error("method=\"verlet\" needs a time step dt [s] (e.g. law.time_step(pair))");
+    o.dt = *dt;
+  } else if (dt) {
+    value_error("dt is the time step of method=\"verlet\"; method=\"" + method + "\" locates every switch itself");
+  }
+  return o;
+}
+
+template <class F>
+auto visit_model(const Law& law, const Pair& pair, F&& f) {
+  const Model m = law.model(pair);
+  return std::visit(std::forward<F>(f), m);
+}
+
+// ---- trajectories and sweep results as numpy arrays ----
+struct Trajectory {
+  py::array_t<double> t, delta, v, force, kinetic, potential, available;
+};
+
+Trajectory trajectory_of(const std::vector<collision::Sample>& s) {
+  const auto n = static_cast<py::ssize_t>(s.size());
+  Trajectory tr{py::array_t<double>(n), py::array_t<double>(n), py::array_t<double>(n), py::array_t<double>(n),
+                py::array_t<double>(n), py::array_t<double>(n), py::array_t<double>(n)};
+  auto t = tr.t.mutable_unchecked<1>(), d = tr.delta.mutable_unchecked<1>(), v = tr.v.mutable_unchecked<1>(),
+       f = tr.force.mutable_unchecked<1>(), k = tr.kinetic.mutable_unchecked<1>(),
+       p = tr.potential.mutable_unchecked<1>(), a = tr.available.mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const auto& x = s[static_cast<std::size_t>(i)];
+    t(i) = x.t, d(i) = x.delta, v(i) = x.v, f(i) = x.force, k(i) = x.kinetic, p(i) = x.potential,
+    a(i) = x.available;
+  }
+  return tr;
+}
+
+struct SweepResult {
+  py::array_t<double> v, e, e_i, e_n, e_o, delta_max, delta_stick, contact_time;
+  py::array_t<bool> stuck;
+  py::array_t<int> switches;
+};
+
+SweepResult sweep_result_of(const std::vector<double>& velocities, const std::vector<collision::Result>& r) {
+  const auto n = static_cast<py::ssize_t>(r.size());
+  SweepResult out;
+  auto make = [n](py::array_t<double>& a, auto field) {
+    a = py::array_t<double>(n);
+    auto m = a.mutable_unchecked<1>();
+    for (py::ssize_t i = 0; i < n; ++i) m(i) = field(static_cast<std::size_t>(i));
+  };
+  make(out.v, [&](std::size_t i) { return velocities[i]; });
+  make(out.e, [&](std::size_t i) { return r[i].e; });
+  make(out.e_i, [&](std::size_t i) { return r[i].e_i; });
+  make(out.e_n, [&](std::size_t i) { return r[i].e_n; });
+  make(out.e_o, [&](std::size_t i) { return r[i].e_o; });
+  make(out.delta_max, [&](std::size_t i) { return r[i].delta_max; });
+  make(out.delta_stick, [&](std::size_t i) { return r[i].delta_stick; });
+  make(out.contact_time, [&](std::size_t i) { return r[i].contact_time; });
+  out.stuck = py::array_t<bool>(n);
+  out.switches = py::array_t<int>(n);
+  auto s = out.stuck.mutable_unchecked<1>();
+  auto w = out.switches.mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    s(i) = r[static_cast<std::size_t>(i)].stuck;
+    w(i) = r[static_cast<std::size_t>(i)].switches;
+  }
+  return out;
+}
+
+std::vector<double> velocities_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& v) {
+  if (v.ndim() > 1) value_error("impact velocities must be a scalar or a 1-d array, got " + std::to_string(v.ndim()) + " dimensions");
+  const double* p = v.data();
+  return {p, p + v.size()};
+}
+
+// ---- laws ----
+struct SpringDashpotLaw : Law {};
+struct WaltonBraunLaw : Law {};
+struct LudingLaw : Law {};
+
+LudingLaw luding_law(double k1, double kp, double kc, double phi_f, double gamma, const std::string& interpolation,
+               double fa, std::optional<double> kc_adh, const std::string& non_contact) {
+  LudingLaw law;
+  law.kind = Law::Kind::luding;
+  law.luding = {k1, kp, kc, phi_f, interpolation_of(interpolation)};
+  law.viscosity = gamma;
+  law.adhesion = {fa, kc_adh.value_or(kc), mode_of(non_contact)};
+  law.validate();
+  return law;
+}
+
+std::string describe(const Law& l) {
+  std::ostringstream s;
+  s.precision(6);
+  switch (l.kind) {
+    case Law::Kind::spring_dashpot: s << "LinearSpringDashpot(k=" << l.stiffness << ", gamma=" << l.viscosity; break;
+    case Law::Kind::walton_braun:
+      s << "WaltonBraun(k1=" << l.luding.loading_stiffness << ", k2=" << l.luding.limit_stiffness;
+      break;
+    case Law::Kind::luding:
+      s << "Luding(k1=" << l.luding.loading_stiffness << ", kp=" << l.luding.limit_stiffness
+        << ", kc=" << l.luding.adhesive_stiffness << ", phi_f=" << l.luding.plasticity_depth << ", gamma=" << l.viscosity
+        << ", interpolation='" << interpolation_name(l.luding.interpolation) << "'";
+      if (l.adhesion.active())
+        s << ", fa=" << l.adhesion.force << ", kc_adh=" << l.adhesion.stiffness << ", non_contact='"
+          << (l.adhesion.mode == contact::NonContactAdhesion::Mode::reversible ? "reversible" : "jump-in") << "'";
+      break;
+  }
+  s << ")";
+  return s.str();
+}
+
+const contact::Luding& luding_of(const Model& m) { return std::get<contact::LudingModel>(m).elastic(); }
+
+void require_elasto_plastic(const Law& l, const char* what) {
+  if (l.kind != Law::Kind::luding)
+    value_error(std::string(what) + " exists for the elasto-plastic Luding law only (a " + describe(l) +
+                " has no plastic limit)");
+}
+
+py::dict parameters_of(const Law& l) {
+  switch (l.kind) {
+    case Law::Kind::spring_dashpot: return py::dict("k"_a = l.stiffness, "gamma"_a = l.viscosity);
+    case Law::Kind::walton_braun: return py::dict("k1"_a = l.luding.loading_stiffness, "k2"_a = l.luding.limit_stiffness);
+    case Law::Kind::luding:
+      return py::dict("k1"_a = l.luding.loading_stiffness, "kp"_a = l.luding.limit_stiffness,
+                      "kc"_a = l.luding.adhesive_stiffness, "phi_f"_a = l.luding.plasticity_depth, "gamma"_a = l.viscosity,
+                      "interpolation"_a = interpolation_name(l.luding.interpolation), "fa"_a = l.adhesion.force,
+                      "kc_adh"_a = l.adhesion.stiffness,
+                      "non_contact"_a =
+                          l.adhesion.mode == contact::NonContactAdhesion::Mode::reversible ? "reversible" : "jump-in");
+  }
+  return {};
+}
+
+// Element-wise closed forms over numpy arrays (scalars stay scalars).
+template <class F>
+auto vec(F f) {
+  return py::vectorize(f);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "mesocontact compiled core: contact laws, binary collisions (CVODE / exact / Verlet), closed forms.";
+
+  // C++ std::invalid_argument and std::domain_error arrive as ValueError (pybind11's default
+  // mapping); anything else unexpected as RuntimeError with the C++ message.
+
+  // ---- Pair ----
+  py::class_<Pair>(m, "Pair", R"doc(
+Two spheres colliding head-on.
+
+Pair(radius, density)                       equal spheres, radius a [m], density rho [kg/m^3]
+Pair(radius=(a1, a2), density=(rho1, rho2)) unequal spheres
+Pair.from_reduced(reduced_mass, reduced_radius)
+
+reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
+(the radius that sets d_max^p, eq. 3.11).)doc")
+      .def(py::init([](py::object radius, py::object density) {
+             auto pairs = [](py::object o, const char* name) -> std::pair<double, double> {
+               if (py::isinstance<py::tuple>(o) || py::isinstance<py::list>(o)) {
+                 auto seq = o.cast<std::vector<double>>();
+                 if (seq.size() != 2) value_error(std::string(name) + " must be one number or a pair (" + name + "1, " + name + "2)");
+                 return {seq[0], seq[1]};
+               }
+               const double x = o.cast<double>();
+               return {x, x};
+             };
+             const auto [a1, a2] = pairs(radius, "radius");
+             const auto [r1, r2] = pairs(density, "density");
+             return Pair::spheres(a1, r1, a2, r2);
+           }),
+           "radius"_a, "density"_a)
+      .def_static("from_reduced", [](double mr, double r12) { return Pair(mr, r12); }, "reduced_mass"_a,
+                  "reduced_radius"_a, "A pair given directly by m_r [kg] and r12 [m].")
+      .def_readonly("reduced_mass", &Pair::reduced_mass, "m_r [kg]")
+      .def_readonly("reduced_radius", &Pair::reduced_radius, "r12 = 2 a1 a2/(a1+a2) [m]")
+      .def("__repr__", [](const Pair& p) {
+        std::ostringstream s;
+        s.precision(6);
+        s << "Pair(reduced_mass=" << p.reduced_mass << ", reduced_radius=" << p.reduced_radius << ")";
+        return s.str();
+      });
+
+  // ---- laws ----
+  py::class_<Law> law(m, "Law", "A normal contact law (base class): parameters, not yet bound to a pair.");
+  law.def_property_readonly("parameters", &parameters_of,
+                            "The constructor arguments as a dict: type(law)(**law.parameters) rebuilds the law.")
+      .def_property_readonly("gamma", [](const Law& l) { return l.viscosity; }, "normal viscosity gamma0 [kg/s]")
+      .def("time_step", [](const Law& l, const Pair& p, double steps) {
+             return visit_model(l, p, [&](const auto& mod) {
+               return analytics::time_step(mod.elastic().stiffest_stiffness(), p.reduced_mass, steps);
+             });
+           }, "pair"_a, "steps_per_contact"_a = 50.0,
+           "Explicit DEM time step t_c/steps with t_c = pi sqrt(m_r/k) of the stiffest branch [s].")
+      .def("__repr__", &describe);
+
+  py::class_<SpringDashpotLaw, Law>(m, "LinearSpringDashpot", R"doc(
+Linear spring-dashpot, eq. 3.3-3.5: f = k d + gamma v for d > 0.
+
+k [N/m] spring stiffness, gamma [kg/s] normal viscosity gamma0. No history;
+e_n = exp(-eta0 t_c) with eta0 = gamma/(2 m_r), t_c = pi/sqrt(k/m_r - eta0^2).)doc")
+      .def(py::init([](double k, double gamma) {
+             SpringDashpotLaw l;
+             l.kind = Law::Kind::spring_dashpot;
+             l.stiffness = k;
+             l.viscosity = gamma;
+             l.validate();
+             return l;
+           }),
+           "k"_a, "gamma"_a = 0.0)
+      .def_property_readonly("k", [](const Law& l) { return l.stiffness; }, "spring stiffness [N/m]")
+      .def("contact_time", [](const Law& l, const Pair& p) {
+             return analytics::spring_dashpot_contact_time(l.stiffness, l.viscosity, p.reduced_mass);
+           }, "pair"_a, "t_c = pi/omega [s] (eq. 3.4)")
+      .def("restitution", [](const Law& l, const Pair& p) {
+             return analytics::spring_dashpot_restitution(l.stiffness, l.viscosity, p.reduced_mass);
+           }, "pair"_a, "e_n = exp(-eta0 t_c) (eq. 3.5)")
+      .def_static("for_restitution", [](double e, double tc, const Pair& p) {
+             const auto sd = analytics::spring_dashpot_for(e, tc, p.reduced_mass);
+             SpringDashpotLaw l;
+             l.kind = Law::Kind::spring_dashpot;
+             l.stiffness = sd.k;
+             l.viscosity = sd.gamma0;
+             return l;
+           }, "restitution"_a, "contact_time"_a, "pair"_a,
+           "The spring-dashpot with restitution e in (0, 1] and contact duration t_c [s] for this pair.");
+
+  py::class_<WaltonBraunLaw, Law>(m, "WaltonBraun", R"doc(
+Walton-Braun hysteretic spring, eq. 3.7: loading k1 d, unloading and re-loading
+k2 (d - d0) with a constant k2 > k1 [N/m]; e_n = sqrt(k1/k2) for every impact velocity.
+It is the Luding law with kc = 0 and constant k2 (same branches, no copy).)doc")
+      .def(py::init([](double k1, double k2) {
+             WaltonBraunLaw l;
+             l.kind = Law::Kind::walton_braun;
+             l.luding = {k1, k2, 0.0, 0.0, contact::Luding::Interpolation::constant};
+             l.validate();
+             return l;
+           }),
+           "k1"_a, "k2"_a)
+      .def_property_readonly("k1", [](const Law& l) { return l.luding.loading_stiffness; }, "loading stiffness [N/m]")
+      .def_property_readonly("k2", [](const Law& l) { return l.luding.limit_stiffness; }, "unloading stiffness [N/m]");
+
+  py::class_<LudingLaw, Law>(m, "Luding", R"doc(
+Adhesive elasto-plastic contact law (Luding), eq. 3.6-3.14, with optional
+viscosity and non-contact adhesion (eq. 3.15-3.16).
+
+k1 [N/m]   plastic loading stiffness           kp [N/m]  limit stiffness, kp > k1
+kc [N/m]   adhesive (tensile) stiffness, >= 0   phi_f [-] plasticity depth:
+           d_max^p = kp/(kp-k1) phi_f r12 (eq. 3.11)
+gamma [kg/s]  normal viscosity gamma0
+interpolation "linear" (k2 linear in d_max, eq. 3.10) or "sqrt" (eq. 3.44)
+fa [N]     non-contact adhesion force (0: off); kc_adh [N/m] its stiffness
+           (default kc, as in the thesis); non_contact "jump-in" (no force on
+           first approach) or "reversible".
+Branches: loading k1 d; unloading k2 (d - d0); limit kp (d - d0^p) once
+d_max >= d_max^p; tensile -kc d below d_min (eq. 3.9). History: d_max.
+eta = (kp-k1)/k1 (plasticity), beta = kc/k1 (adhesivity), eq. 3.26.)doc")
+      .def(py::init(&luding_law), "k1"_a, "kp"_a, "kc"_a, "phi_f"_a, "gamma"_a = 0.0, "interpolation"_a = "linear",
+           "fa"_a = 0.0, "kc_adh"_a = py::none(), "non_contact"_a = "jump-in")
+      .def_property_readonly("k1", [](const Law& l) { return l.luding.loading_stiffness; }, "[N/m]")
+      .def_property_readonly("kp", [](const Law& l) { return l.luding.limit_stiffness; }, "[N/m]")
+      .def_property_readonly("kc", [](const Law& l) { return l.luding.adhesive_stiffness; }, "[N/m]")
+      .def_property_readonly("phi_f", [](const Law& l) { return l.luding.plasticity_depth; }, "plasticity depth [-]")
+      .def_property_readonly("fa", [](const Law& l) { return l.adhesion.force; }, "non-contact adhesion force [N]")
+      .def_property_readonly("kc_adh", [](const Law& l) { return l.adhesion.stiffness; }, "[N/m]")
+      .def_property_readonly("interpolation", [](const Law& l) { return interpolation_name(l.luding.interpolation); })
+      .def_property_readonly("non_contact", [](const Law& l) {
+        return l.adhesion.mode == contact::NonContactAdhesion::Mode::reversible ? "reversible" : "jump-in";
+      });
+
+  // eta, beta, d_max^p, v_p: the elasto-plastic laws (Walton-Braun has eta, beta; no plastic limit).
+  law.def_property_readonly("eta", [](const Law& l) {
+        if (l.kind == Law::Kind::spring_dashpot) value_error("eta = (kp-k1)/k1 is not defined for a spring-dashpot");
+        return (l.luding.limit_stiffness - l.luding.loading_stiffness) / l.luding.loading_stiffness;
+      }, "plasticity eta = (kp-k1)/k1 (eq. 3.26)")
+      .def_property_readonly("beta", [](const Law& l) {
+        if (l.kind == Law::Kind::spring_dashpot) value_error("beta = kc/k1 is not defined for a spring-dashpot");
+        return l.luding.adhesive_stiffness / l.luding.loading_stiffness;
+      }, "adhesivity beta = kc/k1 (eq. 3.26)")
+      .def("delta_max_p", [](const Law& l, const Pair& p) {
+             require_elasto_plastic(l, "delta_max_p");
+             return luding_of(l.model(p)).plastic_limit_overlap();
+           }, "pair"_a, "plastic limit overlap d_max^p = kp/(kp-k1) phi_f r12 [m] (eq. 3.11)")
+      .def("v_p", [](const Law& l, const Pair& p) {
+             require_elasto_plastic(l, "v_p");
+             return analytics::plastic_limit_velocity(luding_of(l.model(p)), p);
+           }, "pair"_a, "plastic limit velocity v_p = sqrt(k1/m_r) d_max^p [m/s] (eq. 3.14)");
+
+  // ---- collisions ----
+  py::class_<Trajectory>(m, "Trajectory", "Samples of one collision, numpy arrays of equal length (SI units).")
+      .def_readonly("t", &Trajectory::t, "time since the collision started [s]")
+      .def_readonly("delta", &Trajectory::delta, "overlap d [m]")
+      .def_readonly("v", &Trajectory::v, "approach velocity dd/dt [m/s]")
+      .def_readonly("force", &Trajectory::force, "normal force, repulsive > 0 [N]")
+      .def_readonly("kinetic", &Trajectory::kinetic, "m_r v^2/2 [J]")
+      .def_readonly("potential", &Trajectory::potential, "branch potential + adhesion energy [J] (appendix 3.B)")
+      .def_readonly("available", &Trajectory::available, "available elastic energy f_el^2/(2 k2) [J]")
+      .def("__len__", [](const Trajectory& t) { return t.t.size(); });
+
+  py::class_<collision::Result>(m, "CollisionResult", "The outcome of one head-on collision.")
+      .def_readonly("e", &collision::Result::e, "total restitution |v_f|/v_i (eq. 3.17); 0 when stuck")
+      .def_readonly("e_i", &collision::Result::e_i, "pull-in factor (eq. 3.18)")
+      .def_readonly("e_n", &collision::Result::e_n, "contact restitution (eq. 3.19)")
+      .def_readonly("e_o", &collision::Result::e_o, "pull-off factor (eq. 3.20)")
+      .def_readonly("stuck", &collision::Result::stuck)
+      .def_readonly("delta_max", &collision::Result::delta_max, "largest overlap [m]")
+      .def_readonly("delta_stick", &collision::Result::delta_stick, "overlap at the sticking turning point [m]")
+      .def_readonly("contact_time", &collision::Result::contact_time, "time with d > 0 [s]")
+      .def_readonly("switches", &collision::Result::switches, "branch switches passed")
+      .def_property_readonly("trajectory", [](const collision::Result& r) -> py::object {
+        if (r.trajectory.empty()) return py::none();
+        return py::cast(trajectory_of(r.trajectory));
+      }, "the recorded samples (record=True), else None")
+      .def("__repr__", [](const collision::Result& r) {
+        std::ostringstream s;
+        s.precision(10);
+        s << "CollisionResult(e=" << r.e << ", e_n=" << r.e_n << ", stuck=" << (r.stuck ? "True" : "False")
+          << ", delta_max=" << r.delta_max << ", contact_time=" << r.contact_time << ")";
+        return s.str();
+      });
+
+  m.def("collide", [](const Law& l, const Pair& p, double v, const std::string& method, double rtol, double atol,
+                      std::optional<double> dt, double phase, bool record) {
+          const auto o = options_of(method, rtol, atol, dt, phase, record);
+          const Model mod = l.model(p);
+          return std::visit([&](const auto& x) { return collision::collide(x, p, v, o); }, mod);
+        },
+        "law"_a, "pair"_a, "v"_a, "method"_a = "cvode", "rtol"_a = 2e-13, "atol"_a = 1e-15, "dt"_a = py::none(),
+        "phase"_a = 0.0, "record"_a = false, R"doc(
+One head-on collision at impact velocity v [m/s] (relative, from infinite separation).
+
+method "cvode"  SUNDIALS CVODE with root finding at every branch switch (rtol, atol)
+       "exact"  the piecewise-linear branch motion in closed form (machine precision, fastest)
+       "verlet" explicit velocity Verlet with time step dt [s], as a bulk DEM steps;
+                phase in [0, 1) shifts where in a step the first force acts.
+record=True keeps the trajectory (t, delta, v, force, kinetic, potential, available).)doc");
+
+  m.def("sweep", [](const Law& l, const Pair& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& v,
+                    unsigned threads, const std::string& method, double rtol, double atol, std::optional<double> dt,
+                    double phase) {
+          const auto o = options_of(method, rtol, atol, dt, phase, false);
+          const std::vector<double> vs = velocities_of(v);
+          const Model mod = l.model(p);
+          std::vector<collision::Result> r;
+          {
+            py::gil_scoped_release release;
+            r = std::visit([&](const auto& x) { return collision::sweep(x, p, std::span<const double>(vs), o, threads); },
+                           mod);
+          }
+          return sweep_result_of(vs, r);
+        },
+        "law"_a, "pair"_a, "v"_a, "threads"_a = 0, "method"_a = "cvode", "rtol"_a = 2e-13, "atol"_a = 1e-15,
+        "dt"_a = py::none(), "phase"_a = 0.0, R"doc(
+Collisions at every impact velocity of the array v [m/s] on `threads` threads
+(0: all cores). Returns a SweepResult of numpy arrays in input order, identical
+for any thread count.)doc");
+
+  py::class_<SweepResult>(m, "SweepResult", "Sweep outcome: numpy arrays, one entry per impact velocity.")
+      .def_readonly("v", &SweepResult::v, "impact velocities [m/s]")
+      .def_readonly("e", &SweepResult::e)
+      .def_readonly("e_i", &SweepResult::e_i)
+      .def_readonly("e_n", &SweepResult::e_n)
+      .def_readonly("e_o", &SweepResult::e_o)
+      .def_readonly("stuck", &SweepResult::stuck)
+      .def_readonly("delta_max", &SweepResult::delta_max, "[m]")
+      .def_readonly("delta_stick", &SweepResult::delta_stick, "[m]")
+      .def_readonly("contact_time", &SweepResult::contact_time, "[s]")
+      .def_readonly("switches", &SweepResult::switches)
+      .def("__len__", [](const SweepResult& s) { return s.v.size(); })
+      .def("as_dict", [](const SweepResult& s) {
+        return py::dict("v"_a = s.v, "e"_a = s.e, "e_i"_a = s.e_i, "e_n"_a = s.e_n, "e_o"_a = s.e_o, "stuck"_a = s.stuck,
+                        "delta_max"_a = s.delta_max, "delta_stick"_a = s.delta_stick, "contact_time"_a = s.contact_time,
+                        "switches"_a = s.switches);
+      });
+
+  // ---- closed forms ----
+  auto a = m.def_submodule("analytics", R"doc(
+Closed forms of chapter 3 (exact for gamma0 = 0, fa = 0 unless stated). Each accepts
+numpy arrays element-wise. eta = (kp-k1)/k1, beta = kc/k1, chi = v_i/v_p (eq. 3.26).
+interpolation: "linear" (eq. 3.10) or "sqrt" (eq. 3.44). Outside a form's domain
+(no sticking, eta <= 1 for beta*, ...) a ValueError says why.)doc");
+  using I = std::string;
+  a.def("unloading_ratio", vec([](double eta, double chi, I i) { return analytics::unloading_ratio(eta, chi, interpolation_of(i)); }),
+        "eta"_a, "chi"_a, "interpolation"_a = "linear", "k2/k1 = 1 + eta chi (chi < 1), 1 + eta beyond (eq. 3.27)");
+  a.def("restitution_squared", vec([](double eta, double beta, double chi, I i) {
+          return analytics::restitution_squared(eta, beta, chi, interpolation_of(i));
+        }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear",
+        "e_n^2 from the energy balance, eq. 3.28 (chi <= 1) and 3.29-3.30; negative: the pair sticks");
+  a.def("restitution", vec([](double eta, double beta, double chi, I i) {
+          return analytics::restitution(eta, beta, chi, interpolation_of(i));
+        }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear", "e_n = sqrt(max(e_n^2, 0)), eq. 3.28-3.30");
+  a.def("sticks", vec([](double eta, double beta, double chi, I i) {
+          return analytics::sticks(eta, beta, chi, interpolation_of(i));
+        }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear", "whether e_n^2 < 0");
+  a.def("beta_star", vec([](double eta) { return analytics::beta_star(eta); }), "eta"_a,
+        "critical adhesivity beta* = 1/(eta-1), eq. 3.40 (eta > 1)");
+  a.def("chi_c1", vec([](double eta, double beta, I i) { return analytics::chi_c1(eta, beta, interpolation_of(i)); }),
+        "eta"_a, "beta"_a, "interpolation"_a = "linear", "first sticking velocity, eq. 3.31-3.32 (beta >= beta*)");
+  a.def("chi_c2", vec([](double eta, double beta, I i) { return analytics::chi_c2(eta, beta, interpolation_of(i)); }),
+        "eta"_a, "beta"_a, "interpolation"_a = "linear", "second sticking limit, eq. 3.35-3.36 (beta >= beta*)");
+  a.def("stick_overlap", vec([](double eta, double beta, double chi, I i) {
+          return analytics::stick_overlap(eta, beta, chi, interpolation_of(i));
+        }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear", R"doc(
+Sticking overlap d_c/d_max^p (eq. 3.33 generalised): (a) on the tensile branch
+chi sqrt(-e_n^2/beta) (thesis); (b) on the k2 line at d0 - u when that lies above
+d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). ValueError where the pair does not stick
+(mask with sticks()).)doc");
+  a.def("stick_overlap_thesis", vec([](double eta, double beta, double chi, I i) {
+          return analytics::stick_overlap_thesis(eta, beta, chi, interpolation_of(i));
+        }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear", "eq. 3.33 alone (case (a) of stick_overlap)");
+  a.def("restitution_asymptotic", vec([](double eta, double chi, I i) {
+          return analytics::restitution_asymptotic(eta, chi, interpolation_of(i));
+        }), "eta"_a, "chi"_a, "interpolation"_a = "linear",
+        "beta = 0: e_n ~ (eta chi)^(-1/2) (eq. 3.41-3.45); relative error ~ 1/(2 eta chi)");
+  a.def("retune_kp", vec([](double k1, double kp, double phi_f, double phi_f_new) {
+          return analytics::retune_limit_stiffness(k1, kp, phi_f, phi_f_new);
+        }), "k1"_a, "kp"_a, "phi_f"_a, "phi_f_new"_a,
+        "kp' for phi_f' keeping every collision with d_max < d_max^p unchanged, eq. 3.48 [N/m]");
+  a.def("spring_dashpot_contact_time", vec(&analytics::spring_dashpot_contact_time), "k"_a, "gamma"_a, "reduced_mass"_a,
+        "t_c = pi/omega [s], eq. 3.4");
+  a.def("spring_dashpot_restitution", vec(&analytics::spring_dashpot_restitution), "k"_a, "gamma"_a, "reduced_mass"_a,
+        "e_n = exp(-eta0 t_c), eq. 3.5");
+  a.def("walton_braun_restitution", vec(&analytics::walton_braun_restitution), "k1"_a, "k2"_a, "sqrt(k1/k2), eq. 3.7");
+  a.def("pull_in_restitution", vec(&analytics::pull_in_restitution), "fa"_a, "kc_adh"_a, "reduced_mass"_a, "v"_a,
+        "e_i, eq. 3.18b");
+  a.def("pull_off_restitution", vec(&analytics::pull_off_restitution), "fa"_a, "kc_adh"_a, "reduced_mass"_a,
+        "v_separation"_a, "e_o, eq. 3.20b (0 if the pair cannot leave)");
+  a.def("separation_speed_limit", vec(&analytics::separation_speed_limit), "fa"_a, "kc_adh"_a, "reduced_mass"_a,
+        "v_a = fa/sqrt(m_r kc_adh) [m/s], eq. 3.21");
+  a.def("time_step", vec([](double k, double mr, double steps) { return analytics::time_step(k, mr, steps); }), "k"_a,
+        "reduced_mass"_a, "steps_per_contact"_a = 50.0, "t_c/steps with t_c = pi sqrt(m_r/k) [s]");
+
+  m.attr("__version__") = "0.1.0";
+}

@@ -1,0 +1,277 @@
+"""Writes the notebooks of this folder from their cell sources and executes them in place.
+
+    PYTHONPATH=build/python /usr/bin/python3 notebooks/make_notebooks.py [--no-execute]
+
+The sources live here so that a change to a notebook is a readable diff; the
+executed .ipynb files (with outputs and figures) are committed beside them.
+tests/python/test_notebooks.py runs every notebook top to bottom in the suite.
+"""
+import os
+import sys
+
+import nbformat
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+RESTITUTION = [
+    ("md", """# Restitution of adhesive elasto-plastic particles
+
+The chapter-3 story of the thesis (A. Singh, *Micro-macro and rheology in sheared granular matter*):
+a head-on collision of two spheres interacting by the adhesive elasto-plastic (Luding) law,
+integrated with SUNDIALS CVODE and with the exact event-driven method, against the closed forms.
+
+Variables (eq. 3.26): plasticity $\\eta = (k_p-k_1)/k_1$, adhesivity $\\beta = k_c/k_1$,
+scaled impact velocity $\\chi = v_i/v_p$ with $v_p = \\sqrt{k_1/m_r}\\,\\delta_{max}^p$ (eq. 3.14)
+and $\\delta_{max}^p = k_p/(k_p-k_1)\\,\\phi_f\\, r_{12}$ (eq. 3.11)."""),
+    ("code", """import numpy as np
+import matplotlib.pyplot as plt
+import mesocontact as mc
+from mesocontact import analytics as an
+
+law = mc.Luding(k1=1e2, kp=5e2, kc=1e2, phi_f=0.05)      # fig. 3.7: eta = 4, beta = 1
+pair = mc.Pair(radius=1.1e-3, density=2000.0)
+print(law, pair)
+print(f"eta = {law.eta}, beta = {law.beta}, d_max^p = {law.delta_max_p(pair):.4e} m, v_p = {law.v_p(pair):.4f} m/s")"""),
+    ("md", """## Regimes of $e_n(\\chi)$
+
+Below $\\chi = 1$ the contact stays plastic: $k_2$ grows with $\\delta_{max}$ (eq. 3.10) and the energy
+balance gives eq. 3.28. Above it the contact reaches the limit branch (eq. 3.29-3.30).
+Between $\\chi_{c1} = (1+\\beta)/(\\beta\\eta)$ and $\\chi_{c2}$ the adhesion keeps the pair together."""),
+    ("code", """chi = np.geomspace(1e-2, 1e2, 400)
+ex = mc.sweep(law, pair, chi * law.v_p(pair), method="exact")
+cv = mc.sweep(law, pair, chi[::8] * law.v_p(pair), method="cvode")
+closed = an.restitution(law.eta, law.beta, chi)
+c1, c2 = an.chi_c1(law.eta, law.beta), an.chi_c2(law.eta, law.beta)
+print(f"chi_c1 = {c1:.4f}, chi_c2 = {c2:.4f} (thesis: 0.5, 1.1547)")
+print(f"max |e_n^2 - closed| exact: {np.max(np.abs(ex.e_n**2 - closed**2)):.2e}, "
+      f"CVODE: {np.max(np.abs(cv.e_n**2 - closed[::8]**2)):.2e}")
+fig, ax = plt.subplots(figsize=(6, 4))
+ax.semilogx(chi, closed, "k-", label="eq. 3.28-3.30")
+ax.semilogx(chi, ex.e_n, "b.", ms=2, label="exact integrator")
+ax.semilogx(chi[::8], cv.e_n, "ro", mfc="none", label="CVODE")
+ax.axvspan(c1, c2, color="r", alpha=0.1, label="sticking")
+ax.set_xlabel("chi"); ax.set_ylabel("e_n"); ax.legend(); plt.show()"""),
+    ("md", "## Force-overlap loops (fig. 3.9)"),
+    ("code", """dp = law.delta_max_p(pair)
+fig, ax = plt.subplots(figsize=(6, 4))
+for chi_i in (0.34, 0.69, 1.1, 1.37):
+    r = mc.collide(law, pair, chi_i * law.v_p(pair), method="exact", record=True)
+    tr = r.trajectory
+    ax.plot(tr.delta / dp, tr.force * 1e3, label=f"chi = {chi_i}: e_n = {r.e_n:.3f}, stuck = {r.stuck}")
+ax.set_xlabel("delta / delta_max^p"); ax.set_ylabel("force [mN]"); ax.legend(fontsize=7); plt.show()"""),
+    ("md", """## Sticking overlap, and where eq. 3.33 stops being valid
+
+The thesis's sticking overlap $\\delta_c/\\delta_{max}^p = \\chi\\sqrt{-e_n^2/\\beta}$ (3.33) assumes the stuck
+pair reaches the tensile branch. Integrating the whole $(\\eta, \\beta, \\chi)$ range shows a second case:
+for $\\beta > 1$ and $k_2/k_1 > 2\\beta/(\\beta-1)$ the pair stops on the $k_2$ line at the lower turning
+point $\\delta_0 - u$ of its oscillation, above $\\delta_{min}$. `analytics.stick_overlap` covers both;
+`analytics.stick_overlap_thesis` is eq. 3.33 alone."""),
+    ("code", """for eta, beta in ((4.0, 1.0), (9.0, 3.0), (50.0, 10.0)):
+    l = mc.Luding(k1=1e2, kp=1e2 * (1 + eta), kc=1e2 * beta, phi_f=0.05)
+    c = np.linspace(an.chi_c1(eta, beta), an.chi_c2(eta, beta), 9)[1:-1]
+    s = mc.sweep(l, pair, c * l.v_p(pair), method="exact")
+    num = s.delta_stick / l.delta_max_p(pair)
+    gen, th = an.stick_overlap(eta, beta, c), an.stick_overlap_thesis(eta, beta, c)
+    print(f"eta = {eta:g}, beta = {beta:g}: max |numerics - generalised| = {np.max(np.abs(num - gen)):.1e}, "
+          f"max |numerics - eq. 3.33| = {np.max(np.abs(num - th)):.3f}")"""),
+    ("md", """## Asymptotics for $\\beta = 0$ (fig. 3.13)
+
+For large $\\eta\\chi$, $e_n \\approx (\\eta\\chi)^{-1/2}$ (eq. 3.42), with relative error about $1/(2\\eta\\chi)$."""),
+    ("code", """chi = np.geomspace(1e-3, 1, 60)
+fig, ax = plt.subplots(figsize=(6, 4))
+for eta in (5.0, 50.0, 500.0):
+    l = mc.Luding(k1=1e2, kp=1e2 * (1 + eta), kc=0.0, phi_f=0.05)
+    e = mc.sweep(l, pair, chi * l.v_p(pair), method="exact").e_n
+    asym = an.restitution_asymptotic(eta, chi)
+    rel = np.abs(asym / e - 1)
+    x = eta * chi
+    big = x > 20
+    if np.any(big):
+        print(f"eta = {eta:g}: 2 eta chi |asymptote/e_n - 1| = {np.median(2 * x[big] * rel[big]):.3f} "
+              "(median over eta chi > 20; 1 means the error is 1/(2 eta chi))")
+    else:
+        print(f"eta = {eta:g}: eta chi <= {x.max():g} here, the asymptote does not apply "
+              f"(largest relative error {rel.max():.2f})")
+    ax.loglog(chi, e, ".", label=f"eta = {eta:g}"); ax.loglog(chi, asym, "k:", lw=0.8)
+ax.set_xlabel("chi"); ax.set_ylabel("e_n"); ax.legend(); plt.show()"""),
+    ("md", """## Validity domain: viscosity and non-contact adhesion
+
+The closed forms are exact for $\\gamma_0 = 0$ and $f_a = 0$. How far do they carry?"""),
+    ("code", """chi = np.geomspace(0.05, 20, 60)
+v = chi * law.v_p(pair)
+closed = an.restitution(4, 1, chi)
+for gamma in (5e-4, 5e-3):
+    e = mc.sweep(mc.replace(law, gamma=gamma), pair, v, method="exact").e_n
+    print(f"gamma0 = {gamma:g} kg/s: e_n lower than 3.28-3.30 by up to {np.max(closed - e):.3f}")
+for fa in (1e-7, 5e-7):
+    e = mc.sweep(mc.replace(law, fa=fa), pair, v, method="exact").e_n
+    print(f"f_a = {fa:g} N: |e_n - closed| up to {np.max(np.abs(closed - e)):.1e} (chi < 1), "
+          f"{np.max(np.abs(closed - e)[chi > 1.2]):.1e} (chi > 1.2)")
+va = an.separation_speed_limit(5e-7, law.kc, pair.reduced_mass)
+print(f"separation speed limit v_a = {va:.2e} m/s (eq. 3.21; fig. 3.5 quotes 2.1e-5)")"""),
+]
+
+TUNING = [
+    ("md", """# Tuning the plasticity depth and calibrating to data
+
+Two tasks of anyone fitting the elasto-plastic law to experiments:
+
+1. **re-tuning** the plasticity depth $\\phi_f$ (appendix 3.C): a new $\\phi_f'$ with the limit stiffness
+   $k_p'$ of eq. 3.48 leaves every slow collision ($\\chi < 1$) unchanged;
+2. **calibration**: fitting chosen parameters to measured $(v, e)$ data by nonlinear least squares
+   (`scipy.optimize.least_squares` behind `mesocontact.calibrate`), with uncertainties and residuals."""),
+    ("code", """import numpy as np
+import matplotlib.pyplot as plt
+import mesocontact as mc
+from mesocontact import analytics as an
+from mesocontact.tuning import retune_law, plot_retuning, slow_collisions_unchanged
+
+pair = mc.Pair(radius=1.1e-3, density=2000.0)
+law = mc.Luding(k1=1e2, kp=5e2, kc=0.0, phi_f=0.05)
+for phi in (0.1, 0.5, 1.0):
+    new = retune_law(law, phi)
+    print(f"phi_f' = {phi}: kp' = {new.kp:.2f} N/m, eta' = {new.eta:.3f}, "
+          f"max |e_n change| for chi < 1: {slow_collisions_unchanged(law, pair, phi):.1e}")
+plot_retuning(law, pair); plt.show()"""),
+    ("md", """Eq. 3.48 keeps $(k_p-k_1)^2/(k_p\\phi_f)$, which keeps $k_2(\\delta_{max})$ for the linear interpolation only;
+`retune_law` refuses the square-root interpolation rather than return a law that changes slow collisions.
+
+## Calibration on synthetic data
+
+A "measured" restitution curve from a known law plus noise; the fit starts far off and must recover
+$k_c$ and $\\phi_f$ with honest error bars."""),
+    ("code", """truth = mc.Luding(k1=1e2, kp=5e2, kc=30.0, phi_f=0.04)
+rng = np.random.default_rng(7)
+v = np.geomspace(0.02, 3.0, 50) * truth.v_p(pair)
+sigma = 0.01
+e_meas = mc.sweep(truth, pair, v, method="exact").e + rng.normal(0, sigma, v.size)
+
+start = mc.Luding(k1=1e2, kp=5e2, kc=5.0, phi_f=0.2)
+fit = mc.calibrate(v, e_meas, start, pair, free=("kc", "phi_f"),
+                   bounds={"kc": (0.0, 300.0), "phi_f": (1e-3, 1.0)}, sigma=sigma, absolute_sigma=True)
+print(fit)
+print("truth: kc = 30, phi_f = 0.04")
+print("correlation:\\n", np.round(fit.correlation, 3))"""),
+    ("code", """vv = np.geomspace(v.min(), v.max(), 400)
+fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 5), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+a1.semilogx(v, e_meas, "k.", label="synthetic data")
+a1.semilogx(vv, mc.sweep(fit.law, pair, vv, method="exact").e, "b-", label="fit")
+a1.semilogx(vv, mc.sweep(start, pair, vv, method="exact").e, "r:", label="start")
+a1.set_ylabel("e"); a1.legend()
+a2.semilogx(v, fit.residuals, "k.")
+a2.axhline(0, color="0.5"); a2.set_xlabel("v [m/s]"); a2.set_ylabel("residual")
+plt.show()"""),
+    ("md", """## Three parameters, with viscosity
+
+Adding the normal viscosity to the free set: the fit is still well posed because viscosity lowers
+$e$ at every velocity while $k_c$ acts through the sticking window and $\\phi_f$ through $v_p$.
+But $e(v)$ has kinks and flat zero stretches (sticking), so a single start can end in a local minimum;
+`starts=8` adds seven reproducible starting points inside the bounds and keeps the best fit."""),
+    ("code", """truth3 = mc.replace(truth, gamma=1e-3)
+e3 = mc.sweep(truth3, pair, v, method="exact").e + rng.normal(0, sigma, v.size)
+fit3 = mc.calibrate(v, e3, mc.replace(start, gamma=1e-4), pair, free=("kc", "phi_f", "gamma"),
+                    bounds={"kc": (0.0, 300.0), "phi_f": (1e-3, 1.0), "gamma": (0.0, 1e-2)},
+                    sigma=sigma, absolute_sigma=True, starts=8)
+print(fit3)
+print("truth: kc = 30, phi_f = 0.04, gamma = 1e-3")"""),
+]
+
+TIMESTEP = [
+    ("md", """# Explicit DEM time step versus event-located integration
+
+A bulk DEM advances every contact with a fixed time step (velocity Verlet) and updates the law's history
+from the overlap alone. The collision integrators locate every branch switch instead. How large is the
+error of the explicit stepper at the usual $\\Delta t = t_c/50$, how does it converge, and what does it cost?"""),
+    ("code", """import time
+import numpy as np
+import matplotlib.pyplot as plt
+import mesocontact as mc
+
+pair = mc.Pair(radius=1.1e-3, density=2000.0)
+law = mc.Luding(k1=1e2, kp=5e2, kc=1e2, phi_f=0.05)
+tc = 50 * law.time_step(pair)          # pi sqrt(m_r / kp): the stiffest branch
+print(f"t_c (kp branch) = {tc:.3e} s, t_c/50 = {tc/50:.3e} s")"""),
+    ("md", """The error depends on where in a time step the contact starts (the *phase*); we average over 32 phases."""),
+    ("code", """def verlet_error(law, chi, steps):
+    v = chi * law.v_p(pair)
+    ref = mc.collide(law, pair, v, method="exact").e
+    errs = [abs(mc.collide(law, pair, v, method="verlet", dt=tc / steps, phase=p).e - ref)
+            for p in np.linspace(0, 1, 32, endpoint=False)]
+    return np.mean(errs)
+
+steps = np.array([25, 50, 100, 200, 400, 800])
+fig, ax = plt.subplots(figsize=(6, 4))
+for chi, l, label in ((0.3, law, "elasto-plastic chi = 0.3"), (2.0, law, "elasto-plastic chi = 2"),
+                      (0.3, mc.replace(law, gamma=5e-3), "with viscosity 5e-3 kg/s")):
+    err = np.array([verlet_error(l, chi, n) for n in steps])
+    order = -np.polyfit(np.log(steps[1:]), np.log(err[1:]), 1)[0]
+    print(f"{label}: |de| at t_c/50 = {err[1]:.1e}, observed order {order:.2f}")
+    ax.loglog(steps, err, "o-", label=f"{label} (order {order:.2f})")
+ax.set_xlabel("steps per contact t_c/dt"); ax.set_ylabel("mean |e_verlet - e_exact|"); ax.legend(fontsize=8)
+plt.show()"""),
+    ("md", """Second order for the undamped law (the force is continuous across every switch, so the stepper only
+loses accuracy where the slope jumps); first order once viscosity is on, because the force jumps to
+$\\gamma_0 v$ at contact start and the stepper sees that jump a fraction of a step late.
+
+## Cost per collision"""),
+    ("code", """def per_call(f, n=200):
+    f()
+    t = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            f()
+        t.append((time.perf_counter() - t0) / n)
+    return np.median(t)
+
+v = 0.3 * law.v_p(pair)
+rows = [("exact", lambda: mc.collide(law, pair, v, method="exact")),
+        ("cvode", lambda: mc.collide(law, pair, v, method="cvode")),
+        ("verlet t_c/50", lambda: mc.collide(law, pair, v, method="verlet", dt=tc / 50)),
+        ("verlet t_c/800", lambda: mc.collide(law, pair, v, method="verlet", dt=tc / 800))]
+for name, f in rows:
+    print(f"{name:15s} {per_call(f, 100 if name == 'cvode' else 400) * 1e6:8.1f} us per collision")"""),
+    ("md", """**Reading.** For binary collisions the exact event-located method is both the fastest and exact
+(to $10^{-15}$); CVODE gives an independent check at about $10^{-11}$. The explicit stepper at $t_c/50$ is
+accurate to $10^{-4}$ in $e$, enough for bulk flows where each contact lasts many steps, and it is what
+the bulk engine does for every contact, from the same law definition."""),
+]
+
+
+def build(name, cells):
+    nb = new_notebook()
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nb.cells = [new_markdown_cell(src) if kind == "md" else new_code_cell(src) for kind, src in cells]
+    return nb
+
+
+NOTEBOOKS = {
+    "restitution_adhesive_elasto_plastic.ipynb": RESTITUTION,
+    "tuning_and_calibration.ipynb": TUNING,
+    "dem_time_step_vs_event_location.ipynb": TIMESTEP,
+}
+
+
+def kernel_environment():
+    """The kernel runs in this folder: make PYTHONPATH absolute so it finds the build's package."""
+    paths = [os.path.abspath(x) for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x]
+    os.environ["PYTHONPATH"] = os.pathsep.join(paths)
+    os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
+
+
+def main():
+    execute = "--no-execute" not in sys.argv
+    kernel_environment()
+    for name, cells in NOTEBOOKS.items():
+        nb = build(name, cells)
+        if execute:
+            from nbclient import NotebookClient
+
+            NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": HERE}}).execute()
+        nbformat.write(nb, os.path.join(HERE, name))
+        print("wrote", name)
+
+
+if __name__ == "__main__":
+    main()

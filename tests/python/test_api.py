@@ -1,0 +1,159 @@
+"""The Python API against the C++ results and the closed forms; shapes, dtypes, errors."""
+import math
+
+import numpy as np
+import pytest
+
+import mesocontact as mc
+from mesocontact import analytics as an
+
+
+def test_pair_equal_and_unequal():
+    p = mc.Pair(radius=1.1e-3, density=2000.0)
+    m = 4 / 3 * math.pi * 1.1e-3 ** 3 * 2000
+    assert p.reduced_mass == pytest.approx(m / 2, rel=1e-14)
+    assert p.reduced_radius == pytest.approx(1.1e-3, rel=1e-14)
+    q = mc.Pair(radius=(1e-3, 2e-3), density=(1000.0, 3000.0))
+    m1, m2 = 4 / 3 * math.pi * 1e-9 * 1000, 4 / 3 * math.pi * 8e-9 * 3000
+    assert q.reduced_mass == pytest.approx(m1 * m2 / (m1 + m2), rel=1e-14)
+    assert q.reduced_radius == pytest.approx(2 * 1e-3 * 2e-3 / 3e-3, rel=1e-14)
+
+
+def test_law_properties(law37, pair):
+    assert law37.eta == 4.0 and law37.beta == 1.0
+    dp = 5e2 / 4e2 * 0.05 * 1.1e-3  # eq. 3.11
+    assert law37.delta_max_p(pair) == pytest.approx(dp, rel=1e-14)
+    assert law37.v_p(pair) == pytest.approx(math.sqrt(1e2 / pair.reduced_mass) * dp, rel=1e-14)
+    wb = mc.WaltonBraun(1e2, 4e2)
+    assert wb.eta == 3.0 and wb.beta == 0.0
+    with pytest.raises(ValueError, match="plastic limit"):
+        wb.v_p(pair)
+    with pytest.raises(ValueError):
+        mc.LinearSpringDashpot(1e2).eta
+    assert mc.replace(law37, kc=50.0).kc == 50.0
+    assert type(mc.replace(wb, k2=5e2)) is mc.WaltonBraun
+
+
+@pytest.mark.parametrize("method", ["exact", "cvode"])
+def test_collide_matches_closed_form_over_range(method, pair, rng):
+    """e_n against eq. 3.28-3.30 over eta in [0.1, 1000], beta in [0, 100], chi in [1e-4, 1e2]."""
+    worst = 0.0
+    for _ in range(120):
+        eta = 10 ** rng.uniform(-1, 3)
+        beta = 0.0 if rng.random() < 0.2 else 10 ** rng.uniform(-2, 2)
+        chi = 10 ** rng.uniform(-4, 2)
+        interp = "linear" if rng.random() < 0.5 else "sqrt"
+        law = mc.Luding(k1=1e2, kp=1e2 * (1 + eta), kc=1e2 * beta, phi_f=0.05, interpolation=interp)
+        r = mc.collide(law, pair, chi * law.v_p(pair), method=method)
+        e2 = an.restitution_squared(eta, beta, chi, interp)
+        assert r.stuck == (e2 < 0) or abs(e2) < 1e-9
+        worst = max(worst, abs(r.e_n ** 2 - max(e2, 0.0)))
+    assert worst < (1e-13 if method == "exact" else 1e-9)
+
+
+def test_spring_dashpot_and_walton_braun(pair):
+    law = mc.LinearSpringDashpot(k=1e2, gamma=2e-3)
+    r = mc.collide(law, pair, 0.1, method="cvode")
+    assert r.e_n == pytest.approx(law.restitution(pair), rel=1e-9)
+    assert r.contact_time == pytest.approx(law.contact_time(pair), rel=1e-8)
+    sd = mc.LinearSpringDashpot.for_restitution(0.8, 1e-3, pair)
+    assert mc.collide(sd, pair, 0.2, method="exact").e == pytest.approx(0.8, rel=1e-12)
+    wb = mc.WaltonBraun(1e2, 4e2)
+    s = mc.sweep(wb, pair, np.geomspace(1e-3, 10, 20), method="exact")
+    np.testing.assert_allclose(s.e, 0.5, rtol=1e-12)
+
+
+def test_sweep_shapes_dtypes_and_agreement(law37, pair):
+    v = np.geomspace(1e-3, 3, 57)
+    s = mc.sweep(law37, pair, v, method="exact")
+    assert len(s) == 57
+    for name in ("v", "e", "e_i", "e_n", "e_o", "delta_max", "delta_stick", "contact_time"):
+        a = getattr(s, name)
+        assert a.shape == (57,) and a.dtype == np.float64, name
+    assert s.stuck.dtype == np.bool_ and s.switches.dtype.kind == "i"
+    np.testing.assert_array_equal(s.v, v)
+    one = [mc.collide(law37, pair, x, method="exact") for x in v[::7]]
+    np.testing.assert_array_equal(s.e[::7], [r.e for r in one])
+    # identical for any thread count
+    s1 = mc.sweep(law37, pair, v, threads=1, method="cvode")
+    s2 = mc.sweep(law37, pair, v, threads=2, method="cvode")
+    np.testing.assert_array_equal(s1.e, s2.e)
+    # lists and scalars are accepted
+    assert len(mc.sweep(law37, pair, [0.1, 0.2])) == 2
+    assert len(mc.sweep(law37, pair, 0.1)) == 1
+    assert set(s.as_dict()) >= {"e", "stuck", "delta_max"}
+
+
+def test_trajectory(law37, pair):
+    r = mc.collide(law37, pair, 0.6 * law37.v_p(pair), method="exact", record=True)
+    tr = r.trajectory
+    assert len(tr) > 10
+    for name in ("t", "delta", "v", "force", "kinetic", "potential", "available"):
+        assert getattr(tr, name).shape == (len(tr),)
+    assert np.all(np.diff(tr.t) >= 0)
+    assert tr.delta.max() == pytest.approx(r.delta_max, rel=1e-12)
+    assert mc.collide(law37, pair, 0.1).trajectory is None
+
+
+def test_verlet(law37, pair):
+    dt = law37.time_step(pair)
+    assert dt == pytest.approx(math.pi * math.sqrt(pair.reduced_mass / 5e2) / 50, rel=1e-14)
+    v = 0.3 * law37.v_p(pair)
+    r = mc.collide(law37, pair, v, method="verlet", dt=dt)
+    assert r.e_n == pytest.approx(an.restitution(4, 1, 0.3), abs=1e-3)
+
+
+def test_analytics_vectorised_and_thesis_values():
+    chi = np.linspace(0.01, 3, 31)
+    e = an.restitution(4.0, 1.0, chi)
+    assert e.shape == chi.shape and e.dtype == np.float64
+    assert isinstance(an.restitution(4.0, 1.0, 0.3), float)
+    assert an.chi_c1(4, 1) == pytest.approx(0.5)
+    assert an.chi_c2(4, 1) == pytest.approx(2 / math.sqrt(3))
+    assert an.beta_star(4) == pytest.approx(1 / 3)
+    assert an.stick_overlap(4, 1, 1.0) == pytest.approx(1 / math.sqrt(3), rel=1e-12)
+    assert an.retune_kp(1e2, 5e2, 0.05, 0.05) == pytest.approx(5e2, rel=1e-12)
+    kp = an.retune_kp(1e2, 5e2, 0.05, np.array([0.1, 0.5, 1.0]))
+    np.testing.assert_allclose((kp - 1e2) ** 2 / (kp * np.array([0.1, 0.5, 1.0])), 400 ** 2 / (500 * 0.05), rtol=1e-12)
+    assert np.all(an.sticks(4, 1, np.array([0.3, 0.8, 2.0])) == [False, True, False])
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda l, p: mc.collide(l, p, -1.0), "impact velocity"),
+    (lambda l, p: mc.collide(l, p, float("nan")), "impact velocity"),
+    (lambda l, p: mc.collide(l, p, 0.1, method="rk4"), "method must be"),
+    (lambda l, p: mc.collide(l, p, 0.1, method="verlet"), "needs a time step"),
+    (lambda l, p: mc.collide(l, p, 0.1, dt=1e-6), "dt is the time step"),
+    (lambda l, p: mc.collide(l, p, 0.1, method="verlet", dt=1.0), "dt"),
+    (lambda l, p: mc.collide(l, p, 0.1, rtol=0.0), "rtol"),
+    (lambda l, p: mc.sweep(l, p, np.ones((2, 2))), "1-d"),
+    (lambda l, p: mc.sweep(l, p, [0.1, -0.1]), "impact velocity"),
+    (lambda l, p: mc.Luding(1e2, 5e1, 0, 0.05), "limit_stiffness"),
+    (lambda l, p: mc.Luding(1e2, 5e2, -1, 0.05), "adhesive_stiffness"),
+    (lambda l, p: mc.Luding(1e2, 5e2, 1e2, 0.0), "plasticity_depth"),
+    (lambda l, p: mc.Luding(1e2, 5e2, 1e2, 0.05, interpolation="cubic"), "interpolation"),
+    (lambda l, p: mc.Luding(1e2, 5e2, 1e2, 0.05, fa=1e-7, non_contact="sticky"), "non_contact"),
+    (lambda l, p: mc.Luding(1e2, 5e2, 1e2, 0.05, fa=-1e-7), "f_a"),
+    (lambda l, p: mc.LinearSpringDashpot(-1.0), "stiffness"),
+    (lambda l, p: mc.WaltonBraun(2.0, 1.0), "k2"),
+    (lambda l, p: mc.Pair(radius=0.0, density=1.0), "radius"),
+    (lambda l, p: mc.Pair(radius=(1.0, 2.0, 3.0), density=1.0), "radius"),
+    (lambda l, p: an.chi_c1(0.5, 1.0), "never sticks"),
+    (lambda l, p: an.stick_overlap(4.0, 1.0, 0.3), ""),
+    (lambda l, p: an.restitution(-1.0, 1.0, 0.3), ""),
+    (lambda l, p: mc.replace(l, k9=1.0), "no parameter"),
+])
+def test_errors_are_value_errors(call, match, law37, pair):
+    with pytest.raises(ValueError, match=match):
+        call(law37, pair)
+
+
+def test_retune_law_keeps_slow_collisions(law37, pair):
+    from mesocontact.tuning import retune_law, slow_collisions_unchanged
+
+    for phi in (0.1, 0.5, 1.0):
+        new = retune_law(mc.replace(law37, kc=0.0), phi)
+        assert new.phi_f == phi
+        assert slow_collisions_unchanged(mc.replace(law37, kc=0.0), pair, phi) < 1e-12
+    with pytest.raises(ValueError, match="linear"):
+        retune_law(mc.replace(law37, interpolation="sqrt"), 0.5)

@@ -1,0 +1,85 @@
+"""The command line on a small config, and its errors."""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import mesocontact as mc
+from mesocontact.cli import main
+
+
+def _rows(path):
+    with open(path) as f:
+        lines = [ln for ln in f if not ln.startswith("#")]
+    return list(csv.DictReader(lines))
+
+
+def test_sweep_from_toml(tmp_path, law37, pair):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("""
+[law]
+type = "Luding"
+k1 = 100.0
+kp = 500.0
+kc = 100.0
+phi_f = 0.05
+[pair]
+radius = 1.1e-3
+density = 2000.0
+[sweep]
+chi = { min = 0.1, max = 10.0, points = 9 }
+method = "exact"
+output = "%s"
+plot = "%s"
+""" % (tmp_path / "out.csv", tmp_path / "out.png"))
+    assert main(["sweep", str(cfg)]) == 0
+    rows = _rows(tmp_path / "out.csv")
+    assert len(rows) == 9
+    chi = np.array([float(r["chi"]) for r in rows])
+    np.testing.assert_allclose(chi, np.geomspace(0.1, 10, 9), rtol=1e-12)
+    e = np.array([float(r["e"]) for r in rows])
+    ref = mc.sweep(law37, pair, chi * law37.v_p(pair), method="exact").e
+    np.testing.assert_allclose(e, ref, rtol=1e-12, atol=1e-15)
+    assert os.path.getsize(tmp_path / "out.png") > 1000
+
+
+def test_sweep_from_json_and_flags(tmp_path):
+    cfg = {"law": {"type": "WaltonBraun", "k1": 100.0, "k2": 400.0},
+           "sweep": {"v": {"min": 0.01, "max": 1.0, "points": 4}, "method": "cvode"}}
+    p = tmp_path / "c.json"
+    p.write_text(json.dumps(cfg))
+    assert main(["sweep", str(p), "-o", str(tmp_path / "a.csv")]) == 0
+    assert all(abs(float(r["e"]) - 0.5) < 1e-9 for r in _rows(tmp_path / "a.csv"))
+    assert main(["sweep", "--law", "LinearSpringDashpot", "-p", "k=100", "-p", "gamma=0.001",
+                 "--v", "0.01", "1", "--points", "3", "-o", str(tmp_path / "b.csv")]) == 0
+    assert len(_rows(tmp_path / "b.csv")) == 3
+
+
+def test_cli_errors(tmp_path, capsys):
+    p = tmp_path / "bad.json"
+    p.write_text(json.dumps({"law": {"type": "Luding", "k1": 100, "kp": 50, "kc": 0, "phi_f": 0.05},
+                             "sweep": {"chi": {"min": 0.1, "max": 1, "points": 3}}}))
+    assert main(["sweep", str(p)]) == 2
+    assert "limit_stiffness" in capsys.readouterr().err
+    p.write_text(json.dumps({"law": {"type": "Hertz"}, "sweep": {"v": {"min": 0.1, "max": 1, "points": 3}}}))
+    assert main(["sweep", str(p)]) == 2
+    assert "law type" in capsys.readouterr().err
+
+
+def test_module_help():
+    out = subprocess.run([sys.executable, "-m", "mesocontact", "--help"], capture_output=True, text=True, env=os.environ)
+    assert out.returncode == 0 and "figures" in out.stdout and "sweep" in out.stdout
+
+
+def test_figures_subset(tmp_path):
+    assert main(["figures", "--out", str(tmp_path), "--only", "3.7,3.10"]) == 0
+    for n in ("3.7", "3.10"):
+        assert os.path.getsize(tmp_path / f"fig{n}.png") > 10000
+        assert len(_rows(tmp_path / f"fig{n}.csv")) > 50
+    diffs = _rows(tmp_path / "differences.csv")
+    assert max(float(d["max_abs_difference"]) for d in diffs if d["method"] == "exact") < 1e-12
+    assert max(float(d["max_abs_difference"]) for d in diffs if d["method"] == "cvode") < 1e-9

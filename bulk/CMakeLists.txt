@@ -1,5 +1,18 @@
-# The bulk DEM engine (split-bottom ring shear) will live here; it takes its
-# forces from contact/ through NormalModel::update (the explicit-stepper interface).
-add_library(mesocontact_bulk INTERFACE)
+# The bulk DEM engine (split-bottom ring shear). Forces come from contact/ through
+# NormalModel::update and CoulombFriction::update; OpenMP over pairs and particles.
+find_package(OpenMP REQUIRED COMPONENTS CXX)  # GCC's libgomp
+add_library(mesocontact_bulk src/simulation.cpp src/ring_shear.cpp)
 add_library(mesocontact::bulk ALIAS mesocontact_bulk)
-target_link_libraries(mesocontact_bulk INTERFACE mesocontact::contact)
+target_include_directories(mesocontact_bulk PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(mesocontact_bulk PUBLIC mesocontact::contact PRIVATE OpenMP::OpenMP_CXX)
+set_target_properties(mesocontact_bulk PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# sqrt without the errno branch (results unchanged: no input here is negative or NaN by design).
+target_compile_options(mesocontact_bulk PRIVATE -fno-math-errno)
+
+# The ring-shear command line from C++ (the Python one is `mesocontact ringshear`).
+add_executable(mesocontact-ringshear ringshear_main.cpp)
+target_link_libraries(mesocontact-ringshear PRIVATE mesocontact::bulk)
+set_target_properties(mesocontact-ringshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(DIRECTORY include/ DESTINATION include)
+install(TARGETS mesocontact_bulk mesocontact-ringshear)

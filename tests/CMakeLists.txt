@@ -24,3 +24,7 @@ if(TARGET mesocontact_python)
            ${CMAKE_CURRENT_SOURCE_DIR}/python/test_notebooks.py)
   set_tests_properties(pytest_api pytest_notebooks PROPERTIES ENVIRONMENT "${_py_env}")
 endif()
+
+# The bulk benchmark against LAMMPS (tests/bench/bench_bulk_vs_lammps.sh runs both).
+add_executable(bench_bulk bench/bench_bulk.cpp)
+target_link_libraries(bench_bulk PRIVATE mesocontact::bulk)

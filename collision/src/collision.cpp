@@ -160,7 +160,7 @@ Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Ad
     if (s.touched) seg.roots[seg.n_roots++] = {SwitchKind::turning_point, 0, +1, Role::stuck, -1};
     bool has_turn = false;
     for (std::size_t i = 0; i < sw.size; ++i) {
-      const contact::Switch& x = sw.item[i];
+      const contact::Switch& x = sw[i];
       // A separating pair turning back is stuck: the stuck root stands for that switch.
       if (s.touched && x.kind == SwitchKind::turning_point && x.direction > 0) continue;
       has_turn |= x.kind == SwitchKind::turning_point && x.direction < 0;
@@ -188,7 +188,7 @@ Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Ad
       if (record) rec.push(t, d, v);
       return r;
     }
-    const contact::Switch x = sw.item[seg.roots[hit.root].law_index];
+    const contact::Switch x = sw[seg.roots[hit.root].law_index];
     if (x.kind == SwitchKind::overlap) d = x.at;
     else v = 0.0;
     if (record) rec.push(t, d, v);

@@ -19,7 +19,6 @@
 // as the overlap moving away from `at` in direction s; that is how the explicit
 // stepper (`settle`) sees it. One list of switches thus serves the event-driven
 // integrators (as root functions) and the time stepper (as position tests).
-#include <array>
 #include <cstddef>
 
 namespace mesocontact::contact {
@@ -49,15 +48,25 @@ struct Switch {
   [[nodiscard]] constexpr bool crossed_by(double d) const { return direction * (d - at) > 0.0; }
 };
 
-// A short fixed-capacity list (no allocation on the hot path).
+// A short fixed-capacity list (no allocation on the hot path). The slots beyond `size`
+// are left uninitialised: a bulk DEM builds one of these per contact per step.
 struct Switches {
   static constexpr std::size_t capacity = 4;
-  std::array<Switch, capacity> item{};
   std::size_t size = 0;
 
-  constexpr void add(const Switch& s) { item[size++] = s; }
-  [[nodiscard]] constexpr const Switch* begin() const { return item.data(); }
-  [[nodiscard]] constexpr const Switch* end() const { return item.data() + size; }
+  Switches() {}  // NOLINT: deliberately leaves `slot` uninitialised
+  void add(const Switch& s) { slot[size++].value = s; }
+  [[nodiscard]] const Switch& operator[](std::size_t i) const { return slot[i].value; }
+  [[nodiscard]] const Switch* begin() const { return &slot[0].value; }
+  [[nodiscard]] const Switch* end() const { return &slot[0].value + size; }
+
+ private:
+  union Slot {
+    Slot() {}
+    Switch value;
+  };
+  static_assert(sizeof(Slot) == sizeof(Switch), "slots are laid out as an array of Switch");
+  Slot slot[capacity];
 };
 
 // Potential energy of motion on a line, zero at the line's force-free point:
@@ -74,8 +83,15 @@ struct Switches {
 // at its switching point, then let the history follow the overlap on the branch
 // finally reached (plastic loading: d_max = d; tensile: the re-loading history).
 // Model must provide switches(State), transition(State, Switch, d_at), track(State, d).
+#if defined(__GNUC__)
+#define MESOCONTACT_HOT_INLINE [[gnu::always_inline]] inline
+#else
+#define MESOCONTACT_HOT_INLINE inline
+#endif
+
+// (Forced inline: a bulk DEM calls it for every contact at every step.)
 template <class Model>
-[[nodiscard]] typename Model::State settle(const Model& model, typename Model::State state, double d) {
+[[nodiscard]] MESOCONTACT_HOT_INLINE typename Model::State settle(const Model& model, typename Model::State state, double d) {
   // A step can cross at most every branch once; more means inconsistent input.
   for (int pass = 0; pass < 16; ++pass) {
     const Switches switches = model.switches(state);

@@ -22,6 +22,8 @@ class LinearSpringDashpot {
   }
 
   [[nodiscard]] double stiffness() const { return stiffness_; }
+  // No length scale: the same law for every pair.
+  [[nodiscard]] LinearSpringDashpot for_reduced_radius(double) const { return *this; }
 
   [[nodiscard]] State contact_start() const { return {}; }
   [[nodiscard]] Line line(const State&) const { return {stiffness_, 0.0, 0.0}; }  // eq. 3.3

@@ -78,6 +78,15 @@ class Luding {
                          : kp_ / (kp_ - k1_) * p.plasticity_depth * reduced_radius;  // eq. 3.11
   }
 
+  // The same (validated) law for a pair of another reduced radius r12 [m]: only
+  // d_max^p = kp/(kp-k1) phi_f r12 (eq. 3.11) changes. A bulk DEM calls this per contact.
+  [[nodiscard]] Luding for_reduced_radius(double reduced_radius) const {
+    Luding out = *this;
+    if (p_.interpolation != Interpolation::constant)
+      out.limit_overlap_ = kp_ / (kp_ - k1_) * p_.plasticity_depth * reduced_radius;  // eq. 3.11
+    return out;
+  }
+
   [[nodiscard]] const Params& params() const { return p_; }
   [[nodiscard]] double plasticity() const { return (kp_ - k1_) / k1_; }  // eta (3.26)
   [[nodiscard]] double adhesivity() const { return kc_ / k1_; }          // beta (3.26)

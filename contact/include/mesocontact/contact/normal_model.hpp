@@ -40,6 +40,13 @@ class NormalModel {
     adhesion_.validate();
   }
 
+  // The model for a pair of reduced radius r12 [m] (the elastic law's length scale, if any).
+  [[nodiscard]] NormalModel for_reduced_radius(double reduced_radius) const {
+    NormalModel out = *this;
+    out.elastic_ = elastic_.for_reduced_radius(reduced_radius);
+    return out;
+  }
+
   [[nodiscard]] const Elastic& elastic() const { return elastic_; }
   [[nodiscard]] const NonContactAdhesion& adhesion() const { return adhesion_; }
   [[nodiscard]] double viscosity() const { return viscosity_; }
@@ -61,7 +68,7 @@ class NormalModel {
     return {};
   }
 
-  [[nodiscard]] Switches switches(const State& s) const {
+  [[nodiscard]] MESOCONTACT_HOT_INLINE Switches switches(const State& s) const {
     Switches out;
     switch (s.phase) {
       case Phase::apart:
@@ -98,7 +105,7 @@ class NormalModel {
 
   // The explicit-stepper update of a bulk DEM: history + new overlap -> new history,
   // then force = line(new).force(d, v).
-  [[nodiscard]] State update(const State& s, double d) const { return settle(*this, s, d); }
+  [[nodiscard]] MESOCONTACT_HOT_INLINE State update(const State& s, double d) const { return settle(*this, s, d); }
 
   // Energies of appendix 3.B [J]: the branch potential (elastic branch plus the
   // adhesion energy) and the "available" elastic energy f_el^2/(2 k2), the energy

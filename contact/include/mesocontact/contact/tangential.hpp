@@ -12,6 +12,7 @@
 //      is rescaled to match it, xi = -(f_t + gamma_t v_t)/kt.
 // The thesis's runs use kt = 2/7 kn, gamma_t = gamma_n/4. Units: kt [N/m],
 // gamma_t [kg/s], mu_p [-].
+#include "mesocontact/contact/branch.hpp"  // MESOCONTACT_HOT_INLINE
 #include "mesocontact/contact/validate.hpp"
 #include "mesocontact/contact/vec3.hpp"
 
@@ -35,18 +36,18 @@ struct CoulombFriction {
   };
 
   // normal: unit contact normal; tangential_velocity: v_t (already in the tangent plane).
-  [[nodiscard]] Result update(Vec3 displacement, const Vec3& normal, const Vec3& tangential_velocity, double dt,
+  [[nodiscard]] MESOCONTACT_HOT_INLINE Result update(Vec3 displacement, const Vec3& normal, const Vec3& tangential_velocity, double dt,
                               double normal_force) const {
-    const double length = norm(displacement);
+    const double length2 = dot(displacement, displacement);
     displacement -= dot(displacement, normal) * normal;  // step 1
-    const double projected = norm(displacement);
-    if (projected > 0.0) displacement *= length / projected;
+    const double projected2 = dot(displacement, displacement);
+    if (projected2 > 0.0 && projected2 != length2) displacement *= std::sqrt(length2 / projected2);
     displacement += dt * tangential_velocity;  // step 2
     Vec3 force = -stiffness * displacement - damping * tangential_velocity;  // step 3
     const double limit = friction * std::fabs(normal_force);
-    const double magnitude = norm(force);
-    if (magnitude <= limit) return {force, displacement, false};
-    force *= magnitude > 0.0 ? limit / magnitude : 0.0;  // step 4
+    const double magnitude2 = dot(force, force);
+    if (magnitude2 <= limit * limit) return {force, displacement, false};
+    force *= limit / std::sqrt(magnitude2);  // step 4 (magnitude2 > limit^2 >= 0)
     displacement = (-1.0 / stiffness) * (force + damping * tangential_velocity);
     return {force, displacement, true};
   }

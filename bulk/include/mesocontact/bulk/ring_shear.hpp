@@ -1,0 +1,77 @@
+#pragma once
+// The split-bottom ring shear cell (spec ring-shear.md §1-2): presets, filling,
+// the run driver (snapshots, VTK, checkpoints, progress, clean stop on signals)
+// and the azimuthal-velocity averaging that locates the shear band.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mesocontact/bulk/simulation.hpp"
+
+namespace mesocontact::bulk {
+
+struct RingShear {
+  std::string name;
+  std::string why;  // the reasons for the numbers, printed with the run
+  Geometry geometry;     // kind = ring; rotation_rate is Omega during shearing
+  ContactLaw law;
+  double mean_radius = 1.1e-3;  // a [m]; radii uniform in [a/sqrt 2, sqrt 2 a]
+  double density = 2000.0;      // [kg/m^3]
+  double fill_height = 0.036;   // H [m], the settled height aimed at
+  double solid_fraction = 0.6;  // of the settled packing, sets the particle count for H
+  double glued_coverage = 0.5;  // area fraction of the walls covered by glued particles
+  double time_step = 1.485e-5;  // [s]
+  double settle_time = 0.5;     // [s] of settling under gravity before the rotation starts
+  double run_time = 50.0;       // [s] of shearing
+  double output_interval = 0.5; // [s] between snapshots (and VTK files)
+  double checkpoint_interval = 60.0;  // [s] of wall-clock time between checkpoints
+  double gravity = 9.81;        // [m/s^2]
+  std::uint64_t seed = 1;
+};
+
+// "ci", "demo", "thesis", "quarter" (the thesis set-up on a 90 deg wedge).
+RingShear preset(const std::string& name);
+std::vector<std::string> preset_names();
+
+// Glued wall particles and the mobile particles inserted on a jittered lattice above
+// the floor (to be settled), from the preset's size distribution.
+Particles fill(const RingShear& setup);
+
+// Mean azimuthal velocity in bins of (r, z), accumulated over snapshots.
+struct VelocityProfile {
+  std::vector<double> r_edges, z_edges;
+  std::vector<double> sum_vphi, count;  // per bin, row-major in (z, r)
+  VelocityProfile(double r_min, double r_max, int nr, double z_max, int nz);
+  void add(const Particles& p);  // mobile particles only
+  // omega(r) = <v_phi>/(r Omega) averaged over all heights (or one z bin), NaN where empty.
+  [[nodiscard]] std::vector<double> scaled_angular_velocity(double omega, int z_bin = -1) const;
+  [[nodiscard]] std::vector<double> r_centres() const;
+};
+
+struct RunOptions {
+  std::string output_dir = "ringshear-out";
+  std::string resume;           // a checkpoint to continue from
+  double run_time = -1;         // override the preset's [s]
+  int threads = 0;
+  bool vtk = true;
+  bool quiet = false;
+  bool handle_signals = true;   // SIGINT/SIGTERM: finish the step, write a checkpoint, return
+  // called after each snapshot (time, simulation); return false to stop
+  std::function<bool(const Simulation&)> on_snapshot;
+};
+
+struct RunSummary {
+  double simulated_time = 0;
+  long steps = 0;
+  double wall_seconds = 0;
+  double particle_steps_per_second = 0;
+  bool interrupted = false;
+  std::string checkpoint;
+  std::vector<double> r, omega;  // scaled angular velocity profile over the shearing snapshots
+};
+
+// Settle (if not resuming), then shear for run_time, writing snapshots/VTK/checkpoints.
+RunSummary run(const RingShear& setup, const RunOptions& options);
+
+}  // namespace mesocontact::bulk

@@ -1,0 +1,164 @@
+#pragma once
+// A 3-D DEM for polydisperse spheres on the contact laws of contact/ (spec
+// ring-shear.md §1-2, contact-model.md §8-9).
+//
+// Forces come only from contact/: the normal force from NormalModel::update
+// (history + new overlap -> new history) and NormalModel::line(...).force(d, v),
+// the tangential force from CoulombFriction::update. Nothing here restates a law.
+//
+// Integration: velocity Verlet for positions and spins (the force of a step uses
+// the half-step velocities, as LAMMPS's nve/sphere), gravity, spheres with
+// moment of inertia 2/5 m a^2. Glued (wall) particles follow a prescribed motion:
+// at rest, or rigidly rotating about the z axis at Omega.
+//
+// Neighbours: a Verlet list with a skin, built from a linked-cell grid (O(N)),
+// rebuilt when a particle has moved more than skin/2. Per-contact history (the
+// normal law's state, the tangential spring xi) lives in the pair list and is
+// carried across rebuilds, matched by (i, j, periodic image).
+//
+// Periodicity: none; a box periodic in x and y (a floor at z = 0); or a wedge
+// 0 <= phi < Theta about the z axis, periodic in phi (images rotate positions,
+// velocities, spins and the tangential spring). Particles are wrapped back at
+// rebuilds and the history follows them.
+//
+// Parallelism: OpenMP over pairs (forces into per-pair slots) and over particles
+// (each gathers its pairs in list order): results are identical for any thread
+// count, not only for a given one.
+//
+// Units: SI (m, kg, s, N).
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mesocontact/contact/vec3.hpp"
+
+namespace mesocontact::bulk {
+
+using contact::Vec3;
+
+// The contact law of a run (chapters 4-6: spring-dashpot; chapter 5: elasto-plastic adhesive).
+struct ContactLaw {
+  enum class Normal : unsigned char { spring_dashpot, luding };
+  Normal normal = Normal::spring_dashpot;
+  double stiffness = 100.0;     // spring-dashpot k, or Luding k1 [N/m]
+  double limit_stiffness = 0;   // Luding kp [N/m]
+  double adhesive_stiffness = 0;  // Luding kc [N/m]
+  double plasticity_depth = 0;  // Luding phi_f [-]
+  double normal_viscosity = 0.002;     // gamma_n [kg/s]
+  double tangential_stiffness = 200.0 / 7.0;  // kt [N/m]
+  double tangential_viscosity = 0.0005;       // gamma_t [kg/s]
+  double friction = 0.01;                      // mu_p [-]
+};
+
+struct Geometry {
+  enum class Kind : unsigned char { open, box, ring };
+  Kind kind = Kind::open;
+  // box: periodic in x in [0, length_x), y in [0, length_y); a flat floor at z = 0.
+  double length_x = 0, length_y = 0;
+  // ring (split-bottom shear cell): inner radius, outer radius, split radius [m],
+  // wedge angle Theta [rad] (periodic in phi), rotation rate Omega [rad/s] of the outer
+  // cylinder and of the bottom beyond the split. Smooth walls back the glued particles:
+  // the floor z = 0 and the two cylinders.
+  double inner_radius = 0.0147, outer_radius = 0.11, split_radius = 0.085;
+  double wedge_angle = 0, rotation_rate = 0;
+  bool walls = true;  // the smooth floor/cylinder walls (box: the floor)
+};
+
+enum class Kind : std::uint8_t { mobile = 0, glued_fixed = 1, glued_rotating = 2 };
+
+// The engine keeps particles sorted in space for cache locality (re-sorted every few
+// neighbour-list rebuilds); `id` is each particle's index in the input it was built from.
+struct Particles {
+  std::vector<Vec3> position, velocity, spin;  // [m], [m/s], [rad/s]
+  std::vector<double> radius, density;         // [m], [kg/m^3]
+  std::vector<Kind> kind;
+  std::vector<std::uint32_t> id;
+  [[nodiscard]] std::size_t size() const { return position.size(); }
+  void add(Vec3 x, double a, double rho, Kind k = Kind::mobile, Vec3 v = {}, Vec3 w = {}) {
+    id.push_back(static_cast<std::uint32_t>(position.size()));
+    position.push_back(x), velocity.push_back(v), spin.push_back(w), radius.push_back(a), density.push_back(rho),
+        kind.push_back(k);
+  }
+};
+
+struct Config {
+  ContactLaw law;
+  Geometry geometry;
+  double time_step = 0;             // dt [s]; refused above t_c/10 of the shortest contact
+  Vec3 gravity{0, 0, -9.81};        // [m/s^2]
+  double skin = 0;                  // Verlet skin [m]; 0: 0.1 mean diameter
+  int threads = 0;                  // OpenMP threads; 0: all cores
+};
+
+// One contact of a snapshot (both particles, force on the first, branch vector from
+// the first to the second centre, overlap). Walls appear with second = -1 - wall index.
+struct ContactRecord {
+  std::int64_t first = 0, second = 0;
+  Vec3 force;   // on `first` (normal + tangential) [N]
+  Vec3 branch;  // x_second - x_first (through the periodic image) [m]
+  double overlap = 0;  // [m]
+  double normal_force = 0;  // signed, repulsive > 0 [N]
+};
+
+struct Energies {
+  double kinetic = 0;      // translational + rotational of the mobile particles [J]
+  double elastic = 0;      // stored in the normal contacts (the law's branch potential) [J]
+  double gravitational = 0;  // -m g . x [J]
+};
+
+class Simulation {
+ public:
+  Simulation(const Config& config, const Particles& particles);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  void step(long count = 1);
+  // Advance until time() >= t_end or stop() was called (SIGINT/SIGTERM handlers call it).
+  void run_until(double t_end);
+  void request_stop();
+  [[nodiscard]] bool stop_requested() const;
+
+  [[nodiscard]] double time() const;
+  [[nodiscard]] long steps() const;
+  [[nodiscard]] const Config& config() const;
+  [[nodiscard]] const Particles& particles() const;  // positions wrapped at the last rebuild
+  [[nodiscard]] std::vector<Vec3> forces() const;     // total force on each particle, last step [N]
+  [[nodiscard]] std::vector<ContactRecord> contacts() const;  // active contacts (d > 0 or in adhesive range)
+  [[nodiscard]] Energies energies() const;
+  [[nodiscard]] Vec3 momentum() const;          // sum m v of mobile particles
+  [[nodiscard]] Vec3 angular_momentum() const;  // sum m x cross v + I w of mobile particles
+  [[nodiscard]] std::size_t neighbour_rebuilds() const;
+  [[nodiscard]] std::size_t pair_count() const;
+  [[nodiscard]] double shortest_contact_time() const;  // pi sqrt(m_r,min / k_stiffest) [s]
+
+  // Output (formats in bulk/README.md): a binary snapshot, a VTK unstructured grid,
+  // and a checkpoint from which load() continues bit-identically.
+  void write_snapshot(const std::string& path) const;
+  void write_vtu(const std::string& path) const;
+  void save(const std::string& path) const;
+  static Simulation load(const std::string& path, int threads = -1);
+
+  // Re-set the kinematics (e.g. after filling); clears nothing else.
+  void set_velocities(const std::vector<Vec3>& v, const std::vector<Vec3>& w);
+  void set_rotation_rate(double omega);  // ring: the rotating parts' Omega [rad/s]
+
+  struct Impl;
+
+ private:
+  explicit Simulation(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Reads a LAMMPS `write_data` file of atom_style sphere (Atoms: id type diameter
+// density x y z [ix iy iz]; optional Velocities: id vx vy vz wx wy wz). Returns the
+// particles in id order and the box bounds.
+struct LammpsData {
+  Particles particles;
+  std::array<double, 6> box{};  // xlo xhi ylo yhi zlo zhi
+};
+LammpsData read_lammps_data(const std::string& path);
+
+}  // namespace mesocontact::bulk

@@ -1,0 +1,64 @@
+// mesocontact-ringshear: the split-bottom ring shear cell from the command line.
+//   mesocontact-ringshear --preset demo [--out DIR] [--time T] [--threads N] [--resume CKPT] [--no-vtk]
+// (the same as `mesocontact ringshear` from the Python package).
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "mesocontact/bulk/ring_shear.hpp"
+
+namespace {
+void usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: mesocontact-ringshear [--preset ci|demo|thesis|quarter] [--out DIR] [--time SECONDS]\n"
+               "                             [--threads N] [--resume CHECKPOINT] [--no-vtk] [--quiet] [--list]\n"
+               "Settles the preset's filling, then shears it; writes DIR/snapshots/*.bin, DIR/vtk/*.vtu,\n"
+               "DIR/profile.csv and DIR/checkpoint.bin (also on SIGINT/SIGTERM; continue with --resume).\n");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mesocontact::bulk;
+  std::string name = "demo";
+  RunOptions o;
+  bool out_given = false;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--preset") name = value();
+      else if (a == "--out") o.output_dir = value(), out_given = true;
+      else if (a == "--time") o.run_time = std::stod(value());
+      else if (a == "--threads") o.threads = std::stoi(value());
+      else if (a == "--resume") o.resume = value();
+      else if (a == "--no-vtk") o.vtk = false;
+      else if (a == "--quiet") o.quiet = true;
+      else if (a == "--list") {
+        for (const auto& n : preset_names()) std::printf("%s: %s\n\n", n.c_str(), preset(n).why.c_str());
+        return 0;
+      } else if (a == "--help" || a == "-h") {
+        usage(stdout);
+        return 0;
+      } else {
+        usage(stderr);
+        std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+        return 2;
+      }
+    }
+    if (!out_given) o.output_dir = "ringshear-" + name;
+    const RingShear s = preset(name);
+    const RunSummary r = run(s, o);
+    std::printf("r [m], omega = <v_phi>/(r Omega) (second half of the shearing):\n");
+    for (std::size_t k = 0; k < r.r.size(); ++k)
+      if (std::isfinite(r.omega[k])) std::printf("  %.4f  %.3f\n", r.r[k], r.omega[k]);
+    return r.interrupted ? 130 : 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mesocontact-ringshear: error: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,387 @@
+// Split-bottom ring shear: presets, filling, the run driver and the velocity profile.
+#include "mesocontact/bulk/ring_shear.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+namespace mesocontact::bulk {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+// The thesis's non-cohesive contacts (spec §2): kn, gamma_n, kt = 2/7 kn, gamma_t = gamma_n/4, mu_p.
+ContactLaw thesis_law(double kn) {
+  ContactLaw l;
+  l.normal = ContactLaw::Normal::spring_dashpot;
+  l.stiffness = kn;
+  l.normal_viscosity = 0.002;
+  l.tangential_stiffness = 2.0 / 7.0 * kn;
+  l.tangential_viscosity = 0.002 / 4.0;
+  l.friction = 0.01;
+  return l;
+}
+}  // namespace
+
+std::vector<std::string> preset_names() { return {"ci", "demo", "thesis", "quarter"}; }
+
+RingShear preset(const std::string& name) {
+  RingShear s;
+  s.name = name;
+  s.geometry.kind = Geometry::Kind::ring;
+  s.geometry.inner_radius = 0.0147;
+  s.geometry.outer_radius = 0.11;
+  s.geometry.split_radius = 0.085;
+  if (name == "thesis" || name == "quarter") {
+    s.why =
+        "the thesis group's set-up (MercuryDPM Drivers/USER/ShearCell, spec ring-shear.md §1-2): radii a = 1.1 mm "
+        "uniform in [a/sqrt2, sqrt2 a], rho = 2000 kg/m^3, kn = 100 N/m, gamma_n = 0.002 kg/s, kt = 2/7 kn, "
+        "gamma_t = gamma_n/4, mu_p = 0.01, Omega/2pi = 0.01 1/s (quasi-static), dt = 1.485e-5 s (t_c/50 of the mean "
+        "pair), 50 s of shearing after 1 s of settling; snapshots every 0.5 s (the thesis group wrote every 500 steps)";
+    s.law = thesis_law(100.0);
+    s.geometry.wedge_angle = (name == "thesis" ? 30.0 : 90.0) * kDeg;
+    s.fill_height = name == "thesis" ? 0.036 : 0.037;
+    s.solid_fraction = 0.62;  // gives ~9.7e3 mobile particles on 30 deg at H = 0.036 m, as MercuryDPM's 9660
+    s.time_step = 1.485e-5;
+    s.settle_time = 1.0;
+    s.run_time = 50.0;
+    s.output_interval = 0.5;
+    s.geometry.rotation_rate = 2 * kPi * 0.01;
+    if (name == "quarter") s.why += "; a quarter ring (90 deg, H = 0.037 m: about 3.7e4 particles as in the thesis)";
+  } else if (name == "demo") {
+    s.why =
+        "a thin 15 deg wedge of the thesis cell with the thesis particles and contacts (a = 1.1 mm, kn = 100 N/m, "
+        "mu_p = 0.01, dt = 1.485e-5 s), shallower (H = 0.024 m, ~3.1e3 particles) and driven faster "
+        "(Omega/2pi = 0.05 1/s, inertial number still ~0.01-0.03) so that the band at the split forms within 3 s of "
+        "shearing, a few minutes on 2 cores; 15 deg is about the thinnest wedge whose chord at R_i still exceeds "
+        "the neighbour cutoff";
+    s.law = thesis_law(100.0);
+    s.geometry.wedge_angle = 15.0 * kDeg;
+    s.fill_height = 0.024;
+    s.time_step = 1.485e-5;
+    s.settle_time = 0.4;
+    s.run_time = 3.0;
+    s.output_interval = 0.1;
+    s.geometry.rotation_rate = 2 * kPi * 0.05;
+  } else if (name == "ci") {
+    s.why =
+        "a few hundred particles for the test suite: larger particles (a = 2.5 mm) with kn = 500 N/m so that the "
+        "global compressibility kappa = <m> g/(kn <d>) stays the thesis's ~5e-4; the inner cylinder moved out to "
+        "R_i = 0.05 m so that a 20 deg wedge is wide enough (the band sits at the split, far from it); H = 0.02 m "
+        "(4 diameters); Omega/2pi = 0.1 1/s and 2 s of shearing: fast, not quasi-static (I ~ 0.1), enough for "
+        "the shear-rate maximum at the split";
+    s.law = thesis_law(500.0);
+    s.mean_radius = 2.5e-3;
+    s.geometry.inner_radius = 0.05;
+    s.geometry.wedge_angle = 20.0 * kDeg;
+    s.fill_height = 0.02;
+    s.time_step = 2.0e-5;  // t_c/50 of the mean pair is 2.3e-5 s
+    s.settle_time = 0.3;
+    s.run_time = 2.0;
+    s.output_interval = 0.05;
+    s.geometry.rotation_rate = 2 * kPi * 0.1;
+  } else {
+    std::string names;
+    for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("bulk: unknown preset '" + name + "' (choose " + names + ")");
+  }
+  return s;
+}
+
+namespace {
+
+struct RadiusDistribution {
+  double lo, hi;
+  explicit RadiusDistribution(double a) : lo(a / std::numbers::sqrt2), hi(a * std::numbers::sqrt2) {}
+  double operator()(std::mt19937_64& g) const { return std::uniform_real_distribution<double>(lo, hi)(g); }
+  [[nodiscard]] double mean_volume() const {  // <4/3 pi a^3> for a uniform in [lo, hi]
+    return 4.0 / 3.0 * kPi * (std::pow(hi, 4) - std::pow(lo, 4)) / (4.0 * (hi - lo));
+  }
+  [[nodiscard]] double mean_area() const {  // <pi a^2>
+    return kPi * (std::pow(hi, 3) - std::pow(lo, 3)) / (3.0 * (hi - lo));
+  }
+};
+
+void validate_setup(const RingShear& s) {
+  auto positive = [](double x, const char* what) {
+    if (!(x > 0.0 && std::isfinite(x))) throw std::invalid_argument(std::string("bulk: ") + what + " must be finite and > 0");
+  };
+  positive(s.mean_radius, "mean_radius");
+  positive(s.density, "density");
+  positive(s.fill_height, "fill_height");
+  positive(s.time_step, "time_step");
+  positive(s.output_interval, "output_interval");
+  if (!(s.solid_fraction > 0.1 && s.solid_fraction < 0.74)) throw std::invalid_argument("bulk: solid_fraction must be in (0.1, 0.74)");
+  if (!(s.glued_coverage >= 0.0 && s.glued_coverage < 0.9)) throw std::invalid_argument("bulk: glued_coverage must be in [0, 0.9)");
+  if (!(s.settle_time >= 0.0) || !(s.run_time >= 0.0)) throw std::invalid_argument("bulk: settle_time and run_time must be >= 0");
+}
+
+}  // namespace
+
+Particles fill(const RingShear& s) {
+  validate_setup(s);
+  const Geometry& g = s.geometry;
+  std::mt19937_64 rng(s.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const RadiusDistribution radius(s.mean_radius);
+  Particles p;
+  const double theta = g.wedge_angle;
+  const double wall_height = 1.25 * s.fill_height + 2 * radius.hi;
+
+  // Glued particles: random sequential addition on each wall surface, centres on the
+  // surface (half embedded), up to the coverage; those on the moving parts rotate.
+  struct Disk {
+    Vec3 x;
+    double a;
+  };
+  auto place = [&](auto sample, double area, Kind kind_inside, auto rotating) {
+    const long target = static_cast<long>(s.glued_coverage * area / radius.mean_area());
+    std::vector<Disk> placed;
+    long attempts = 0;
+    while (static_cast<long>(placed.size()) < target && attempts < 200 * (target + 1)) {
+      ++attempts;
+      const double a = radius(rng);
+      const Vec3 x = sample(a);
+      bool ok = true;
+      for (const Disk& d : placed) {
+        const Vec3 r = d.x - x;
+        if (dot(r, r) < (d.a + a) * (d.a + a)) {
+          ok = false;
+          break;
+        }
+      }
+      if (!ok) continue;
+      placed.push_back({x, a});
+      p.add(x, a, s.density, rotating(x) ? Kind::glued_rotating : kind_inside);
+    }
+  };
+  const double ri = g.inner_radius, ro = g.outer_radius;
+  // floor: uniform in the annular sector
+  place([&](double) {
+          const double r = std::sqrt(ri * ri + u01(rng) * (ro * ro - ri * ri));
+          const double phi = u01(rng) * theta;
+          return Vec3{r * std::cos(phi), r * std::sin(phi), 0.0};
+        },
+        0.5 * theta * (ro * ro - ri * ri), Kind::glued_fixed,
+        [&](const Vec3& x) { return std::hypot(x.x, x.y) > g.split_radius; });
+  // inner (standing) and outer (rotating) cylinders
+  place([&](double a) {
+          const double phi = u01(rng) * theta, z = a + u01(rng) * (wall_height - a);
+          return Vec3{ri * std::cos(phi), ri * std::sin(phi), z};
+        },
+        theta * ri * wall_height, Kind::glued_fixed, [](const Vec3&) { return false; });
+  place([&](double a) {
+          const double phi = u01(rng) * theta, z = a + u01(rng) * (wall_height - a);
+          return Vec3{ro * std::cos(phi), ro * std::sin(phi), z};
+        },
+        theta * ro * wall_height, Kind::glued_rotating, [](const Vec3&) { return true; });
+
+  // Mobile particles: as many as fill H at the solid fraction, on a jittered cubic
+  // lattice (spacing 2.1 a_max) from the floor up, kept clear of walls and of the seam.
+  const double volume = 0.5 * theta * (ro * ro - ri * ri) * s.fill_height;
+  const long target = std::max(1L, std::lround(s.solid_fraction * volume / radius.mean_volume()));
+  const double spacing = 2.1 * radius.hi;
+  const double jitter = 0.02 * radius.hi;
+  long added = 0;
+  for (long layer = 0; added < target; ++layer) {
+    if (layer > 100000) throw std::runtime_error("bulk: cannot place the particles (geometry too small)");
+    const double z = 2.05 * radius.hi + layer * spacing;
+    long in_layer = 0;
+    for (double x = 0; x <= ro && added < target; x += spacing)
+      for (double y = -ro; y <= ro && added < target; y += spacing) {
+        const double r = std::hypot(x, y), phi = std::atan2(y, x);
+        if (r < ri + 1.05 * radius.hi + 0.5 * spacing || r > ro - 1.05 * radius.hi - 0.5 * spacing) continue;
+        const double margin = 0.55 * spacing / r;
+        if (phi < margin || phi > theta - margin) continue;
+        const Vec3 pos{x + jitter * (2 * u01(rng) - 1), y + jitter * (2 * u01(rng) - 1), z + jitter * (2 * u01(rng) - 1)};
+        const Vec3 vel{0.05 * (2 * u01(rng) - 1), 0.05 * (2 * u01(rng) - 1), 0.05 * (2 * u01(rng) - 1)};
+        p.add(pos, radius(rng), s.density, Kind::mobile, vel);
+        ++added;
+        ++in_layer;
+      }
+    if (in_layer == 0) throw std::invalid_argument("bulk: the wedge is too small for one particle per layer");
+  }
+  return p;
+}
+
+// ---- velocity profile ----
+VelocityProfile::VelocityProfile(double r_min, double r_max, int nr, double z_max, int nz) {
+  if (!(r_max > r_min) || nr < 1 || nz < 1 || !(z_max > 0)) throw std::invalid_argument("bulk: bad profile bins");
+  for (int k = 0; k <= nr; ++k) r_edges.push_back(r_min + (r_max - r_min) * k / nr);
+  for (int k = 0; k <= nz; ++k) z_edges.push_back(z_max * k / nz);
+  sum_vphi.assign(static_cast<std::size_t>(nr * nz), 0.0);
+  count.assign(static_cast<std::size_t>(nr * nz), 0.0);
+}
+void VelocityProfile::add(const Particles& p) {
+  const std::size_t nr = r_edges.size() - 1, nz = z_edges.size() - 1;
+  const double r0 = r_edges.front(), dr = (r_edges.back() - r0) / static_cast<double>(nr);
+  const double dz = z_edges.back() / static_cast<double>(nz);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::mobile) continue;
+    const Vec3& x = p.position[i];
+    const Vec3& v = p.velocity[i];
+    const double r = std::hypot(x.x, x.y);
+    const long br = static_cast<long>(std::floor((r - r0) / dr)), bz = static_cast<long>(std::floor(x.z / dz));
+    if (br < 0 || br >= static_cast<long>(nr) || bz < 0 || bz >= static_cast<long>(nz)) continue;
+    const double vphi = (x.x * v.y - x.y * v.x) / r;
+    const std::size_t k = static_cast<std::size_t>(bz) * nr + static_cast<std::size_t>(br);
+    sum_vphi[k] += vphi;
+    count[k] += 1.0;
+  }
+}
+std::vector<double> VelocityProfile::r_centres() const {
+  std::vector<double> c;
+  for (std::size_t k = 0; k + 1 < r_edges.size(); ++k) c.push_back(0.5 * (r_edges[k] + r_edges[k + 1]));
+  return c;
+}
+std::vector<double> VelocityProfile::scaled_angular_velocity(double omega, int z_bin) const {
+  const std::size_t nr = r_edges.size() - 1, nz = z_edges.size() - 1;
+  const auto rc = r_centres();
+  std::vector<double> out(nr, NAN);
+  for (std::size_t b = 0; b < nr; ++b) {
+    double s = 0, c = 0;
+    for (std::size_t z = 0; z < nz; ++z) {
+      if (z_bin >= 0 && static_cast<std::size_t>(z_bin) != z) continue;
+      s += sum_vphi[z * nr + b];
+      c += count[z * nr + b];
+    }
+    if (c > 0) out[b] = s / c / (rc[b] * (omega != 0 ? omega : 1.0));
+  }
+  return out;
+}
+
+// ---- the run driver ----
+namespace {
+std::atomic<bool> g_signal{false};
+extern "C" void on_signal(int) { g_signal.store(true); }
+
+std::string duration(double s) {
+  char buf[64];
+  if (!std::isfinite(s) || s < 0) return "?";
+  if (s < 120) std::snprintf(buf, sizeof buf, "%.0fs", s);
+  else if (s < 7200) std::snprintf(buf, sizeof buf, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
+  else std::snprintf(buf, sizeof buf, "%.0fh%02.0fm", std::floor(s / 3600), std::fmod(s / 60, 60));
+  return buf;
+}
+}  // namespace
+
+RunSummary run(const RingShear& s, const RunOptions& o) {
+  validate_setup(s);
+  namespace fs = std::filesystem;
+  fs::create_directories(fs::path(o.output_dir) / "snapshots");
+  if (o.vtk) fs::create_directories(fs::path(o.output_dir) / "vtk");
+  const double run_time = o.run_time >= 0 ? o.run_time : s.run_time;
+  const double t_shear = s.settle_time, t_end = s.settle_time + run_time;
+  const std::string checkpoint = (fs::path(o.output_dir) / "checkpoint.bin").string();
+
+  auto make = [&]() {
+    if (!o.resume.empty()) return Simulation::load(o.resume, o.threads);
+    Config c;
+    c.law = s.law;
+    c.geometry = s.geometry;
+    c.geometry.rotation_rate = 0.0;  // settling first
+    c.time_step = s.time_step;
+    c.gravity = {0, 0, -s.gravity};
+    c.threads = o.threads;
+    return Simulation(c, fill(s));
+  };
+  Simulation sim = make();
+  if (!o.quiet) {
+    std::fprintf(stderr, "ringshear preset %s: %zu particles (%s)\n  why: %s\n", s.name.c_str(), sim.particles().size(),
+                 o.resume.empty() ? "fresh fill" : ("resumed from " + o.resume).c_str(), s.why.c_str());
+  }
+  std::size_t mobile = 0;
+  for (auto k : sim.particles().kind) mobile += k == Kind::mobile;
+
+  VelocityProfile profile(s.geometry.inner_radius, s.geometry.outer_radius, 40, 1.5 * s.fill_height, 6);
+  void (*old_int)(int) = SIG_DFL;
+  void (*old_term)(int) = SIG_DFL;
+  if (o.handle_signals) {
+    g_signal.store(false);
+    old_int = std::signal(SIGINT, on_signal);
+    old_term = std::signal(SIGTERM, on_signal);
+  }
+  RunSummary out;
+  out.checkpoint = checkpoint;
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_progress = wall0, last_checkpoint = wall0;
+  const long steps0 = sim.steps();
+  const double t0 = sim.time();
+  const double dt = s.time_step;
+  double next_output = t_shear + s.output_interval * std::ceil((std::max(sim.time(), t_shear) - t_shear) / s.output_interval + 1e-9);
+  int snapshot = static_cast<int>(std::lround((next_output - t_shear) / s.output_interval));
+  if (sim.time() >= t_shear && sim.config().geometry.rotation_rate == 0.0) sim.set_rotation_rate(s.geometry.rotation_rate);
+  try {
+    while (sim.time() + 0.5 * dt < t_end) {
+      if (g_signal.load()) {
+        out.interrupted = true;
+        break;
+      }
+      if (sim.time() + 0.5 * dt >= t_shear && sim.config().geometry.rotation_rate == 0.0 && s.geometry.rotation_rate != 0.0)
+        sim.set_rotation_rate(s.geometry.rotation_rate);
+      const double target = sim.time() < t_shear ? std::min(t_shear, next_output) : next_output;
+      const long chunk = std::clamp(static_cast<long>(std::ceil((target - sim.time()) / dt - 0.5)), 1L, 200L);
+      sim.step(chunk);
+      const auto now = std::chrono::steady_clock::now();
+      if (sim.time() + 0.5 * dt >= next_output) {
+        char name[64];
+        std::snprintf(name, sizeof name, "snap_%06d", snapshot);
+        sim.write_snapshot((fs::path(o.output_dir) / "snapshots" / (std::string(name) + ".bin")).string());
+        if (o.vtk) sim.write_vtu((fs::path(o.output_dir) / "vtk" / (std::string(name) + ".vtu")).string());
+        if (sim.time() >= t_shear + 0.5 * run_time) profile.add(sim.particles());  // steady state: second half
+        ++snapshot;
+        next_output += s.output_interval;
+        if (o.on_snapshot && !o.on_snapshot(sim)) {
+          out.interrupted = true;
+          break;
+        }
+      }
+      const double wall = std::chrono::duration<double>(now - wall0).count();
+      if (!o.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
+        last_progress = now;
+        const double rate = static_cast<double>(sim.steps() - steps0) * static_cast<double>(sim.particles().size()) / wall;
+        const double eta = (t_end - sim.time()) / (sim.time() - t0) * wall;
+        std::fprintf(stderr, "\r  t = %.4f / %.4f s (%s)  ETA %s  %.3g particle-steps/s   ", sim.time(), t_end,
+                     sim.time() < t_shear ? "settling" : "shearing", duration(eta).c_str(), rate);
+        std::fflush(stderr);
+      }
+      if (std::chrono::duration<double>(now - last_checkpoint).count() > s.checkpoint_interval) {
+        last_checkpoint = now;
+        sim.save(checkpoint);
+      }
+    }
+  } catch (...) {
+    if (o.handle_signals) std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
+    throw;
+  }
+  if (o.handle_signals) std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
+  sim.save(checkpoint);
+  out.simulated_time = sim.time();
+  out.steps = sim.steps();
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.particle_steps_per_second =
+      static_cast<double>(sim.steps() - steps0) * static_cast<double>(sim.particles().size()) / out.wall_seconds;
+  out.r = profile.r_centres();
+  out.omega = profile.scaled_angular_velocity(s.geometry.rotation_rate);
+  {
+    std::ofstream csv(fs::path(o.output_dir) / "profile.csv");
+    csv << "# scaled angular velocity omega = <v_phi>/(r Omega), all heights, second half of the shearing\nr,omega\n";
+    for (std::size_t k = 0; k < out.r.size(); ++k) csv << out.r[k] << ',' << out.omega[k] << '\n';
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "\n  %s at t = %.4f s: %ld steps, %zu mobile particles, %.3g particle-steps/s, checkpoint %s\n",
+                 out.interrupted ? "stopped" : "done", sim.time(), sim.steps(), mobile, out.particle_steps_per_second,
+                 checkpoint.c_str());
+  return out;
+}
+
+}  // namespace mesocontact::bulk

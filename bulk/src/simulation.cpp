@@ -1,0 +1,390 @@
+// bulk::Simulation: model selection, validation, output formats, checkpoints
+// (formats documented in bulk/README.md), and the LAMMPS data reader.
+#include "mesocontact/bulk/simulation.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "system.hpp"
+
+namespace mesocontact::bulk {
+
+namespace detail {
+template <class Model>
+int System<Model>::omp_threads_default() {
+  return omp_get_max_threads();
+}
+}  // namespace detail
+
+struct Simulation::Impl {
+  std::unique_ptr<detail::Engine> engine;
+};
+
+namespace {
+
+using contact::LudingModel;
+using contact::SpringDashpotModel;
+
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("bulk: " + what); }
+
+void validate(const Config& c, const Particles& p) {
+  auto finite_vec = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  const std::size_t n = p.size();
+  if (p.velocity.size() != n || p.spin.size() != n || p.radius.size() != n || p.density.size() != n ||
+      p.kind.size() != n || (!p.id.empty() && p.id.size() != n))
+    bad("particle arrays differ in length");
+  if (n == 0) bad("no particles");
+  if (n >= (1u << 31)) bad("too many particles");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(p.radius[i] > 0.0 && std::isfinite(p.radius[i])))
+      bad("radius of particle " + std::to_string(i) + " must be finite and > 0");
+    if (!(p.density[i] > 0.0 && std::isfinite(p.density[i])))
+      bad("density of particle " + std::to_string(i) + " must be finite and > 0");
+    if (!finite_vec(p.position[i]) || !finite_vec(p.velocity[i]) || !finite_vec(p.spin[i]))
+      bad("particle " + std::to_string(i) + " has a non-finite position, velocity or spin");
+    if (static_cast<unsigned>(p.kind[i]) > 2) bad("particle " + std::to_string(i) + " has an unknown kind");
+  }
+  if (!(c.time_step > 0.0 && std::isfinite(c.time_step))) bad("time_step must be finite and > 0");
+  if (!(c.skin >= 0.0 && std::isfinite(c.skin))) bad("skin must be finite and >= 0");
+  if (!finite_vec(c.gravity)) bad("gravity must be finite");
+  const ContactLaw& l = c.law;
+  if (!(l.tangential_stiffness >= 0 && std::isfinite(l.tangential_stiffness))) bad("tangential_stiffness must be >= 0");
+  if (!(l.tangential_viscosity >= 0 && std::isfinite(l.tangential_viscosity))) bad("tangential_viscosity must be >= 0");
+  if (!(l.friction >= 0 && std::isfinite(l.friction))) bad("friction mu_p must be >= 0");
+  if (l.friction > 0 && !(l.tangential_stiffness > 0)) bad("friction mu_p > 0 needs a tangential_stiffness > 0");
+  const Geometry& g = c.geometry;
+  if (g.kind == Geometry::Kind::ring && !std::isfinite(g.rotation_rate)) bad("rotation_rate must be finite");
+}
+
+template <class Model>
+std::unique_ptr<detail::Engine> make_system(const Config& c, const Particles& p, bool fresh) {
+  const ContactLaw& l = c.law;
+  if constexpr (std::is_same_v<Model, SpringDashpotModel>) {
+    return std::make_unique<detail::System<Model>>(
+        c, p, Model(contact::LinearSpringDashpot(l.stiffness), l.normal_viscosity), fresh);
+  } else {
+    // The reduced radius is set per contact (Luding::for_reduced_radius); 1 m validates the parameters.
+    contact::Luding law({l.stiffness, l.limit_stiffness, l.adhesive_stiffness, l.plasticity_depth,
+                         contact::Luding::Interpolation::linear},
+                        1.0);
+    return std::make_unique<detail::System<Model>>(c, p, Model(law, l.normal_viscosity), fresh);
+  }
+}
+
+std::unique_ptr<detail::Engine> make_engine(const Config& c, const Particles& p, bool fresh) {
+  validate(c, p);
+  std::unique_ptr<detail::Engine> e = c.law.normal == ContactLaw::Normal::spring_dashpot
+                                          ? make_system<SpringDashpotModel>(c, p, fresh)
+                                          : make_system<LudingModel>(c, p, fresh);
+  const double tc = e->shortest_contact_time();
+  if (c.time_step > tc / 10.0) {
+    std::ostringstream s;
+    s.precision(4);
+    s << "bulk: time step " << c.time_step << " s exceeds t_c/10 = " << tc / 10.0
+      << " s (t_c = pi sqrt(m_r/k) = " << tc << " s for the lightest pair on the stiffest branch); t_c/50 = "
+      << tc / 50.0 << " s is the usual choice";
+    throw std::invalid_argument(s.str());
+  }
+  return e;
+}
+
+constexpr char kMagic[8] = {'M', 'E', 'S', 'O', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kVersion = 1;
+
+template <class T>
+void put(std::FILE* f, const T& x) {
+  if (std::fwrite(&x, sizeof(T), 1, f) != 1) throw std::runtime_error("bulk: write failed");
+}
+template <class T>
+void get(std::FILE* f, T& x) {
+  if (std::fread(&x, sizeof(T), 1, f) != 1) throw std::runtime_error("bulk: checkpoint truncated");
+}
+template <class T>
+void put_vec(std::FILE* f, const std::vector<T>& v) {
+  const std::uint64_t n = v.size();
+  put(f, n);
+  if (n && std::fwrite(v.data(), sizeof(T), n, f) != n) throw std::runtime_error("bulk: write failed");
+}
+template <class T>
+void get_vec(std::FILE* f, std::vector<T>& v) {
+  std::uint64_t n = 0;
+  get(f, n);
+  if (n > (1ull << 31)) throw std::runtime_error("bulk: checkpoint corrupt (array length)");
+  v.resize(n);
+  if (n && std::fread(v.data(), sizeof(T), n, f) != n) throw std::runtime_error("bulk: checkpoint truncated");
+}
+
+struct File {
+  std::FILE* f;
+  File(const std::string& path, const char* mode) : f(std::fopen(path.c_str(), mode)) {
+    if (!f) throw std::runtime_error("bulk: cannot open " + path + " (" + std::strerror(errno) + ")");
+  }
+  ~File() {
+    if (f) std::fclose(f);
+  }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+};
+
+}  // namespace
+
+Simulation::Simulation(const Config& config, const Particles& particles)
+    : impl_(std::make_unique<Impl>(Impl{make_engine(config, particles, true)})) {}
+Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::step(long count) {
+  if (count < 0) throw std::invalid_argument("bulk: step count must be >= 0");
+  impl_->engine->step(count);
+}
+void Simulation::run_until(double t_end) {
+  auto& e = *impl_->engine;
+  const double dt = e.config.time_step;
+  while (e.time + 0.5 * dt < t_end && !e.stop.load()) e.step(1);
+}
+void Simulation::request_stop() { impl_->engine->stop.store(true); }
+bool Simulation::stop_requested() const { return impl_->engine->stop.load(); }
+double Simulation::time() const { return impl_->engine->time; }
+long Simulation::steps() const { return impl_->engine->steps; }
+const Config& Simulation::config() const { return impl_->engine->config; }
+const Particles& Simulation::particles() const { return impl_->engine->p; }
+std::vector<Vec3> Simulation::forces() const { return impl_->engine->forces(); }
+std::vector<ContactRecord> Simulation::contacts() const { return impl_->engine->contacts(); }
+Energies Simulation::energies() const { return impl_->engine->energies(); }
+std::size_t Simulation::neighbour_rebuilds() const { return impl_->engine->rebuilds(); }
+std::size_t Simulation::pair_count() const { return impl_->engine->pair_count(); }
+double Simulation::shortest_contact_time() const { return impl_->engine->shortest_contact_time(); }
+
+Vec3 Simulation::momentum() const {
+  const auto& p = impl_->engine->p;
+  Vec3 m{};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::mobile)
+      m += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3) * p.density[i] * p.velocity[i];
+  return m;
+}
+Vec3 Simulation::angular_momentum() const {
+  const auto& p = impl_->engine->p;
+  Vec3 l{};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::mobile) {
+      const double m = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3) * p.density[i];
+      l += m * detail::cross(p.position[i], p.velocity[i]) + 0.4 * m * p.radius[i] * p.radius[i] * p.spin[i];
+    }
+  return l;
+}
+
+void Simulation::set_velocities(const std::vector<Vec3>& v, const std::vector<Vec3>& w) {
+  auto& p = impl_->engine->p;
+  if (v.size() != p.size() || w.size() != p.size()) throw std::invalid_argument("bulk: velocity arrays differ in length");
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::mobile) p.velocity[i] = v[i], p.spin[i] = w[i];
+  impl_->engine->refresh();
+}
+void Simulation::set_rotation_rate(double omega) {
+  if (!std::isfinite(omega)) throw std::invalid_argument("bulk: rotation rate must be finite");
+  impl_->engine->set_rotation_rate(omega);
+}
+
+// ---- snapshot: little-endian binary, layout in bulk/README.md ----
+void Simulation::write_snapshot(const std::string& path) const {
+  const auto& e = *impl_->engine;
+  const auto contacts = e.contacts();
+  const std::string tmp = path + ".part";
+  {
+    File f(tmp, "wb");
+    const char magic[8] = {'M', 'E', 'S', 'O', 'S', 'N', 'A', 'P'};
+    std::fwrite(magic, 1, 8, f.f);
+    put(f.f, std::uint32_t{1});
+    put(f.f, e.time);
+    put(f.f, e.config.geometry.rotation_rate);
+    put(f.f, static_cast<std::uint64_t>(e.p.size()));
+    put(f.f, static_cast<std::uint64_t>(contacts.size()));
+    for (std::size_t i = 0; i < e.p.size(); ++i) {
+      const double rec[11] = {e.p.position[i].x, e.p.position[i].y, e.p.position[i].z, e.p.velocity[i].x,
+                              e.p.velocity[i].y, e.p.velocity[i].z, e.p.spin[i].x, e.p.spin[i].y, e.p.spin[i].z,
+                              e.p.radius[i], e.p.density[i]};
+      std::fwrite(rec, sizeof(double), 11, f.f);
+      put(f.f, static_cast<std::uint8_t>(e.p.kind[i]));
+    }
+    for (const auto& c : contacts) {
+      put(f.f, c.first);
+      put(f.f, c.second);
+      const double rec[8] = {c.force.x, c.force.y, c.force.z, c.branch.x, c.branch.y, c.branch.z, c.overlap,
+                             c.normal_force};
+      if (std::fwrite(rec, sizeof(double), 8, f.f) != 8) throw std::runtime_error("bulk: write failed: " + path);
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("bulk: cannot write " + path);
+}
+
+void Simulation::write_vtu(const std::string& path) const {
+  const auto& p = impl_->engine->p;
+  std::ofstream o(path);
+  if (!o) throw std::runtime_error("bulk: cannot write " + path);
+  o.precision(9);
+  const std::size_t n = p.size();
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+       "<UnstructuredGrid>\n<Piece NumberOfPoints=\""
+    << n << "\" NumberOfCells=\"" << n << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& x : p.position) o << x.x << ' ' << x.y << ' ' << x.z << '\n';
+  o << "</DataArray>\n</Points>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n"
+       "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+  for (double a : p.radius) o << a << '\n';
+  o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& v : p.velocity) o << v.x << ' ' << v.y << ' ' << v.z << '\n';
+  o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"angular_velocity_scaled\" format=\"ascii\">\n";
+  const double omega = impl_->engine->config.geometry.rotation_rate;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& x = p.position[i];
+    const auto& v = p.velocity[i];
+    const double r2 = x.x * x.x + x.y * x.y;
+    const double w = r2 > 0 ? (x.x * v.y - x.y * v.x) / r2 : 0.0;  // v_phi / r
+    o << (omega != 0 ? w / omega : w) << '\n';
+  }
+  o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"kind\" format=\"ascii\">\n";
+  for (auto k : p.kind) o << static_cast<int>(k) << '\n';
+  o << "</DataArray>\n</PointData>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << i << '\n';
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << i + 1 << '\n';
+  o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << "1\n";
+  o << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  if (!o) throw std::runtime_error("bulk: write failed: " + path);
+}
+
+void Simulation::save(const std::string& path) const {
+  const auto& e = *impl_->engine;
+  const std::string tmp = path + ".part";
+  {
+    File f(tmp, "wb");
+    std::fwrite(kMagic, 1, 8, f.f);
+    put(f.f, kVersion);
+    put(f.f, static_cast<std::uint32_t>(sizeof(Config)));
+    put(f.f, e.config);
+    put(f.f, e.time);
+    put(f.f, e.steps);
+    put_vec(f.f, e.p.position);
+    put_vec(f.f, e.p.velocity);
+    put_vec(f.f, e.p.spin);
+    put_vec(f.f, e.p.radius);
+    put_vec(f.f, e.p.density);
+    put_vec(f.f, e.p.kind);
+    put_vec(f.f, e.p.id);
+    e.save(f.f);
+    if (std::fflush(f.f) != 0) throw std::runtime_error("bulk: write failed: " + path);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("bulk: cannot write " + path);
+}
+
+Simulation Simulation::load(const std::string& path, int threads) {
+  File f(path, "rb");
+  char magic[8];
+  if (std::fread(magic, 1, 8, f.f) != 8 || std::memcmp(magic, kMagic, 8) != 0)
+    throw std::runtime_error("bulk: " + path + " is not a mesocontact checkpoint");
+  std::uint32_t version = 0, config_size = 0;
+  get(f.f, version);
+  get(f.f, config_size);
+  if (version != kVersion || config_size != sizeof(Config))
+    throw std::runtime_error("bulk: checkpoint " + path + " was written by another version of mesocontact");
+  Config c;
+  get(f.f, c);
+  double time = 0;
+  long steps = 0;
+  get(f.f, time);
+  get(f.f, steps);
+  Particles p;
+  get_vec(f.f, p.position);
+  get_vec(f.f, p.velocity);
+  get_vec(f.f, p.spin);
+  get_vec(f.f, p.radius);
+  get_vec(f.f, p.density);
+  get_vec(f.f, p.kind);
+  get_vec(f.f, p.id);
+  if (threads >= 0) c.threads = threads;
+  auto engine = make_engine(c, p, false);
+  engine->time = time;
+  engine->steps = steps;
+  engine->load(f.f);
+  return Simulation(std::make_unique<Impl>(Impl{std::move(engine)}));
+}
+
+// ---- LAMMPS write_data (atom_style sphere) ----
+LammpsData read_lammps_data(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("bulk: cannot open " + path);
+  LammpsData out;
+  std::string line;
+  long natoms = -1;
+  struct Atom {
+    long id;
+    double d, rho, x, y, z;
+  };
+  std::vector<Atom> atoms;
+  std::vector<std::array<double, 7>> vel;  // id vx vy vz wx wy wz
+  std::getline(in, line);                  // title
+  auto trim = [](std::string s) {
+    const auto h = s.find('#');
+    if (h != std::string::npos) s.erase(h);
+    const auto b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
+  std::string section;
+  while (std::getline(in, line)) {
+    const std::string raw = line;
+    line = trim(line);
+    if (line.empty()) continue;
+    std::istringstream s(line);
+    if (line.find(" atoms") != std::string::npos && natoms < 0 && section.empty()) {
+      s >> natoms;
+      continue;
+    }
+    if (line.find("xlo xhi") != std::string::npos) { s >> out.box[0] >> out.box[1]; continue; }
+    if (line.find("ylo yhi") != std::string::npos) { s >> out.box[2] >> out.box[3]; continue; }
+    if (line.find("zlo zhi") != std::string::npos) { s >> out.box[4] >> out.box[5]; continue; }
+    if (std::isalpha(static_cast<unsigned char>(line[0]))) {
+      section = line.substr(0, line.find(' '));
+      if (section == "Atoms" && raw.find("sphere") == std::string::npos && raw.find('#') != std::string::npos)
+        throw std::runtime_error("bulk: " + path + ": Atoms section is not atom_style sphere");
+      continue;
+    }
+    if (section == "Atoms") {
+      Atom a{};
+      long type;
+      if (!(s >> a.id >> type >> a.d >> a.rho >> a.x >> a.y >> a.z))
+        throw std::runtime_error("bulk: " + path + ": cannot read atom line: " + line);
+      atoms.push_back(a);
+    } else if (section == "Velocities") {
+      std::array<double, 7> v{};
+      if (!(s >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5] >> v[6]))
+        throw std::runtime_error("bulk: " + path + ": cannot read velocity line: " + line);
+      vel.push_back(v);
+    }
+  }
+  if (natoms < 0 || static_cast<long>(atoms.size()) != natoms)
+    throw std::runtime_error("bulk: " + path + ": expected " + std::to_string(natoms) + " atoms, read " +
+                             std::to_string(atoms.size()));
+  std::sort(atoms.begin(), atoms.end(), [](const Atom& a, const Atom& b) { return a.id < b.id; });
+  std::sort(vel.begin(), vel.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
+  const bool has_vel = vel.size() == atoms.size();
+  for (std::size_t i = 0; i < atoms.size(); ++i) {
+    const Atom& a = atoms[i];
+    Vec3 v{}, w{};
+    if (has_vel) v = {vel[i][1], vel[i][2], vel[i][3]}, w = {vel[i][4], vel[i][5], vel[i][6]};
+    out.particles.add({a.x - out.box[0], a.y - out.box[2], a.z}, 0.5 * a.d, a.rho, Kind::mobile, v, w);
+  }
+  return out;
+}
+
+}  // namespace mesocontact::bulk

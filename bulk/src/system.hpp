@@ -1,0 +1,712 @@
+#pragma once
+// The DEM engine behind bulk::Simulation, templated on the normal contact model
+// (contact::SpringDashpotModel or contact::LudingModel) so that the per-contact
+// update inlines. See simulation.hpp for the scheme.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <omp.h>
+
+#include "domain.hpp"
+#include "mesocontact/bulk/simulation.hpp"
+#include "mesocontact/contact/normal_model.hpp"
+#include "mesocontact/contact/tangential.hpp"
+
+namespace mesocontact::bulk::detail {
+
+using contact::CoulombFriction;
+
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// The type-erased interface of Simulation::Impl.
+struct Engine {
+  virtual ~Engine() = default;
+  Config config;
+  Particles p;
+  double time = 0;
+  long steps = 0;
+  std::atomic<bool> stop{false};
+  virtual void step(long n) = 0;
+  virtual std::vector<Vec3> forces() const = 0;
+  virtual std::vector<ContactRecord> contacts() const = 0;
+  virtual Energies energies() const = 0;
+  virtual std::size_t rebuilds() const = 0;
+  virtual std::size_t pair_count() const = 0;
+  virtual double shortest_contact_time() const = 0;
+  virtual void save(std::FILE* f) const = 0;
+  virtual void load(std::FILE* f) = 0;
+  virtual void set_rotation_rate(double omega) = 0;
+  virtual void refresh() = 0;  // after external changes of the kinematics
+};
+
+template <class Model>
+class System final : public Engine {
+ public:
+  using NState = typename Model::State;
+  struct History {
+    NState normal;
+    Vec3 spring;  // tangential displacement xi [m], in the first particle's frame
+  };
+  struct Pair {
+    std::uint32_t i = 0, j = 0;
+    Image image;
+    History h;
+  };
+  static constexpr int kWalls = 3;  // floor, inner cylinder, outer cylinder (ring); floor (box)
+
+  // fresh = false: the state comes from a checkpoint next (load), nothing is wrapped or built.
+  System(const Config& c, const Particles& particles, const Model& model, bool fresh = true)
+      : model_(model), domain_(c.geometry) {
+    config = c;
+    p = particles;
+    if (p.id.size() != p.size()) {
+      p.id.resize(p.size());
+      for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
+    }
+    friction_ = {c.law.tangential_stiffness, c.law.tangential_viscosity, c.law.friction};
+    friction_on_ = c.law.tangential_stiffness > 0.0;
+    const std::size_t n = p.size();
+    mass_.resize(n), inv_mass_.resize(n), inv_inertia_.resize(n);
+    double amax = 0, asum = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = p.radius[i];
+      const double m = 4.0 / 3.0 * std::numbers::pi * a * a * a * p.density[i];
+      mass_[i] = m;
+      const bool mobile = p.kind[i] == Kind::mobile;
+      inv_mass_[i] = mobile ? 1.0 / m : 0.0;
+      inv_inertia_[i] = mobile ? 1.0 / (0.4 * m * a * a) : 0.0;
+      amax = std::max(amax, a);
+      asum += a;
+    }
+    max_radius_ = amax;
+    if (config.skin <= 0.0) config.skin = n ? 0.2 * asum / static_cast<double>(n) : 0.0;
+    cutoff_ = 2.0 * max_radius_ + config.skin;
+    check_domain();
+    force_.assign(n, {});
+    torque_.assign(n, {});
+    walls_.assign(n * kWalls, History{model_.far_apart(), {}});
+    wall_force_.assign(n * kWalls, {});
+    wall_normal_.assign(n * kWalls, 0.0);
+    if (!fresh) return;
+    wrap_all();
+    rebuild();
+    compute_forces();
+  }
+
+  // ---- time stepping ----
+  void step(long count) override {
+    const double dt = config.time_step, half = 0.5 * dt;
+    const Vec3 g = config.gravity;
+    const std::size_t n = p.size();
+    for (long s = 0; s < count && !stop.load(std::memory_order_relaxed); ++s) {
+      const double omega = config.geometry.rotation_rate;
+      const double co = std::cos(omega * dt), so = std::sin(omega * dt);
+      const double limit = 0.25 * config.skin * config.skin;
+      int moved_far = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved_far) num_threads(threads())
+      for (std::size_t i = 0; i < n; ++i) {
+        switch (p.kind[i]) {
+          case Kind::mobile:
+            p.velocity[i] += half * (inv_mass_[i] * force_[i] + g);
+            p.spin[i] += half * inv_inertia_[i] * torque_[i];
+            p.position[i] += dt * p.velocity[i];
+            break;
+          case Kind::glued_fixed: break;
+          case Kind::glued_rotating: {
+            const Vec3 x = p.position[i];
+            p.position[i] = {co * x.x - so * x.y, so * x.x + co * x.y, x.z};
+            p.velocity[i] = {-omega * p.position[i].y, omega * p.position[i].x, 0.0};
+            p.spin[i] = {0.0, 0.0, omega};
+            break;
+          }
+        }
+        const Vec3 moved = p.position[i] - ref_position_[i];
+        if (dot(moved, moved) > limit) moved_far |= 1;
+      }
+      if (moved_far != 0) {
+        wrap_all();
+        rebuild();
+      }
+      compute_forces();
+#pragma omp parallel for schedule(static) num_threads(threads())
+      for (std::size_t i = 0; i < n; ++i) {
+        if (p.kind[i] != Kind::mobile) continue;
+        p.velocity[i] += half * (inv_mass_[i] * force_[i] + g);
+        p.spin[i] += half * inv_inertia_[i] * torque_[i];
+      }
+      time += dt;
+      ++steps;
+    }
+  }
+
+  std::vector<Vec3> forces() const override { return force_; }
+  std::size_t rebuilds() const override { return rebuilds_; }
+  std::size_t pair_count() const override { return pairs_.size(); }
+  void set_rotation_rate(double omega) override {
+    config.geometry.rotation_rate = omega;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == Kind::glued_rotating) {
+        p.velocity[i] = {-omega * p.position[i].y, omega * p.position[i].x, 0.0};
+        p.spin[i] = {0.0, 0.0, omega};
+      }
+  }
+  void refresh() override { compute_forces_only(); }
+
+  double shortest_contact_time() const override {
+    // pi sqrt(m_r / k) for the lightest pair on the stiffest branch; a wall contact has m_r = m.
+    double mmin = INFINITY;
+    int mobile = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == Kind::mobile) mmin = std::min(mmin, mass_[i]), ++mobile;
+    if (mobile == 0) return INFINITY;
+    const double mr = mmin / 2.0;
+    const double k = model_.elastic().stiffest_stiffness();
+    return std::numbers::pi * std::sqrt(mr / k);
+  }
+
+  // ---- observables ----
+  std::vector<ContactRecord> contacts() const override {
+    std::vector<ContactRecord> out;
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      const Pair& q = pairs_[k];
+      if (q.h.normal.phase == Model::Phase::apart) continue;
+      const Vec3 rel = domain_.apply(q.image, p.position[q.j]) - p.position[q.i];
+      const double d = p.radius[q.i] + p.radius[q.j] - norm(rel);
+      out.push_back({q.i, q.j, pair_force_[k], rel, d, pair_normal_[k]});
+    }
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int w = 0; w < kWalls; ++w) {
+        const std::size_t slot = i * kWalls + static_cast<std::size_t>(w);
+        if (walls_[slot].normal.phase == Model::Phase::apart) continue;
+        Vec3 nrm;
+        const double d = wall_overlap(i, w, nrm);
+        out.push_back({static_cast<std::int64_t>(i), -1 - w, wall_force_[slot], (p.radius[i] - d) * nrm, d,
+                       wall_normal_[slot]});
+      }
+    return out;
+  }
+
+  Energies energies() const override {
+    Energies e;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != Kind::mobile) continue;
+      e.kinetic += 0.5 * mass_[i] * dot(p.velocity[i], p.velocity[i]) +
+                   0.5 / inv_inertia_[i] * dot(p.spin[i], p.spin[i]);
+      e.gravitational -= mass_[i] * dot(config.gravity, p.position[i]);
+    }
+    for (const Pair& q : pairs_) {
+      if (q.h.normal.phase == Model::Phase::apart) continue;
+      const Vec3 rel = domain_.apply(q.image, p.position[q.j]) - p.position[q.i];
+      const double d = p.radius[q.i] + p.radius[q.j] - norm(rel);
+      e.elastic += pair_model(q.i, q.j).potential(q.h.normal, d);
+      e.elastic += 0.5 * config.law.tangential_stiffness * dot(q.h.spring, q.h.spring);
+    }
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int w = 0; w < kWalls; ++w) {
+        const History& h = walls_[i * kWalls + static_cast<std::size_t>(w)];
+        if (h.normal.phase == Model::Phase::apart) continue;
+        Vec3 nrm;
+        const double d = wall_overlap(i, w, nrm);
+        e.elastic += wall_model(i).potential(h.normal, d) +
+                     0.5 * config.law.tangential_stiffness * dot(h.spring, h.spring);
+      }
+    return e;
+  }
+
+  // ---- checkpoint: everything the next step reads, raw (same build and machine) ----
+  void save(std::FILE* f) const override {
+    write_vec(f, ref_position_);
+    write_vec(f, pairs_);
+    write_vec(f, walls_);
+    write_vec(f, force_);
+    write_vec(f, torque_);
+    write_vec(f, pair_force_);
+    write_vec(f, pair_normal_);
+    write_vec(f, wall_force_);
+    write_vec(f, wall_normal_);
+    write_pod(f, rebuilds_);
+  }
+  void load(std::FILE* f) override {
+    read_vec(f, ref_position_);
+    read_vec(f, pairs_);
+    read_vec(f, walls_);
+    read_vec(f, force_);
+    read_vec(f, torque_);
+    read_vec(f, pair_force_);
+    read_vec(f, pair_normal_);
+    read_vec(f, wall_force_);
+    read_vec(f, wall_normal_);
+    read_pod(f, rebuilds_);
+    if (ref_position_.size() != p.size() || force_.size() != p.size() || walls_.size() != p.size() * kWalls ||
+        pair_force_.size() != pairs_.size() || pair_normal_.size() != pairs_.size())
+      throw std::runtime_error("bulk: checkpoint inconsistent (array sizes)");
+    for (const Pair& q : pairs_)
+      if (q.i >= p.size() || q.j >= p.size()) throw std::runtime_error("bulk: checkpoint corrupt (pair index)");
+  }
+
+ private:
+  struct Accumulator {
+    std::vector<Vec3> force, torque;
+  };
+
+  [[nodiscard]] int threads() const { return config.threads > 0 ? config.threads : omp_threads_default(); }
+  static int omp_threads_default();
+
+  void check_domain() const {
+    const Geometry& g = config.geometry;
+    if (g.kind == Geometry::Kind::box) {
+      if (!(g.length_x >= cutoff_ && g.length_y >= cutoff_))
+        throw std::invalid_argument("bulk: the periodic box (" + std::to_string(g.length_x) + " x " +
+                                    std::to_string(g.length_y) + " m) must be at least one neighbour cutoff " +
+                                    std::to_string(cutoff_) + " m (2 a_max + skin) wide");
+    }
+    if (g.kind == Geometry::Kind::ring) {
+      if (!(g.wedge_angle > 0.0 && g.wedge_angle <= std::numbers::pi))
+        throw std::invalid_argument("bulk: the wedge angle must be in (0, pi], got " + std::to_string(g.wedge_angle));
+      const double chord = 2.0 * g.inner_radius * std::sin(0.5 * g.wedge_angle);
+      if (!(chord >= cutoff_))
+        throw std::invalid_argument("bulk: the wedge is too thin at the inner cylinder: chord 2 R_i sin(Theta/2) = " +
+                                    std::to_string(chord) + " m must be at least the neighbour cutoff " +
+                                    std::to_string(cutoff_) + " m (2 a_max + skin); widen the wedge or move R_i out");
+      if (!(g.inner_radius > 0 && g.inner_radius < g.split_radius && g.split_radius < g.outer_radius))
+        throw std::invalid_argument("bulk: the ring needs 0 < R_i < R_s < R_o");
+    }
+  }
+
+  // The law for this pair: the Luding law's d_max^p scales with r12 = 2 a_i a_j/(a_i + a_j)
+  // (eq. 3.11); a spring-dashpot has no length scale and is used as it is.
+  static constexpr bool kLengthScale = !std::is_same_v<Model, contact::SpringDashpotModel>;
+  [[nodiscard]] MESOCONTACT_HOT_INLINE auto pair_model(std::uint32_t i, std::uint32_t j) const
+      -> std::conditional_t<kLengthScale, Model, const Model&> {
+    if constexpr (kLengthScale) {
+      const double a = p.radius[i], b = p.radius[j];
+      return model_.for_reduced_radius(2.0 * a * b / (a + b));
+    } else {
+      (void)i, (void)j;
+      return model_;
+    }
+  }
+  [[nodiscard]] auto wall_model(std::size_t i) const -> std::conditional_t<kLengthScale, Model, const Model&> {
+    if constexpr (kLengthScale) return model_.for_reduced_radius(2.0 * p.radius[i]);
+    else return (void)i, model_;
+  }
+
+  // Overlap with wall w and the unit normal from the particle towards the wall.
+  [[nodiscard]] double wall_overlap(std::size_t i, int w, Vec3& n) const {
+    const Vec3& x = p.position[i];
+    const double a = p.radius[i];
+    const Geometry& g = config.geometry;
+    if (w == 0) {
+      n = {0, 0, -1};
+      return a - x.z;
+    }
+    const double r = std::hypot(x.x, x.y);
+    const Vec3 er = r > 0 ? Vec3{x.x / r, x.y / r, 0} : Vec3{1, 0, 0};
+    if (w == 1) {
+      n = -er;
+      return a - (r - g.inner_radius);
+    }
+    n = er;
+    return a - (g.outer_radius - r);
+  }
+  [[nodiscard]] int wall_count() const {
+    if (!config.geometry.walls) return 0;
+    switch (config.geometry.kind) {
+      case Geometry::Kind::open: return 0;
+      case Geometry::Kind::box: return 1;
+      case Geometry::Kind::ring: return 3;
+    }
+    return 0;
+  }
+  [[nodiscard]] bool wall_rotates(int w, const Vec3& x) const {
+    if (config.geometry.kind != Geometry::Kind::ring) return false;
+    if (w == 2) return true;
+    if (w == 0) return std::hypot(x.x, x.y) > config.geometry.split_radius;
+    return false;
+  }
+
+  // ---- neighbour list ----
+  void wrap_all() {
+    wrapped_.assign(p.size(), Image{});
+    if (!domain_.periodic()) return;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Image m = domain_.wrap(p.position[i]);
+      if (m.identity()) continue;
+      wrapped_[i] = m;
+      p.velocity[i] = domain_.rotate(m, p.velocity[i]);
+      p.spin[i] = domain_.rotate(m, p.spin[i]);
+      force_[i] = domain_.rotate(m, force_[i]);
+      torque_[i] = domain_.rotate(m, torque_[i]);
+      for (int w = 0; w < kWalls; ++w) {
+        History& h = walls_[i * kWalls + static_cast<std::size_t>(w)];
+        h.spring = domain_.rotate(m, h.spring);
+      }
+    }
+    // Pair histories: the image index and the frame of the spring follow the wrap (domain.hpp).
+    for (Pair& q : pairs_) {
+      const Image mi = wrapped_[q.i], mj = wrapped_[q.j];
+      if (mi.identity() && mj.identity()) continue;
+      q.image.a = static_cast<std::int8_t>(q.image.a + mi.a - mj.a);
+      q.image.b = static_cast<std::int8_t>(q.image.b + mi.b - mj.b);
+      q.h.spring = domain_.rotate(mi, q.h.spring);
+    }
+  }
+
+  // Reorders every per-particle array by linked cell (z, y, x) so that neighbours sit
+  // close in memory; pair keys and springs follow (a pair whose order flips sees the
+  // spring from the other side: xi_j = -R^-1 xi_i, and the inverse image).
+  void sort_particles() {
+    const std::size_t n = p.size();
+    Vec3 lo{INFINITY, INFINITY, INFINITY};
+    for (const auto& x : p.position) lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    const double cell = cutoff_;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> key(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto cx = static_cast<std::uint64_t>((p.position[i].x - lo.x) / cell);
+      const auto cy = static_cast<std::uint64_t>((p.position[i].y - lo.y) / cell);
+      const auto cz = static_cast<std::uint64_t>((p.position[i].z - lo.z) / cell);
+      key[i] = {(cz << 42) | (cy << 21) | cx, static_cast<std::uint32_t>(i)};
+    }
+    std::sort(key.begin(), key.end());
+    std::vector<std::uint32_t> order(n), where(n);
+    for (std::size_t k = 0; k < n; ++k) order[k] = key[k].second, where[key[k].second] = static_cast<std::uint32_t>(k);
+    auto permute = [&](auto& v) {
+      auto old = v;
+      for (std::size_t k = 0; k < n; ++k) v[k] = old[order[k]];
+    };
+    permute(p.position), permute(p.velocity), permute(p.spin), permute(p.radius), permute(p.density);
+    permute(p.kind), permute(p.id), permute(mass_), permute(inv_mass_), permute(inv_inertia_);
+    permute(force_), permute(torque_);
+    if (ref_position_.size() == n) permute(ref_position_);
+    {
+      auto old = walls_;
+      auto old_f = wall_force_;
+      auto old_n = wall_normal_;
+      for (std::size_t k = 0; k < n; ++k)
+        for (int w = 0; w < kWalls; ++w) {
+          const std::size_t a = k * kWalls + static_cast<std::size_t>(w), b = order[k] * kWalls + static_cast<std::size_t>(w);
+          walls_[a] = old[b], wall_force_[a] = old_f[b], wall_normal_[a] = old_n[b];
+        }
+    }
+    for (Pair& q : pairs_) {
+      q.i = where[q.i];
+      q.j = where[q.j];
+      if (q.i > q.j) {
+        const Image back{static_cast<std::int8_t>(-q.image.a), static_cast<std::int8_t>(-q.image.b)};
+        q.h.spring = -domain_.rotate_back(q.image, q.h.spring);
+        std::swap(q.i, q.j);
+        q.image = back;
+      }
+    }
+    std::sort(pairs_.begin(), pairs_.end(), key_less);
+  }
+
+  static bool key_less(const Pair& a, const Pair& b) {
+    if (a.i != b.i) return a.i < b.i;
+    if (a.j != b.j) return a.j < b.j;
+    if (a.image.a != b.image.a) return a.image.a < b.image.a;
+    return a.image.b < b.image.b;
+  }
+
+  void rebuild() {
+    if (rebuilds_ % 16 == 0) sort_particles();
+    ++rebuilds_;
+    const std::size_t n = p.size();
+    // points: the particles, then their ghosts (periodic images near the domain)
+    points_.clear();
+    points_.reserve(n + n / 4);
+    for (std::size_t i = 0; i < n; ++i) points_.push_back({p.position[i], static_cast<std::uint32_t>(i), {}});
+    if (domain_.periodic())
+      for (std::size_t i = 0; i < n; ++i)
+        domain_.for_each_image([&](Image im) {
+          const Vec3 y = domain_.apply(im, p.position[i]);
+          if (domain_.near(y, cutoff_)) points_.push_back({y, static_cast<std::uint32_t>(i), im});
+        });
+    // linked cells
+    Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    for (const auto& q : points_) {
+      lo = {std::min(lo.x, q.x.x), std::min(lo.y, q.x.y), std::min(lo.z, q.x.z)};
+      hi = {std::max(hi.x, q.x.x), std::max(hi.y, q.x.y), std::max(hi.z, q.x.z)};
+    }
+    for (const auto& q : points_)
+      if (!std::isfinite(q.x.x) || !std::isfinite(q.x.y) || !std::isfinite(q.x.z))
+        throw std::runtime_error("bulk: a particle position is not finite at t = " + std::to_string(time) +
+                                 " s (time step too large for the forces, or overlapping input)");
+    const double cell = cutoff_;
+    auto dim = [&](double a, double b) { return std::max<long>(1, static_cast<long>((b - a) / cell) + 1); };
+    const long nx = dim(lo.x, hi.x), ny = dim(lo.y, hi.y), nz = dim(lo.z, hi.z);
+    if (static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz) > 1e8)
+      throw std::runtime_error("bulk: the particles spread over more than 1e8 neighbour cells (particles escaping?)");
+    const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
+    auto cell_of = [&](const Vec3& x) {
+      const long cx = std::min(nx - 1, static_cast<long>((x.x - lo.x) / cell));
+      const long cy = std::min(ny - 1, static_cast<long>((x.y - lo.y) / cell));
+      const long cz = std::min(nz - 1, static_cast<long>((x.z - lo.z) / cell));
+      return (cz * ny + cy) * nx + cx;
+    };
+    cell_start_.assign(ncell + 1, 0);
+    cell_of_point_.resize(points_.size());
+    for (std::size_t k = 0; k < points_.size(); ++k) {
+      cell_of_point_[k] = static_cast<std::uint32_t>(cell_of(points_[k].x));
+      ++cell_start_[cell_of_point_[k] + 1];
+    }
+    for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+    cell_points_.resize(points_.size());
+    {
+      std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+      for (std::size_t k = 0; k < points_.size(); ++k) cell_points_[fill[cell_of_point_[k]]++] = static_cast<std::uint32_t>(k);
+    }
+    // candidate pairs (i < j, glued-glued skipped), sorted by (i, j, image)
+    std::vector<Pair> fresh;
+    fresh.reserve(pairs_.size() + n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = p.position[i];
+      const long c = cell_of_point_[i];
+      const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+      const bool glued_i = p.kind[i] != Kind::mobile;
+      for (long dz = -1; dz <= 1; ++dz) {
+        const long z = cz + dz;
+        if (z < 0 || z >= nz) continue;
+        for (long dy = -1; dy <= 1; ++dy) {
+          const long y = cy + dy;
+          if (y < 0 || y >= ny) continue;
+          for (long dx = -1; dx <= 1; ++dx) {
+            const long x = cx + dx;
+            if (x < 0 || x >= nx) continue;
+            const std::size_t cc = static_cast<std::size_t>((z * ny + y) * nx + x);
+            for (std::uint32_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
+              const auto& q = points_[cell_points_[s]];
+              if (q.index <= i) continue;
+              if (glued_i && p.kind[q.index] != Kind::mobile) continue;
+              const Vec3 r = q.x - xi;
+              const double reach = p.radius[i] + p.radius[q.index] + config.skin;
+              if (dot(r, r) < reach * reach)
+                fresh.push_back({static_cast<std::uint32_t>(i), q.index, q.image, History{model_.far_apart(), {}}});
+            }
+          }
+        }
+      }
+    }
+    std::sort(fresh.begin(), fresh.end(), key_less);
+    // carry the history over (both lists sorted by the same key)
+    std::size_t o = 0;
+    for (Pair& q : fresh) {
+      while (o < pairs_.size() && key_less(pairs_[o], q)) ++o;
+      if (o < pairs_.size() && !key_less(q, pairs_[o])) q.h = pairs_[o].h;
+    }
+    pairs_.swap(fresh);
+    ref_position_ = p.position;
+    pair_force_.assign(pairs_.size(), {});
+    pair_normal_.assign(pairs_.size(), 0.0);
+  }
+
+  // ---- forces ----
+  // One contact, in the frame of its first particle. The law's update and force
+  // (contact/normal_model.hpp) and the Coulomb spring (contact/tangential.hpp).
+  MESOCONTACT_HOT_INLINE void contact_force(const Model& m, History& h, const Vec3& rel, double ai, double aj, const Vec3& vi,
+                            const Vec3& wi, const Vec3& vj, const Vec3& wj, Vec3& f_on_i, Vec3& t_on_i, Vec3& t_on_j,
+                            double& fn_out) const {
+    const double dist = norm(rel);
+    const double d = ai + aj - dist;
+    const Vec3 n = (1.0 / dist) * rel;  // from i to j
+    const Vec3 vrel = vi - vj;
+    const double vn = dot(vrel, n);  // approach velocity dd/dt
+    h.normal = m.update(h.normal, d);
+    const double fn = m.line(h.normal).force(d, vn);
+    Vec3 ft{};
+    const double li = ai - 0.5 * d, lj = aj - 0.5 * d;
+    if (friction_on_ && d > 0.0) {
+      const Vec3 vc = vrel + cross(li * wi + lj * wj, n);
+      const Vec3 vt = vc - dot(vc, n) * n;
+      const auto r = friction_.update(h.spring, n, vt, config.time_step, fn);
+      ft = r.force;
+      h.spring = r.displacement;
+    } else {
+      h.spring = {};
+    }
+    f_on_i = ft - fn * n;
+    const Vec3 nxft = cross(n, ft);
+    t_on_i = li * nxft;
+    t_on_j = lj * nxft;
+    fn_out = fn;
+  }
+
+  // The pairs [begin, end) of one thread. Pairs are sorted by their first particle, whose
+  // force and torque stay in registers until it changes.
+  template <bool Rotating>
+  void pair_range(std::size_t begin, std::size_t end, Vec3* F, Vec3* T, bool adhesive_range) {
+    const Vec3* x = p.position.data();
+    const Vec3* v = p.velocity.data();
+    const Vec3* w = p.spin.data();
+    const double* radius = p.radius.data();
+    std::uint32_t current = begin < end ? pairs_[begin].i : 0;
+    Vec3 f_current{}, t_current{};
+    for (std::size_t k = begin; k < end; ++k) {
+      Pair& q = pairs_[k];
+      if (q.i != current) {
+        F[current] += f_current;
+        T[current] += t_current;
+        f_current = {}, t_current = {};
+        current = q.i;
+      }
+      const Vec3 rel = domain_.apply(q.image, x[q.j]) - x[q.i];
+      const double ai = radius[q.i], aj = radius[q.j];
+      const double sum = ai + aj;
+      if (dot(rel, rel) >= sum * sum && q.h.normal.phase == Model::Phase::apart && !adhesive_range) {
+        q.h.spring = {};
+        pair_force_[k] = {};
+        pair_normal_[k] = 0.0;
+        continue;
+      }
+      Vec3 f, ti, tj;
+      double fn;
+      if constexpr (Rotating) {
+        contact_force(pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], domain_.rotate(q.image, v[q.j]),
+                      domain_.rotate(q.image, w[q.j]), f, ti, tj, fn);
+        F[q.j] -= domain_.rotate_back(q.image, f);
+        T[q.j] += domain_.rotate_back(q.image, tj);
+      } else {
+        contact_force(pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], v[q.j], w[q.j], f, ti, tj, fn);
+        F[q.j] -= f;
+        T[q.j] += tj;
+      }
+      f_current += f;
+      t_current += ti;
+      pair_force_[k] = f;
+      pair_normal_[k] = fn;
+    }
+    if (begin < end) {
+      F[current] += f_current;
+      T[current] += t_current;
+    }
+  }
+
+  // Forces of one step. Pairs are split into `threads` contiguous ranges; each thread adds
+  // its pairs' forces into its own accumulator (thread 0: force_/torque_ directly), then the
+  // accumulators are summed in thread order: identical results for a given thread count.
+  void compute_forces() {
+    const std::size_t np = pairs_.size(), n = p.size();
+    const bool adhesive_range = model_.adhesion().active();
+    const int nthreads = std::max(1, std::min<int>(threads(), static_cast<int>(np / 256 + 1)));
+    if (accumulators_.size() < static_cast<std::size_t>(nthreads - 1)) accumulators_.resize(static_cast<std::size_t>(nthreads - 1));
+#pragma omp parallel num_threads(nthreads)
+    {
+      const int t = omp_get_thread_num();
+      const int nt = omp_get_num_threads();
+      std::vector<Vec3>& F = t == 0 ? force_ : accumulators_[static_cast<std::size_t>(t - 1)].force;
+      std::vector<Vec3>& T = t == 0 ? torque_ : accumulators_[static_cast<std::size_t>(t - 1)].torque;
+      F.assign(n, {});
+      T.assign(n, {});
+      const std::size_t begin = np * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+      const std::size_t end = np * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+      if (domain_.rotating_images()) pair_range<true>(begin, end, F.data(), T.data(), adhesive_range);
+      else pair_range<false>(begin, end, F.data(), T.data(), adhesive_range);
+    }
+    const int nw = wall_count();
+    const double omega = config.geometry.rotation_rate;
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads()))
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 f = force_[i], t = torque_[i];
+      for (int a = 0; a + 1 < nthreads; ++a) {
+        f += accumulators_[static_cast<std::size_t>(a)].force[i];
+        t += accumulators_[static_cast<std::size_t>(a)].torque[i];
+      }
+      if (p.kind[i] == Kind::mobile)
+        for (int w = 0; w < nw; ++w) {
+          const std::size_t slot = i * kWalls + static_cast<std::size_t>(w);
+          History& h = walls_[slot];
+          Vec3 nrm;
+          const double d = wall_overlap(i, w, nrm);
+          if (d <= 0.0 && h.normal.phase == Model::Phase::apart && !adhesive_range) {
+            h.spring = {};
+            wall_force_[slot] = {};
+            wall_normal_[slot] = 0.0;
+            continue;
+          }
+          const double a = p.radius[i];
+          // the wall as a body: contact point velocity, no spin, infinite radius
+          const Vec3 xc = p.position[i] + (a - 0.5 * d) * nrm;
+          const Vec3 vw = wall_rotates(w, xc) ? Vec3{-omega * xc.y, omega * xc.x, 0.0} : Vec3{};
+          const Vec3 rel = (a - d) * nrm;  // to the mirror point: dist = a - d, so a + 0 - dist = d
+          Vec3 fw, ti, tj;
+          double fn;
+          contact_force(wall_model(i), h, rel, a, 0.0, p.velocity[i], p.spin[i], vw, {}, fw, ti, tj, fn);
+          f += fw;
+          t += ti;
+          wall_force_[slot] = fw;
+          wall_normal_[slot] = fn;
+        }
+      force_[i] = f;
+      torque_[i] = t;
+    }
+  }
+  void compute_forces_only() {
+    // Re-evaluates forces without advancing the histories (after set_velocities).
+    auto pairs = pairs_;
+    auto walls = walls_;
+    compute_forces();
+    for (std::size_t k = 0; k < pairs_.size(); ++k) pairs_[k].h = pairs[k].h;
+    walls_ = walls;
+  }
+
+  template <class T>
+  static void write_pod(std::FILE* f, const T& x) {
+    if (std::fwrite(&x, sizeof(T), 1, f) != 1) throw std::runtime_error("bulk: checkpoint write failed");
+  }
+  template <class T>
+  static void read_pod(std::FILE* f, T& x) {
+    if (std::fread(&x, sizeof(T), 1, f) != 1) throw std::runtime_error("bulk: checkpoint truncated");
+  }
+  template <class T>
+  static void write_vec(std::FILE* f, const std::vector<T>& v) {
+    const std::uint64_t n = v.size();
+    write_pod(f, n);
+    if (n && std::fwrite(v.data(), sizeof(T), n, f) != n) throw std::runtime_error("bulk: checkpoint write failed");
+  }
+  template <class T>
+  static void read_vec(std::FILE* f, std::vector<T>& v) {
+    std::uint64_t n = 0;
+    read_pod(f, n);
+    if (n > (1ull << 34)) throw std::runtime_error("bulk: checkpoint corrupt (array length)");
+    v.resize(n);
+    if (n && std::fread(v.data(), sizeof(T), n, f) != n) throw std::runtime_error("bulk: checkpoint truncated");
+  }
+
+  Model model_;
+  Domain domain_;
+  CoulombFriction friction_{};
+  bool friction_on_ = true;
+  double max_radius_ = 0, cutoff_ = 0;
+  std::vector<double> mass_, inv_mass_, inv_inertia_;
+  std::vector<Vec3> force_, torque_, ref_position_;
+  std::vector<Pair> pairs_;
+  std::vector<Vec3> pair_force_;  // force on the first particle, in its frame, last step
+  std::vector<Accumulator> accumulators_;  // threads 1.. of compute_forces
+  std::vector<double> pair_normal_;
+  std::vector<History> walls_;
+  std::vector<Vec3> wall_force_ = {};
+  std::vector<double> wall_normal_ = {};
+  std::vector<Image> wrapped_;
+  std::size_t rebuilds_ = 0;
+  // rebuild scratch
+  struct PointT {
+    Vec3 x;
+    std::uint32_t index;
+    Image image;
+  };
+  std::vector<PointT> points_;
+  std::vector<std::uint32_t> cell_start_, cell_of_point_, cell_points_;
+
+};
+
+}  // namespace mesocontact::bulk::detail

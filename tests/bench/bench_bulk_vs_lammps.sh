@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Bulk DEM against LAMMPS on the same problem, same session (not a test).
+#   tests/bench/bench_bulk_vs_lammps.sh [STEPS=20000] [REPS=3] [WORKDIR=/tmp/mesocontact-lammps]
+# Needs Debian's lammps (and openmpi-bin for 2 ranks) and a build (build/tests/bench_bulk).
+# Settles the two packings with ../shared/bench/lammps/in.settle once (about 3 min each),
+# then alternates LAMMPS (gran/hooke/history and pair granular, 1 and 2 MPI ranks) and
+# mesocontact (1 and 2 threads) on the same settled_mu*.data, REPS times, and prints
+# medians and ratios. Also the cost per particle-step from 1e3 to 9e4 particles.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+steps=${1:-20000}; reps=${2:-3}; work=${3:-/tmp/mesocontact-lammps}
+src="$root/../shared/bench/lammps"
+bench="$root/build/tests/bench_bulk"
+mkdir -p "$work" && cp -n "$src"/* "$work"/ 2>/dev/null || true
+chmod u+w "$work"/*
+cd "$work"
+for mu in 0.01 0.5; do
+  [ -f settled_mu$mu.data ] || lmp -in in.settle -var mu $mu -var model hooke -log settle_$mu.log -screen none
+done
+export OMP_NUM_THREADS=1
+out=results.txt; : > $out
+lammps_rate() {  # model mu ranks -> particle-steps/s of the timed run
+  local log=run_$1_$2_$3.log
+  if [ "$3" = 1 ]; then lmp -in in.bench -var model $1 -var mu $2 -var nsteps $steps -log $log -screen none
+  else mpirun --allow-run-as-root -np $3 lmp -in in.bench -var model $1 -var mu $2 -var nsteps $steps -log $log -screen none; fi
+  grep "^Loop time of" $log | tail -1 | awk '{print $(NF-1)*$9/$4}'
+}
+for rep in $(seq 1 $reps); do
+  for mu in 0.01 0.5; do
+    for n in 1 2; do
+      echo "lammps hooke $mu $n $(lammps_rate hooke $mu $n)" >> $out
+      echo "lammps granular $mu $n $(lammps_rate granular $mu $n)" >> $out
+      echo "mesocontact spring-dashpot $mu $n $("$bench" settled_mu$mu.data $mu $steps $n | sed 's/.*particle_steps_per_s=\([^ ]*\).*/\1/')" >> $out
+    done
+  done
+done
+echo "scaling (mu 0.5, 1 thread, 2000 steps):" >> $out
+for spec in "1 0.0025" "1 0" "2 0" "3 0"; do
+  set -- $spec
+  "$bench" settled_mu0.5.data 0.5 2000 1 $1 $2 >> $out
+done
+python3 - "$out" <<'PY'
+import sys, statistics as st, collections
+rows = collections.defaultdict(list)
+for line in open(sys.argv[1]):
+    f = line.split()
+    if len(f) == 4 and f[0] in ("lammps", "mesocontact"):
+        rows[(f[0], f[1], f[2], f[3])].append(float(f[3 + 1 - 1 + 1 - 1]) if False else float(f[-1]))
+med = {k: st.median(v) for k, v in rows.items()}
+print("median particle-steps/s (%d reps):" % max(len(v) for v in rows.values()))
+for k in sorted(med):
+    print("  %-12s %-14s mu=%-5s ranks/threads=%s  %.3e" % (k[0], k[1], k[2], k[3], med[k]))
+for mu in ("0.01", "0.5"):
+    m1, m2 = med[("mesocontact", "spring-dashpot", mu, "1")], med[("mesocontact", "spring-dashpot", mu, "2")]
+    h1, h2 = med[("lammps", "hooke", mu, "1")], med[("lammps", "hooke", mu, "2")]
+    g1 = med[("lammps", "granular", mu, "1")]
+    print(f"mu={mu}: 1 thread / LAMMPS hooke 1 rank = {m1/h1:.2f}, / granular 1 rank = {m1/g1:.2f}; "
+          f"2 threads / hooke 2 ranks = {m2/h2:.2f}; 2 threads / 1 thread = {m2/m1:.2f}")
+for line in open(sys.argv[1]):
+    if line.startswith("mesocontact N="):
+        f = dict(x.split("=") for x in line.split()[1:])
+        print(f"  N = {f['N']:>6s}: {f['ns_per_particle_step']} ns per particle-step")
+PY

@@ -28,3 +28,6 @@ endif()
 # The bulk benchmark against LAMMPS (tests/bench/bench_bulk_vs_lammps.sh runs both).
 add_executable(bench_bulk bench/bench_bulk.cpp)
 target_link_libraries(bench_bulk PRIVATE mesocontact::bulk)
+add_executable(test_bulk unit/test_bulk.cpp)
+target_link_libraries(test_bulk PRIVATE mesocontact::bulk mesocontact::collision mesocontact::analytics)
+add_test(NAME test_bulk COMMAND test_bulk --log_level=message)

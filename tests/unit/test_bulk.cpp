@@ -1,0 +1,341 @@
+// The bulk DEM: conservation laws, a single collision against collision/, the
+// periodic wedge, restart bit-identity, input checks, and the ci preset's shear band.
+#define BOOST_TEST_MODULE bulk
+#include <boost/test/included/unit_test.hpp>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <random>
+
+#include "mesocontact/bulk/ring_shear.hpp"
+#include "mesocontact/bulk/simulation.hpp"
+#include "support.hpp"
+
+using namespace mesocontact;
+using bulk::Config;
+using bulk::ContactLaw;
+using bulk::Geometry;
+using bulk::Kind;
+using bulk::Particles;
+using bulk::Simulation;
+using bulk::Vec3;
+
+namespace {
+
+constexpr double kA = 1.1e-3, kRho = 2000.0;
+
+double mass(double a) { return 4.0 / 3.0 * std::numbers::pi * a * a * a * kRho; }
+
+// A loose random cluster of n spheres in a box of side L around c, radii in [0.8, 1.2] a,
+// with overlaps of at most 2% of a radius (so contacts start at once), random velocities.
+Particles cluster(int n, double L, Vec3 c, std::uint64_t seed, double speed = 0.05) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  Particles p;
+  for (int tries = 0; static_cast<int>(p.size()) < n && tries < 100000; ++tries) {
+    const double a = kA * (1.0 + 0.4 * u(g));
+    const Vec3 x{c.x + L * u(g), c.y + L * u(g), c.z + L * u(g)};
+    bool ok = true;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (norm(p.position[k] - x) < p.radius[k] + a - 0.02 * kA) ok = false;
+    if (ok) p.add(x, a, kRho, Kind::mobile, {speed * u(g), speed * u(g), speed * u(g)}, {50 * u(g), 50 * u(g), 50 * u(g)});
+  }
+  return p;
+}
+
+Config open_config(double k, double gamma, double kt, double mu) {
+  Config c;
+  c.law.normal = ContactLaw::Normal::spring_dashpot;
+  c.law.stiffness = k;
+  c.law.normal_viscosity = gamma;
+  c.law.tangential_stiffness = kt;
+  c.law.tangential_viscosity = gamma / 4;
+  c.law.friction = mu;
+  c.gravity = {0, 0, 0};
+  const double tc = std::numbers::pi * std::sqrt(mass(0.6 * kA) / 2 / k);  // lightest pair
+  c.time_step = tc / 50;
+  return c;
+}
+
+double total_energy(const Simulation& s) {
+  const auto e = s.energies();
+  return e.kinetic + e.elastic + e.gravitational;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(undamped_frictionless_packet_conserves_energy_at_second_order) {
+  // Max |E(t) - E(0)| / E(0) over the run, at dt and dt/2: bounded, and falling ~4x.
+  double drift[2];
+  for (int refine = 0; refine < 2; ++refine) {
+    Config c = open_config(100.0, 0.0, 0.0, 0.0);
+    c.time_step /= (refine + 1);
+    Simulation s(c, cluster(60, 6 * kA, {0, 0, 0}, 3, 0.1));
+    const double e0 = total_energy(s);
+    double worst = 0;
+    for (int k = 0; k < 40; ++k) {
+      s.step(50 * (refine + 1));
+      worst = std::max(worst, std::fabs(total_energy(s) - e0) / e0);
+    }
+    drift[refine] = worst;
+    BOOST_TEST_MESSAGE("dt/" << refine + 1 << ": max relative energy error " << worst);
+  }
+  BOOST_TEST(drift[0] < 2e-3);
+  BOOST_TEST(drift[0] / drift[1] > 2.8);  // second order: 4 in theory (3.0 measured), first order would give 2
+}
+
+BOOST_AUTO_TEST_CASE(momentum_and_angular_momentum_are_conserved_with_friction_and_damping) {
+  Config c = open_config(100.0, 0.002, 200.0 / 7.0, 0.5);
+  Simulation s(c, cluster(80, 7 * kA, {0.01, -0.02, 0.005}, 5, 0.1));
+  const Vec3 p0 = s.momentum(), l0 = s.angular_momentum();
+  double scale_p = 0, scale_l = 0;
+  for (std::size_t i = 0; i < s.particles().size(); ++i) {
+    scale_p += mass(s.particles().radius[i]) * norm(s.particles().velocity[i]);
+    scale_l += mass(s.particles().radius[i]) * norm(s.particles().position[i]) * norm(s.particles().velocity[i]);
+  }
+  s.step(2000);
+  BOOST_TEST(s.contacts().size() > 0u);
+  BOOST_TEST(norm(s.momentum() - p0) < 1e-13 * scale_p);
+  BOOST_TEST(norm(s.angular_momentum() - l0) < 1e-11 * scale_l);
+}
+
+BOOST_AUTO_TEST_CASE(a_bulk_collision_reproduces_the_collision_module) {
+  // Two spheres head-on in open space at dt = t_c/50 of the stiffest branch.
+  const auto pair = contact::Pair::equal_spheres(kA, kRho);
+  struct Case {
+    const char* name;
+    ContactLaw law;
+    contact::LudingModel luding;
+    bool is_luding;
+  };
+  ContactLaw sd;
+  sd.stiffness = 100, sd.normal_viscosity = 0.002, sd.tangential_stiffness = 0, sd.friction = 0;
+  ContactLaw lud = sd;
+  lud.normal = ContactLaw::Normal::luding;
+  lud.stiffness = 1e2, lud.limit_stiffness = 5e2, lud.adhesive_stiffness = 1e2, lud.plasticity_depth = 0.05;
+  lud.normal_viscosity = 0.0;
+  const contact::LudingModel luding(contact::Luding({1e2, 5e2, 1e2, 0.05}, kA), 0.0);
+  const contact::SpringDashpotModel spring(contact::LinearSpringDashpot(100.0), 0.002);
+  const double vp = analytics::plastic_limit_velocity(luding.elastic(), pair);
+  struct Run {
+    const char* name;
+    ContactLaw law;
+    double v, k_stiff;
+  };
+  for (const Run& r : {Run{"spring-dashpot", sd, 0.1, 100.0}, Run{"Luding chi=0.3", lud, 0.3 * vp, 500.0},
+                       Run{"Luding chi=2", lud, 2.0 * vp, 500.0}}) {
+    Config c;
+    c.law = r.law;
+    c.gravity = {0, 0, 0};
+    c.time_step = std::numbers::pi * std::sqrt(pair.reduced_mass / r.k_stiff) / 50.0;
+    Particles p;
+    const double gap = 0.37 * r.v * c.time_step;  // first contact inside a step
+    p.add({-kA - gap / 2, 0, 0}, kA, kRho, Kind::mobile, {r.v / 2, 0, 0});
+    p.add({kA + gap / 2, 0, 0}, kA, kRho, Kind::mobile, {-r.v / 2, 0, 0});
+    Simulation s(c, p);
+    for (int k = 0; k < 100000; ++k) {
+      s.step(1);
+      const auto& q = s.particles();
+      if (norm(q.position[1] - q.position[0]) > 2 * kA + 2 * gap && k > 10) break;
+    }
+    const auto& q = s.particles();
+    const double e_bulk = (q.velocity[1].x - q.velocity[0].x) / r.v;
+    collision::Options exact;
+    exact.method = collision::Method::exact;
+    collision::Options verlet;
+    verlet.method = collision::Method::verlet;
+    verlet.dt = c.time_step;
+    verlet.phase = 0.63;
+    const bool is_sd = r.law.normal == ContactLaw::Normal::spring_dashpot;
+    const auto ex = is_sd ? collision::collide(spring, pair, r.v, exact) : collision::collide(luding, pair, r.v, exact);
+    const auto vv = is_sd ? collision::collide(spring, pair, r.v, verlet) : collision::collide(luding, pair, r.v, verlet);
+    BOOST_TEST_MESSAGE(r.name << ": e bulk " << e_bulk << ", exact " << ex.e << ", collision verlet " << vv.e);
+    BOOST_TEST(std::fabs(e_bulk - ex.e) < 1e-3, r.name << ": bulk " << e_bulk << " exact " << ex.e);
+    BOOST_TEST(std::fabs(e_bulk - vv.e) < 1e-3, r.name);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_periodic_wedge_is_invariant_under_moving_the_seam) {
+  // The same cluster, once straddling the seam phi = 0 and once rotated to mid-wedge:
+  // everything invariant under rotation about z must agree.
+  Geometry g;
+  g.kind = Geometry::Kind::ring;
+  g.inner_radius = 0.02, g.outer_radius = 0.2, g.split_radius = 0.1;
+  g.wedge_angle = 30.0 * std::numbers::pi / 180.0;
+  g.walls = false;
+  Config c = open_config(100.0, 0.002, 200.0 / 7.0, 0.5);
+  c.geometry = g;
+  const Particles base = cluster(70, 6 * kA, {0.05, 0.0, 0.01}, 9, 0.1);
+  auto rotated = [&](double angle) {
+    Particles p = base;
+    const double co = std::cos(angle), si = std::sin(angle);
+    auto rot = [&](Vec3 v) { return Vec3{co * v.x - si * v.y, si * v.x + co * v.y, v.z}; };
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.position[i] = rot(p.position[i]), p.velocity[i] = rot(p.velocity[i]), p.spin[i] = rot(p.spin[i]);
+    return p;
+  };
+  Simulation seam(c, base), middle(c, rotated(0.5 * g.wedge_angle));
+  seam.step(3000);
+  middle.step(3000);
+  BOOST_TEST(seam.contacts().size() == middle.contacts().size());
+  const auto& a = seam.particles();
+  const auto& b = middle.particles();
+  std::vector<std::size_t> at_a(a.size()), at_b(b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) at_a[a.id[i]] = i, at_b[b.id[i]] = i;
+  double worst = 0;
+  for (std::size_t id = 0; id < a.size(); ++id) {
+    const std::size_t i = at_a[id], j = at_b[id];
+    worst = std::max({worst, std::fabs(std::hypot(a.position[i].x, a.position[i].y) - std::hypot(b.position[j].x, b.position[j].y)),
+                      std::fabs(a.position[i].z - b.position[j].z)});
+    worst = std::max({worst, 1e-3 * std::fabs(norm(a.velocity[i]) - norm(b.velocity[j])),
+                      1e-5 * std::fabs(norm(a.spin[i]) - norm(b.spin[j])), 1e-3 * std::fabs(a.spin[i].z - b.spin[j].z)});
+  }
+  BOOST_TEST_MESSAGE("largest difference (m, or scaled velocities) " << worst);
+  BOOST_TEST(worst < 1e-9);
+  BOOST_TEST(std::fabs(seam.energies().elastic - middle.energies().elastic) <= 1e-8 * middle.energies().elastic);
+}
+
+BOOST_AUTO_TEST_CASE(glued_particles_rotate_rigidly_across_the_seam) {
+  auto s = bulk::preset("ci");
+  s.settle_time = 0;
+  Particles p = bulk::fill(s);
+  Config c;
+  c.law = s.law;
+  c.geometry = s.geometry;
+  c.time_step = s.time_step;
+  c.geometry.rotation_rate = 2 * std::numbers::pi * 2.0;  // fast: many seam crossings
+  Simulation sim(c, p);
+  auto invariants = [](const Particles& q) {
+    std::vector<std::array<double, 2>> out(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) out[q.id[i]] = {std::hypot(q.position[i].x, q.position[i].y), q.position[i].z};
+    return out;
+  };
+  const auto before = invariants(sim.particles());
+  sim.step(10000);  // 0.2 s: 0.4 turns, each rotating particle crosses the 20 deg seam 7 times
+  const auto after = invariants(sim.particles());
+  double worst = 0;
+  for (std::size_t id = 0; id < p.size(); ++id)
+    if (p.kind[id] == Kind::glued_rotating)
+      worst = std::max({worst, std::fabs(before[id][0] - after[id][0]), std::fabs(before[id][1] - after[id][1])});
+    else if (p.kind[id] == Kind::glued_fixed)
+      worst = std::max({worst, std::fabs(before[id][0] - after[id][0]), std::fabs(before[id][1] - after[id][1])});
+  BOOST_TEST(worst < 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(restart_continues_bit_identically) {
+  auto s = bulk::preset("ci");
+  Config c;
+  c.law = s.law;
+  c.geometry = s.geometry;  // rotating, so springs and images cross the seam
+  c.time_step = s.time_step;
+  c.threads = 2;
+  const auto path = (std::filesystem::temp_directory_path() / "mesocontact_restart_test.bin").string();
+  Simulation a(c, bulk::fill(s));
+  a.step(4000);
+  a.save(path);
+  a.step(3000);
+  Simulation b = Simulation::load(path);
+  b.step(3000);
+  BOOST_TEST(a.steps() == b.steps());
+  BOOST_TEST(a.time() == b.time());
+  const auto& x = a.particles();
+  const auto& y = b.particles();
+  bool same = x.size() == y.size();
+  for (std::size_t i = 0; same && i < x.size(); ++i)
+    same = x.id[i] == y.id[i] && x.position[i].x == y.position[i].x && x.position[i].y == y.position[i].y &&
+           x.position[i].z == y.position[i].z && x.velocity[i].x == y.velocity[i].x && x.spin[i].z == y.spin[i].z;
+  BOOST_TEST(same);
+  const auto ca = a.contacts(), cb = b.contacts();
+  BOOST_TEST(ca.size() == cb.size());
+  for (std::size_t k = 0; k < std::min(ca.size(), cb.size()); ++k)
+    if (ca[k].force.x != cb[k].force.x || ca[k].overlap != cb[k].overlap) {
+      BOOST_TEST(false, "contact " << k << " differs");
+      break;
+    }
+  std::filesystem::remove(path);
+}
+
+BOOST_AUTO_TEST_CASE(results_do_not_depend_on_the_thread_count_for_a_given_count) {
+  auto s = bulk::preset("ci");
+  Config c;
+  c.law = s.law;
+  c.geometry = s.geometry;
+  c.time_step = s.time_step;
+  const Particles p = bulk::fill(s);
+  c.threads = 2;
+  Simulation a(c, p), b(c, p);
+  a.step(2000);
+  b.step(2000);
+  BOOST_TEST(a.particles().position[7].x == b.particles().position[7].x);
+  BOOST_TEST(a.energies().kinetic == b.energies().kinetic);
+}
+
+BOOST_AUTO_TEST_CASE(bad_input_is_refused_with_a_reason) {
+  Config c = open_config(100.0, 0.002, 0.0, 0.0);
+  const Particles p = cluster(5, 5 * kA, {0, 0, 0}, 1);
+  auto refused = [&](Config cc, Particles pp, const std::string& words) {
+    try {
+      Simulation s(cc, pp);
+    } catch (const std::invalid_argument& e) {
+      const bool ok = std::string(e.what()).find(words) != std::string::npos;
+      BOOST_TEST(ok, e.what());
+      return;
+    }
+    BOOST_TEST(false, "accepted: " << words);
+  };
+  Config big = c;
+  big.time_step *= 10;  // t_c/5 of the lightest possible pair: above t_c/10 of the lightest one present
+  refused(big, p, "exceeds t_c/10");
+  Particles bad = p;
+  bad.radius[2] = -1;
+  refused(c, bad, "radius of particle 2");
+  bad = p;
+  bad.position[1].x = NAN;
+  refused(c, bad, "non-finite");
+  Config fr = c;
+  fr.law.friction = 0.3;
+  refused(fr, p, "tangential_stiffness");
+  Config lud = c;
+  lud.law.normal = ContactLaw::Normal::luding;
+  lud.law.limit_stiffness = 50;  // below k1
+  refused(lud, p, "limit_stiffness");
+  Config thin = c;
+  thin.geometry.kind = Geometry::Kind::ring;
+  thin.geometry.wedge_angle = 0.01;
+  refused(thin, p, "too thin");
+  BOOST_CHECK_THROW(bulk::preset("huge"), std::invalid_argument);
+  BOOST_CHECK_THROW(Simulation::load("/nonexistent/checkpoint.bin"), std::runtime_error);
+}
+
+BOOST_AUTO_TEST_CASE(the_ci_preset_shears_at_the_split) {
+  const auto s = bulk::preset("ci");
+  bulk::RunOptions o;
+  o.output_dir = (std::filesystem::temp_directory_path() / "mesocontact_ci_preset").string();
+  o.quiet = true;
+  o.vtk = false;
+  o.handle_signals = false;
+  const auto r = bulk::run(s, o);
+  // omega(r) = <v_phi>/(r Omega): ~0 inside, ~1 outside, steepest near R_s.
+  std::vector<double> rs, om;
+  for (std::size_t k = 0; k < r.r.size(); ++k)
+    if (std::isfinite(r.omega[k])) rs.push_back(r.r[k]), om.push_back(r.omega[k]);
+  BOOST_REQUIRE(rs.size() > 10u);
+  double best = -1, at = 0;
+  for (std::size_t k = 2; k + 2 < rs.size(); ++k) {
+    const double slope = (om[k + 2] - om[k - 2]) / (rs[k + 2] - rs[k - 2]);  // smoothed gradient
+    if (slope > best) best = slope, at = rs[k];
+  }
+  double inner = 0, outer = 0;
+  int ni = 0, no = 0;
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    if (rs[k] < s.geometry.split_radius - 0.02) inner += om[k], ++ni;
+    if (rs[k] > s.geometry.split_radius + 0.012) outer += om[k], ++no;
+  }
+  BOOST_TEST_MESSAGE("shear-rate maximum at r = " << at << " m (split at " << s.geometry.split_radius
+                                                  << "), inner omega " << inner / ni << ", outer " << outer / no);
+  BOOST_TEST(std::fabs(at - s.geometry.split_radius) < 0.012);
+  BOOST_TEST(inner / ni < 0.3);
+  BOOST_TEST(outer / no > 0.75);
+  std::filesystem::remove_all(o.output_dir);
+}

@@ -203,6 +203,8 @@ auto vec(F f) {
 
 }  // namespace
 
+void bind_bulk(py::module_& root);  // bulk.cpp
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "mesocontact compiled core: contact laws, binary collisions (CVODE / exact / Verlet), closed forms.";
 
@@ -494,5 +496,6 @@ d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). ValueError where the pair does not st
   a.def("time_step", vec([](double k, double mr, double steps) { return analytics::time_step(k, mr, steps); }), "k"_a,
         "reduced_mass"_a, "steps_per_contact"_a = 50.0, "t_c/steps with t_c = pi sqrt(m_r/k) [s]");
 
+  bind_bulk(m);
   m.attr("__version__") = "0.1.0";
 }

@@ -3,6 +3,7 @@
   figures   the chapter-3 figures (PNG + CSV), numerics and closed forms overlaid,
             and the largest differences between them
   sweep     a restitution sweep of your own law, from flags or a TOML/JSON config
+  ringshear the split-bottom ring shear cell (bulk DEM): ringshear --preset demo, --help
 
 Config file (TOML shown; JSON with the same keys works too):
 
@@ -179,14 +180,23 @@ def _sweep(args):
 
 
 def _ringshear(args):
-    try:
-        from . import bulk
-    except ImportError as e:
-        raise ValueError(f"the bulk engine is not available in this build ({e})") from None
+    from . import bulk
+
     return bulk.main(args.rest)
 
 
 def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["ringshear"]:  # its own parser (bulk.main), flags passed through
+        try:
+            from . import bulk
+
+            return bulk.main(argv[1:])
+        except SystemExit as e:  # argparse: --help or a usage error
+            return e.code if isinstance(e.code, int) else 2
+        except (ValueError, OSError, RuntimeError) as e:
+            print(f"mesocontact ringshear: error: {e}", file=sys.stderr)
+            return 2
     ap = argparse.ArgumentParser(prog="mesocontact", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)

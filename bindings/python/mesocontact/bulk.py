@@ -1,0 +1,164 @@
+"""The bulk DEM and the split-bottom ring shear cell (spec ring-shear.md).
+
+    >>> from mesocontact import bulk
+    >>> setup = bulk.preset("ci")             # or "demo", "thesis", "quarter"; print(setup.why)
+    >>> summary = bulk.run(setup, "out-ci", quiet=True)
+    >>> summary["r"], summary["omega"]       # omega = <v_phi>/(r Omega) across the cell
+
+The engine takes its forces from the contact laws of mesocontact (the same C++
+definitions the collision integrators use). Simulation gives numpy copies of the
+particle arrays; read_snapshot reads the binary snapshots that run() writes.
+"""
+import argparse
+import os
+import sys
+
+import numpy as np
+
+from ._core.bulk import ContactLaw, Geometry, RingShear, Simulation, preset, preset_names, run  # noqa: F401
+
+__all__ = ["ContactLaw", "Geometry", "RingShear", "Simulation", "preset", "preset_names", "run", "read_snapshot",
+           "angular_velocity_profile", "plot_profile", "plot_snapshot", "main"]
+
+_PARTICLE = np.dtype([("position", "<f8", 3), ("velocity", "<f8", 3), ("spin", "<f8", 3), ("radius", "<f8"),
+                      ("density", "<f8"), ("kind", "u1")])
+_CONTACT = np.dtype([("first", "<i8"), ("second", "<i8"), ("force", "<f8", 3), ("branch", "<f8", 3),
+                     ("overlap", "<f8"), ("normal_force", "<f8")])
+
+
+def read_snapshot(path):
+    """A snapshot written by Simulation.write_snapshot / run(): a dict with time, rotation_rate,
+    particles (structured array: position, velocity, spin, radius, density, kind) and contacts
+    (first, second, force on first, branch vector first->second, overlap, normal_force; walls as
+    second = -1 floor, -2 inner cylinder, -3 outer cylinder). Layout: bulk/README.md."""
+    with open(path, "rb") as f:
+        head = f.read(8 + 4 + 8 + 8 + 8 + 8)
+        if len(head) < 44 or head[:8] != b"MESOSNAP":
+            raise ValueError(f"{path} is not a mesocontact snapshot")
+        version = int(np.frombuffer(head[8:12], "<u4")[0])
+        if version != 1:
+            raise ValueError(f"{path}: snapshot version {version} is not supported")
+        t, omega = np.frombuffer(head[12:28], "<f8")
+        n, nc = np.frombuffer(head[28:44], "<u8")
+        particles = np.fromfile(f, dtype=_PARTICLE, count=int(n))
+        contacts = np.fromfile(f, dtype=_CONTACT, count=int(nc))
+    if len(particles) != n or len(contacts) != nc:
+        raise ValueError(f"{path} is truncated")
+    return {"time": float(t), "rotation_rate": float(omega), "particles": particles, "contacts": contacts}
+
+
+def angular_velocity_profile(snapshots, r_edges, z_range=None):
+    """omega(r) = <v_phi>/(r Omega) of the mobile particles over snapshot dicts (read_snapshot),
+    binned in r (edges [m]); z_range=(z0, z1) restricts the heights. Returns (r_centres, omega)."""
+    r_edges = np.asarray(r_edges, float)
+    s = np.zeros(len(r_edges) - 1)
+    c = np.zeros(len(r_edges) - 1)
+    omega = None
+    for snap in snapshots:
+        p = snap["particles"]
+        p = p[p["kind"] == 0]
+        x, v = p["position"], p["velocity"]
+        if z_range is not None:
+            keep = (x[:, 2] >= z_range[0]) & (x[:, 2] < z_range[1])
+            x, v = x[keep], v[keep]
+        r = np.hypot(x[:, 0], x[:, 1])
+        vphi = (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0]) / r
+        b = np.digitize(r, r_edges) - 1
+        ok = (b >= 0) & (b < len(s))
+        np.add.at(s, b[ok], vphi[ok])
+        np.add.at(c, b[ok], 1)
+        omega = snap["rotation_rate"]
+    rc = 0.5 * (r_edges[1:] + r_edges[:-1])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return rc, s / c / (rc * (omega if omega else 1.0))
+
+
+def plot_profile(r, omega, split_radius, path, title=""):
+    """A PNG of omega(r) with the split marked and an erf fit (eq. 2.1) when SciPy is there."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    r, omega = np.asarray(r), np.asarray(omega)
+    ok = np.isfinite(omega)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(r[ok] * 1e3, omega[ok], "ko", ms=4, label="DEM, all heights")
+    try:
+        import warnings
+
+        from scipy.optimize import OptimizeWarning, curve_fit
+        from scipy.special import erf
+
+        f = lambda x, a1, a2, rc, w: a1 + a2 * erf((x - rc) / w)  # noqa: E731
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", OptimizeWarning)
+            popt, _ = curve_fit(f, r[ok], omega[ok], p0=(0.5, 0.5, split_radius, 0.01))
+        xx = np.linspace(r[ok].min(), r[ok].max(), 300)
+        ax.plot(xx * 1e3, f(xx, *popt), "b-", label=f"erf fit: R_c = {popt[2]*1e3:.1f} mm, W = {abs(popt[3])*1e3:.1f} mm")
+    except Exception:  # noqa: BLE001 - the fit is decoration; the data are plotted regardless
+        pass
+    ax.axvline(split_radius * 1e3, color="r", lw=0.8, label="split R_s")
+    ax.set_xlabel("r [mm]")
+    ax.set_ylabel("omega = <v_phi> / (r Omega)")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="mesocontact ringshear",
+                                 description="Split-bottom ring shear: settle a preset's filling, then shear it.")
+    ap.add_argument("--preset", default="demo", choices=preset_names())
+    ap.add_argument("--out", help="output folder (default ringshear-<preset>)")
+    ap.add_argument("--time", type=float, default=-1.0, help="seconds of shearing (default: the preset's)")
+    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--resume", default="", help="continue from a checkpoint")
+    ap.add_argument("--no-vtk", action="store_true")
+    ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--list", action="store_true", help="print the presets and their reasons")
+    a = ap.parse_args(argv)
+    if a.list:
+        for n in preset_names():
+            print(f"{n}: {preset(n).why}\n")
+        return 0
+    setup = preset(a.preset)
+    out = a.out or f"ringshear-{a.preset}"
+    s = run(setup, out, run_time=a.time, threads=a.threads, vtk=not a.no_vtk, resume=a.resume, quiet=a.quiet)
+    plot_profile(s["r"], s["omega"], setup.geometry.split_radius, os.path.join(out, "profile.png"),
+                 f"preset {a.preset}: scaled angular velocity, second half of the shearing")
+    print(f"{'stopped' if s['interrupted'] else 'done'}: t = {s['simulated_time']:.4g} s, {s['steps']} steps, "
+          f"{s['particle_steps_per_second']:.3g} particle-steps/s; {out}/profile.png, {out}/profile.csv, "
+          f"checkpoint {s['checkpoint']}")
+    return 130 if s["interrupted"] else 0
+
+
+def plot_snapshot(snapshot, path, title=""):
+    """Top view (x, y) and the (r, z) cross-section of a snapshot, coloured by the scaled
+    angular velocity v_phi/(r Omega) of each particle (glued particles grey)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    p = snapshot["particles"]
+    x, v = p["position"], p["velocity"]
+    r = np.hypot(x[:, 0], x[:, 1])
+    om = snapshot["rotation_rate"] or 1.0
+    w = (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0]) / r ** 2 / om
+    mobile = p["kind"] == 0
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1, 1.3]})
+    s = (p["radius"] / p["radius"].max()) ** 2 * 6
+    a.scatter(x[~mobile, 0] * 1e3, x[~mobile, 1] * 1e3, s=s[~mobile], c="0.7")
+    sc = a.scatter(x[mobile, 0] * 1e3, x[mobile, 1] * 1e3, s=s[mobile], c=w[mobile], cmap="viridis", vmin=0, vmax=1)
+    a.set_aspect("equal")
+    a.set_xlabel("x [mm]"), a.set_ylabel("y [mm]")
+    a.set_title("top view", fontsize=9)
+    b.scatter(r[~mobile] * 1e3, x[~mobile, 2] * 1e3, s=s[~mobile], c="0.7")
+    b.scatter(r[mobile] * 1e3, x[mobile, 2] * 1e3, s=s[mobile], c=w[mobile], cmap="viridis", vmin=0, vmax=1)
+    b.set_xlabel("r [mm]"), b.set_ylabel("z [mm]")
+    b.set_title("all azimuths: r-z section", fontsize=9)
+    fig.colorbar(sc, ax=[a, b], label="v_phi / (r Omega)")
+    fig.suptitle(title or f"t = {snapshot['time']:.3f} s", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

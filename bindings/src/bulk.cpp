@@ -1,0 +1,252 @@
+// mesocontact._core.bulk: the DEM engine and the ring-shear cell from Python, with
+// numpy copies of the particle arrays.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "mesocontact/bulk/ring_shear.hpp"
+#include "mesocontact/bulk/simulation.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+using namespace mesocontact::bulk;
+
+namespace {
+
+py::array_t<double> vectors(const std::vector<Vec3>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
+  auto m = a.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(v.size()); ++i) {
+    const Vec3& x = v[static_cast<std::size_t>(i)];
+    m(i, 0) = x.x, m(i, 1) = x.y, m(i, 2) = x.z;
+  }
+  return a;
+}
+template <class T, class U = T>
+py::array_t<U> scalars(const std::vector<T>& v) {
+  py::array_t<U> a(static_cast<py::ssize_t>(v.size()));
+  auto m = a.template mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(v.size()); ++i) m(i) = static_cast<U>(v[static_cast<std::size_t>(i)]);
+  return a;
+}
+std::vector<Vec3> to_vectors(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, const char* name,
+                             std::size_t n) {
+  if (a.ndim() != 2 || a.shape(1) != 3 || static_cast<std::size_t>(a.shape(0)) != n)
+    throw std::invalid_argument(std::string(name) + " must have shape (" + std::to_string(n) + ", 3)");
+  std::vector<Vec3> v(n);
+  auto r = a.unchecked<2>();
+  for (std::size_t i = 0; i < n; ++i) v[i] = {r(static_cast<py::ssize_t>(i), 0), r(static_cast<py::ssize_t>(i), 1), r(static_cast<py::ssize_t>(i), 2)};
+  return v;
+}
+
+ContactLaw law_from(const std::string& normal, double k, double kp, double kc, double phi_f, double gamma_n, std::optional<double> kt,
+                    std::optional<double> gamma_t, double mu) {
+  ContactLaw l;
+  if (normal == "spring_dashpot" || normal == "spring-dashpot") l.normal = ContactLaw::Normal::spring_dashpot;
+  else if (normal == "luding") l.normal = ContactLaw::Normal::luding;
+  else throw std::invalid_argument("normal law must be \"spring_dashpot\" or \"luding\", got \"" + normal + "\"");
+  l.stiffness = k, l.limit_stiffness = kp, l.adhesive_stiffness = kc, l.plasticity_depth = phi_f;
+  l.normal_viscosity = gamma_n;
+  l.tangential_stiffness = kt.value_or(2.0 / 7.0 * k);
+  l.tangential_viscosity = gamma_t.value_or(gamma_n / 4.0);
+  l.friction = mu;
+  return l;
+}
+
+py::dict contacts_of(const Simulation& s) {
+  const auto c = s.contacts();
+  const auto n = static_cast<py::ssize_t>(c.size());
+  py::array_t<std::int64_t> first(n), second(n);
+  py::array_t<double> force({n, py::ssize_t{3}}), branch({n, py::ssize_t{3}}), overlap(n), fn(n);
+  auto f1 = first.mutable_unchecked<1>();
+  auto f2 = second.mutable_unchecked<1>();
+  auto ff = force.mutable_unchecked<2>();
+  auto bb = branch.mutable_unchecked<2>();
+  auto oo = overlap.mutable_unchecked<1>();
+  auto nn = fn.mutable_unchecked<1>();
+  const auto& ids = s.particles().id;
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const auto& x = c[static_cast<std::size_t>(k)];
+    f1(k) = ids[static_cast<std::size_t>(x.first)];
+    f2(k) = x.second >= 0 ? static_cast<std::int64_t>(ids[static_cast<std::size_t>(x.second)]) : x.second;
+    ff(k, 0) = x.force.x, ff(k, 1) = x.force.y, ff(k, 2) = x.force.z;
+    bb(k, 0) = x.branch.x, bb(k, 1) = x.branch.y, bb(k, 2) = x.branch.z;
+    oo(k) = x.overlap, nn(k) = x.normal_force;
+  }
+  return py::dict("first"_a = first, "second"_a = second, "force"_a = force, "branch"_a = branch, "overlap"_a = overlap,
+                  "normal_force"_a = fn);
+}
+
+}  // namespace
+
+void bind_bulk(py::module_& root) {
+  auto m = root.def_submodule("bulk", "The bulk DEM and the split-bottom ring shear cell (compiled part).");
+
+  py::class_<ContactLaw>(m, "ContactLaw", R"doc(
+Contact law of a bulk run: ContactLaw(normal="spring_dashpot"|"luding", k, kp=0, kc=0, phi_f=0,
+gamma_n=0.002, kt=2/7 k, gamma_t=gamma_n/4, mu=0.01). k is the spring-dashpot stiffness or the
+Luding k1 [N/m]; gamma_n, gamma_t [kg/s]; mu the Coulomb friction coefficient.)doc")
+      .def(py::init(&law_from), "normal"_a = "spring_dashpot", "k"_a = 100.0, "kp"_a = 0.0, "kc"_a = 0.0, "phi_f"_a = 0.0,
+           "gamma_n"_a = 0.002, "kt"_a = py::none(), "gamma_t"_a = py::none(), "mu"_a = 0.01)
+      .def_property_readonly("normal", [](const ContactLaw& l) {
+        return l.normal == ContactLaw::Normal::spring_dashpot ? "spring_dashpot" : "luding";
+      })
+      .def_readwrite("k", &ContactLaw::stiffness)
+      .def_readwrite("kp", &ContactLaw::limit_stiffness)
+      .def_readwrite("kc", &ContactLaw::adhesive_stiffness)
+      .def_readwrite("phi_f", &ContactLaw::plasticity_depth)
+      .def_readwrite("gamma_n", &ContactLaw::normal_viscosity)
+      .def_readwrite("kt", &ContactLaw::tangential_stiffness)
+      .def_readwrite("gamma_t", &ContactLaw::tangential_viscosity)
+      .def_readwrite("mu", &ContactLaw::friction);
+
+  py::class_<Geometry>(m, "Geometry", "Domain: kind 'open', 'box' (periodic x, y; floor z = 0) or 'ring' (periodic wedge).")
+      .def(py::init([](const std::string& kind, double lx, double ly, double ri, double ro, double rs, double theta, double omega,
+                       bool walls) {
+             Geometry g;
+             if (kind == "open") g.kind = Geometry::Kind::open;
+             else if (kind == "box") g.kind = Geometry::Kind::box;
+             else if (kind == "ring") g.kind = Geometry::Kind::ring;
+             else throw std::invalid_argument("geometry kind must be 'open', 'box' or 'ring', got '" + kind + "'");
+             g.length_x = lx, g.length_y = ly, g.inner_radius = ri, g.outer_radius = ro, g.split_radius = rs;
+             g.wedge_angle = theta, g.rotation_rate = omega, g.walls = walls;
+             return g;
+           }),
+           "kind"_a = "open", "length_x"_a = 0.0, "length_y"_a = 0.0, "inner_radius"_a = 0.0147, "outer_radius"_a = 0.11,
+           "split_radius"_a = 0.085, "wedge_angle"_a = 0.0, "rotation_rate"_a = 0.0, "walls"_a = true)
+      .def_readwrite("inner_radius", &Geometry::inner_radius)
+      .def_readwrite("outer_radius", &Geometry::outer_radius)
+      .def_readwrite("split_radius", &Geometry::split_radius)
+      .def_readwrite("wedge_angle", &Geometry::wedge_angle, "[rad]")
+      .def_readwrite("rotation_rate", &Geometry::rotation_rate, "Omega [rad/s]")
+      .def_readwrite("length_x", &Geometry::length_x)
+      .def_readwrite("length_y", &Geometry::length_y)
+      .def_readwrite("walls", &Geometry::walls);
+
+  py::class_<RingShear>(m, "RingShear", "A ring-shear set-up (see preset()); every field can be changed before run().")
+      .def_readonly("name", &RingShear::name)
+      .def_readonly("why", &RingShear::why, "the reasons for the preset's numbers")
+      .def_readwrite("geometry", &RingShear::geometry)
+      .def_readwrite("law", &RingShear::law)
+      .def_readwrite("mean_radius", &RingShear::mean_radius, "a [m]; radii uniform in [a/sqrt 2, sqrt 2 a]")
+      .def_readwrite("density", &RingShear::density)
+      .def_readwrite("fill_height", &RingShear::fill_height)
+      .def_readwrite("solid_fraction", &RingShear::solid_fraction)
+      .def_readwrite("glued_coverage", &RingShear::glued_coverage)
+      .def_readwrite("time_step", &RingShear::time_step)
+      .def_readwrite("settle_time", &RingShear::settle_time)
+      .def_readwrite("run_time", &RingShear::run_time)
+      .def_readwrite("output_interval", &RingShear::output_interval)
+      .def_readwrite("checkpoint_interval", &RingShear::checkpoint_interval)
+      .def_readwrite("gravity", &RingShear::gravity)
+      .def_readwrite("seed", &RingShear::seed);
+  m.def("preset", &preset, "name"_a, "The set-ups 'ci', 'demo', 'thesis', 'quarter', each with its reasons in .why.");
+  m.def("preset_names", &preset_names);
+
+  py::class_<Simulation>(m, "Simulation", R"doc(
+A bulk DEM run. Simulation(law, geometry, dt, positions, radii, density=2000, velocities=None,
+spins=None, kinds=None, gravity=(0, 0, -9.81), skin=0, threads=0). Arrays are numpy copies in the
+engine's (spatially sorted) order; `ids` maps them to the input order.)doc")
+      .def(py::init([](const ContactLaw& law, const Geometry& g, double dt,
+                       const py::array_t<double, py::array::c_style | py::array::forcecast>& positions,
+                       const py::array_t<double, py::array::c_style | py::array::forcecast>& radii, py::object density,
+                       py::object velocities, py::object spins, py::object kinds, std::array<double, 3> gravity, double skin,
+                       int threads) {
+             if (radii.ndim() != 1) throw std::invalid_argument("radii must be a 1-d array");
+             const std::size_t n = static_cast<std::size_t>(radii.shape(0));
+             const auto x = to_vectors(positions, "positions", n);
+             const auto v = velocities.is_none() ? std::vector<Vec3>(n) : to_vectors(velocities.cast<py::array_t<double>>(), "velocities", n);
+             const auto w = spins.is_none() ? std::vector<Vec3>(n) : to_vectors(spins.cast<py::array_t<double>>(), "spins", n);
+             std::vector<double> rho(n, 2000.0);
+             if (!density.is_none()) {
+               auto d = py::array_t<double, py::array::forcecast>(density);
+               if (d.size() == 1) std::fill(rho.begin(), rho.end(), *d.data());
+               else if (static_cast<std::size_t>(d.size()) == n) std::memcpy(rho.data(), d.data(), n * sizeof(double));
+               else throw std::invalid_argument("density must be a number or one per particle");
+             }
+             std::vector<int> kind(n, 0);
+             if (!kinds.is_none()) {
+               kind = kinds.cast<std::vector<int>>();
+               if (kind.size() != n) throw std::invalid_argument("kinds must have one entry per particle");
+             }
+             Particles p;
+             const double* r = radii.data();
+             for (std::size_t i = 0; i < n; ++i) {
+               if (kind[i] < 0 || kind[i] > 2) throw std::invalid_argument("kinds are 0 (mobile), 1 (glued), 2 (glued, rotating)");
+               p.add(x[i], r[i], rho[i], static_cast<Kind>(kind[i]), v[i], w[i]);
+             }
+             Config c;
+             c.law = law, c.geometry = g, c.time_step = dt, c.gravity = {gravity[0], gravity[1], gravity[2]}, c.skin = skin,
+             c.threads = threads;
+             return Simulation(c, p);
+           }),
+           "law"_a, "geometry"_a, "dt"_a, "positions"_a, "radii"_a, "density"_a = py::none(), "velocities"_a = py::none(),
+           "spins"_a = py::none(), "kinds"_a = py::none(), "gravity"_a = std::array<double, 3>{0, 0, -9.81}, "skin"_a = 0.0,
+           "threads"_a = 0)
+      .def_static("from_preset", [](const RingShear& s, int threads) {
+             Config c;
+             c.law = s.law, c.geometry = s.geometry, c.time_step = s.time_step, c.gravity = {0, 0, -s.gravity};
+             c.threads = threads;
+             return Simulation(c, fill(s));
+           }, "setup"_a, "threads"_a = 0, "The preset's filling (not yet settled), rotating at the preset's Omega.")
+      .def_static("load", &Simulation::load, "path"_a, "threads"_a = -1, "Continue from a checkpoint (bit-identically).")
+      .def("step", [](Simulation& s, long n) {
+             py::gil_scoped_release r;
+             s.step(n);
+           }, "n"_a = 1)
+      .def("run_until", [](Simulation& s, double t) {
+             py::gil_scoped_release r;
+             s.run_until(t);
+           }, "t"_a)
+      .def_property_readonly("time", &Simulation::time)
+      .def_property_readonly("steps", &Simulation::steps)
+      .def_property_readonly("dt", [](const Simulation& s) { return s.config().time_step; })
+      .def_property_readonly("positions", [](const Simulation& s) { return vectors(s.particles().position); })
+      .def_property_readonly("velocities", [](const Simulation& s) { return vectors(s.particles().velocity); })
+      .def_property_readonly("spins", [](const Simulation& s) { return vectors(s.particles().spin); })
+      .def_property_readonly("radii", [](const Simulation& s) { return scalars(s.particles().radius); })
+      .def_property_readonly("ids", [](const Simulation& s) { return scalars<std::uint32_t, std::int64_t>(s.particles().id); })
+      .def_property_readonly("kinds", [](const Simulation& s) {
+        std::vector<int> k;
+        for (const Kind x : s.particles().kind) k.push_back(static_cast<int>(x));
+        return scalars(k);
+      }, "0 mobile, 1 glued, 2 glued and rotating")
+      .def("forces", [](const Simulation& s) { return vectors(s.forces()); }, "total force per particle [N]")
+      .def("contacts", &contacts_of, "active contacts: first, second (ids; walls -1 floor, -2 inner, -3 outer), force on "
+                                     "first, branch vector, overlap, normal_force")
+      .def("energies", [](const Simulation& s) {
+        const auto e = s.energies();
+        return py::dict("kinetic"_a = e.kinetic, "elastic"_a = e.elastic, "gravitational"_a = e.gravitational);
+      })
+      .def("momentum", [](const Simulation& s) { const Vec3 p = s.momentum(); return std::array<double, 3>{p.x, p.y, p.z}; })
+      .def_property_readonly("shortest_contact_time", &Simulation::shortest_contact_time)
+      .def_property_readonly("neighbour_rebuilds", &Simulation::neighbour_rebuilds)
+      .def("set_rotation_rate", &Simulation::set_rotation_rate, "omega"_a)
+      .def("save", &Simulation::save, "path"_a)
+      .def("write_snapshot", &Simulation::write_snapshot, "path"_a)
+      .def("write_vtu", &Simulation::write_vtu, "path"_a);
+
+  m.def("run", [](const RingShear& s, const std::string& out, double run_time, int threads, bool vtk, const std::string& resume,
+                  bool quiet) {
+          RunOptions o;
+          o.output_dir = out, o.run_time = run_time, o.threads = threads, o.vtk = vtk, o.resume = resume, o.quiet = quiet;
+          RunSummary r;
+          {
+            py::gil_scoped_release release;
+            r = run(s, o);
+          }
+          return py::dict("simulated_time"_a = r.simulated_time, "steps"_a = r.steps, "wall_seconds"_a = r.wall_seconds,
+                          "particle_steps_per_second"_a = r.particle_steps_per_second, "interrupted"_a = r.interrupted,
+                          "checkpoint"_a = r.checkpoint, "r"_a = scalars(r.r), "omega"_a = scalars(r.omega));
+        },
+        "setup"_a, "output_dir"_a = "ringshear-out", "run_time"_a = -1.0, "threads"_a = 0, "vtk"_a = true, "resume"_a = "",
+        "quiet"_a = false, R"doc(
+Settle the set-up's filling, then shear it; snapshots, VTK files, profile.csv and checkpoint.bin
+go to output_dir. SIGINT/SIGTERM stop it cleanly with a checkpoint (continue with resume=...).
+Returns a dict with the scaled angular velocity profile omega(r) of the second half of the run.)doc");
+}

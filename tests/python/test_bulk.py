@@ -1,0 +1,97 @@
+"""mesocontact.bulk from Python: arrays, contacts, snapshots, errors, the CLI and resume."""
+import os
+
+import numpy as np
+import pytest
+
+from mesocontact import bulk
+from mesocontact.cli import main
+
+
+def two_spheres(v=0.1, law=None):
+    law = law or bulk.ContactLaw("spring_dashpot", k=100.0, gamma_n=0.0, kt=0.0, mu=0.0)
+    a = 1.1e-3
+    x = np.array([[-a - 1e-6, 0, 0], [a + 1e-6, 0, 0]])
+    vel = np.array([[v / 2, 0, 0], [-v / 2, 0, 0]])
+    m_r = 4 / 3 * np.pi * a ** 3 * 2000 / 2
+    dt = np.pi * np.sqrt(m_r / 100.0) / 50
+    return bulk.Simulation(law, bulk.Geometry("open"), dt, x, np.full(2, a), velocities=vel, gravity=(0, 0, 0))
+
+
+def test_arrays_and_an_elastic_collision():
+    s = two_spheres()
+    assert s.positions.shape == (2, 3) and s.velocities.dtype == np.float64
+    assert s.radii.shape == (2,) and s.kinds.tolist() == [0, 0] and sorted(s.ids.tolist()) == [0, 1]
+    e0 = s.energies()["kinetic"]
+    s.step(60)
+    c = s.contacts()
+    assert set(c) == {"first", "second", "force", "branch", "overlap", "normal_force"}
+    s.step(400)
+    v = s.velocities[np.argsort(s.ids)]
+    assert v[1, 0] - v[0, 0] == pytest.approx(0.1, rel=1e-3)  # undamped: e = 1 up to the Verlet error
+    assert s.energies()["kinetic"] == pytest.approx(e0, rel=2e-3)
+    np.testing.assert_allclose(s.momentum(), 0.0, atol=1e-18)
+
+
+def test_snapshot_round_trip(tmp_path):
+    s = two_spheres()
+    s.step(25)  # in contact (about 50 steps long)
+    path = str(tmp_path / "s.bin")
+    s.write_snapshot(path)
+    snap = bulk.read_snapshot(path)
+    assert snap["time"] == pytest.approx(s.time)
+    np.testing.assert_array_equal(snap["particles"]["position"], s.positions)
+    assert len(snap["contacts"]) == 1
+    c = snap["contacts"][0]
+    assert c["overlap"] > 0 and c["normal_force"] == pytest.approx(100.0 * c["overlap"], rel=1e-12)
+    s.write_vtu(str(tmp_path / "s.vtu"))
+    assert "UnstructuredGrid" in (tmp_path / "s.vtu").read_text()[:200]
+    with pytest.raises(ValueError, match="not a mesocontact snapshot"):
+        (tmp_path / "bad.bin").write_bytes(b"nonsense" * 10)
+        bulk.read_snapshot(str(tmp_path / "bad.bin"))
+
+
+def test_errors_are_value_errors():
+    law = bulk.ContactLaw()
+    with pytest.raises(ValueError, match="exceeds t_c/10"):
+        bulk.Simulation(law, bulk.Geometry("open"), 1e-3, np.zeros((1, 3)), np.array([1e-3]))
+    with pytest.raises(ValueError, match="shape"):
+        bulk.Simulation(law, bulk.Geometry("open"), 1e-6, np.zeros((2, 2)), np.array([1e-3, 1e-3]))
+    with pytest.raises(ValueError, match="radius"):
+        bulk.Simulation(law, bulk.Geometry("open"), 1e-6, np.zeros((1, 3)), np.array([-1e-3]))
+    with pytest.raises(ValueError, match="normal law"):
+        bulk.ContactLaw("hertz")
+    with pytest.raises(ValueError, match="geometry kind"):
+        bulk.Geometry("sphere")
+    with pytest.raises(ValueError, match="unknown preset"):
+        bulk.preset("big")
+    with pytest.raises(RuntimeError, match="cannot open"):
+        bulk.Simulation.load("/nonexistent/ck.bin")
+
+
+def test_presets_state_their_reasons():
+    for name in bulk.preset_names():
+        p = bulk.preset(name)
+        assert len(p.why) > 80, name
+    t = bulk.preset("thesis")
+    assert t.time_step == 1.485e-5 and t.run_time == 50.0 and t.law.k == 100.0
+    assert t.law.kt == pytest.approx(200 / 7) and t.law.gamma_t == pytest.approx(0.0005) and t.law.mu == 0.01
+    assert t.geometry.wedge_angle == pytest.approx(np.pi / 6)
+    assert t.geometry.rotation_rate == pytest.approx(2 * np.pi * 0.01)
+    assert bulk.preset("quarter").geometry.wedge_angle == pytest.approx(np.pi / 2)
+
+
+def test_cli_runs_and_resumes(tmp_path):
+    out = str(tmp_path / "rs")
+    assert main(["ringshear", "--preset", "ci", "--out", out, "--time", "0.1", "--quiet"]) == 0
+    for f in ("checkpoint.bin", "profile.csv", "profile.png"):
+        assert os.path.exists(os.path.join(out, f)), f
+    snaps = sorted(os.listdir(os.path.join(out, "snapshots")))
+    assert len(snaps) == 2 and len(os.listdir(os.path.join(out, "vtk"))) == 2
+    first = bulk.Simulation.load(os.path.join(out, "checkpoint.bin"))
+    assert first.time == pytest.approx(0.4, abs=1e-9)  # 0.3 s settling + 0.1 s shearing
+    assert main(["ringshear", "--preset", "ci", "--out", out, "--time", "0.2", "--quiet", "--no-vtk",
+                 "--resume", os.path.join(out, "checkpoint.bin")]) == 0
+    assert bulk.Simulation.load(os.path.join(out, "checkpoint.bin")).time == pytest.approx(0.5, abs=1e-9)
+    assert len(os.listdir(os.path.join(out, "snapshots"))) == 4
+    assert main(["ringshear", "--preset", "nope"]) == 2

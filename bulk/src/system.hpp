@@ -137,13 +137,7 @@ class System final : public Engine {
         wrap_all();
         rebuild();
       }
-      compute_forces();
-#pragma omp parallel for schedule(static) num_threads(threads())
-      for (std::size_t i = 0; i < n; ++i) {
-        if (p.kind[i] != Kind::mobile) continue;
-        p.velocity[i] += half * (inv_mass_[i] * force_[i] + g);
-        p.spin[i] += half * inv_inertia_[i] * torque_[i];
-      }
+      compute_forces(true);  // with the second half-kick
       time += dt;
       ++steps;
     }
@@ -252,11 +246,13 @@ class System final : public Engine {
       throw std::runtime_error("bulk: checkpoint inconsistent (array sizes)");
     for (const Pair& q : pairs_)
       if (q.i >= p.size() || q.j >= p.size()) throw std::runtime_error("bulk: checkpoint corrupt (pair index)");
+    spans_pairs_ = static_cast<std::size_t>(-1);
   }
 
  private:
   struct Accumulator {
-    std::vector<Vec3> force, torque;
+    std::vector<Vec3> force, torque;  // for the particles [lo, hi]
+    std::size_t lo = 0, hi = 0, begin = 0, end = 0;  // particle span, pair range
   };
 
   [[nodiscard]] int threads() const { return config.threads > 0 ? config.threads : omp_threads_default(); }
@@ -505,6 +501,7 @@ class System final : public Engine {
       if (o < pairs_.size() && !key_less(q, pairs_[o])) q.h = pairs_[o].h;
     }
     pairs_.swap(fresh);
+    spans_pairs_ = static_cast<std::size_t>(-1);
     ref_position_ = p.position;
     pair_force_.assign(pairs_.size(), {});
     pair_normal_.assign(pairs_.size(), 0.0);
@@ -594,33 +591,51 @@ class System final : public Engine {
   // Forces of one step. Pairs are split into `threads` contiguous ranges; each thread adds
   // its pairs' forces into its own accumulator (thread 0: force_/torque_ directly), then the
   // accumulators are summed in thread order: identical results for a given thread count.
-  void compute_forces() {
+  // kick = true also applies the second half-kick of velocity Verlet to each particle
+  // once its force is complete (one pass over the particles instead of two).
+  void compute_forces(bool kick = false) {
     const std::size_t np = pairs_.size(), n = p.size();
     const bool adhesive_range = model_.adhesion().active();
     const int nthreads = std::max(1, std::min<int>(threads(), static_cast<int>(np / 256 + 1)));
-    if (accumulators_.size() < static_cast<std::size_t>(nthreads - 1)) accumulators_.resize(static_cast<std::size_t>(nthreads - 1));
+    if (accumulators_.size() != static_cast<std::size_t>(nthreads) || spans_pairs_ != np) {
+      // Each thread's pairs touch the particles [lo, hi]: its first i to its largest j.
+      accumulators_.resize(static_cast<std::size_t>(nthreads));
+      for (int t = 0; t < nthreads; ++t) {
+        Accumulator& acc = accumulators_[static_cast<std::size_t>(t)];
+        const std::size_t begin = np * static_cast<std::size_t>(t) / static_cast<std::size_t>(nthreads);
+        const std::size_t end = np * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nthreads);
+        acc.lo = begin < end ? pairs_[begin].i : 0;
+        acc.hi = acc.lo;
+        for (std::size_t k = begin; k < end; ++k) acc.hi = std::max<std::size_t>(acc.hi, pairs_[k].j);
+        acc.begin = begin, acc.end = end;
+        const std::size_t span = begin < end ? acc.hi - acc.lo + 1 : 0;
+        acc.force.resize(span), acc.torque.resize(span);
+      }
+      spans_pairs_ = np;
+    }
 #pragma omp parallel num_threads(nthreads)
     {
-      const int t = omp_get_thread_num();
-      const int nt = omp_get_num_threads();
-      std::vector<Vec3>& F = t == 0 ? force_ : accumulators_[static_cast<std::size_t>(t - 1)].force;
-      std::vector<Vec3>& T = t == 0 ? torque_ : accumulators_[static_cast<std::size_t>(t - 1)].torque;
-      F.assign(n, {});
-      T.assign(n, {});
-      const std::size_t begin = np * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-      const std::size_t end = np * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-      if (domain_.rotating_images()) pair_range<true>(begin, end, F.data(), T.data(), adhesive_range);
-      else pair_range<false>(begin, end, F.data(), T.data(), adhesive_range);
+      Accumulator& acc = accumulators_[static_cast<std::size_t>(omp_get_thread_num())];
+      std::fill(acc.force.begin(), acc.force.end(), Vec3{});
+      std::fill(acc.torque.begin(), acc.torque.end(), Vec3{});
+      // shifted base pointers: F[i] addresses acc.force[i - lo]
+      Vec3* F = acc.force.data() - acc.lo;
+      Vec3* T = acc.torque.data() - acc.lo;
+      if (domain_.rotating_images()) pair_range<true>(acc.begin, acc.end, F, T, adhesive_range);
+      else pair_range<false>(acc.begin, acc.end, F, T, adhesive_range);
     }
     const int nw = wall_count();
     const double omega = config.geometry.rotation_rate;
+    const double half = 0.5 * config.time_step;
+    const Vec3 g = config.gravity;
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads()))
     for (std::size_t i = 0; i < n; ++i) {
-      Vec3 f = force_[i], t = torque_[i];
-      for (int a = 0; a + 1 < nthreads; ++a) {
-        f += accumulators_[static_cast<std::size_t>(a)].force[i];
-        t += accumulators_[static_cast<std::size_t>(a)].torque[i];
-      }
+      Vec3 f{}, t{};
+      for (const Accumulator& acc : accumulators_)  // in thread order
+        if (acc.begin < acc.end && i >= acc.lo && i <= acc.hi) {
+          f += acc.force[i - acc.lo];
+          t += acc.torque[i - acc.lo];
+        }
       if (p.kind[i] == Kind::mobile)
         for (int w = 0; w < nw; ++w) {
           const std::size_t slot = i * kWalls + static_cast<std::size_t>(w);
@@ -648,6 +663,10 @@ class System final : public Engine {
         }
       force_[i] = f;
       torque_[i] = t;
+      if (kick && p.kind[i] == Kind::mobile) {
+        p.velocity[i] += half * (inv_mass_[i] * f + g);
+        p.spin[i] += half * inv_inertia_[i] * t;
+      }
     }
   }
   void compute_forces_only() {
@@ -691,7 +710,8 @@ class System final : public Engine {
   std::vector<Vec3> force_, torque_, ref_position_;
   std::vector<Pair> pairs_;
   std::vector<Vec3> pair_force_;  // force on the first particle, in its frame, last step
-  std::vector<Accumulator> accumulators_;  // threads 1.. of compute_forces
+  std::vector<Accumulator> accumulators_;  // one per thread of compute_forces
+  std::size_t spans_pairs_ = static_cast<std::size_t>(-1);  // pair count the spans were made for
   std::vector<double> pair_normal_;
   std::vector<History> walls_;
   std::vector<Vec3> wall_force_ = {};

@@ -35,7 +35,7 @@ for rep in $(seq 1 $reps); do
   done
 done
 echo "scaling (mu 0.5, 1 thread, 2000 steps):" >> $out
-for spec in "1 0.0025" "1 0" "2 0" "3 0"; do
+for spec in "1 0.0024" "1 0" "2 0" "3 0"; do
   set -- $spec
   "$bench" settled_mu0.5.data 0.5 2000 1 $1 $2 >> $out
 done
@@ -44,8 +44,8 @@ import sys, statistics as st, collections
 rows = collections.defaultdict(list)
 for line in open(sys.argv[1]):
     f = line.split()
-    if len(f) == 4 and f[0] in ("lammps", "mesocontact"):
-        rows[(f[0], f[1], f[2], f[3])].append(float(f[3 + 1 - 1 + 1 - 1]) if False else float(f[-1]))
+    if len(f) == 5 and f[0] in ("lammps", "mesocontact"):
+        rows[tuple(f[:4])].append(float(f[4]))
 med = {k: st.median(v) for k, v in rows.items()}
 print("median particle-steps/s (%d reps):" % max(len(v) for v in rows.values()))
 for k in sorted(med):
@@ -58,6 +58,6 @@ for mu in ("0.01", "0.5"):
           f"2 threads / hooke 2 ranks = {m2/h2:.2f}; 2 threads / 1 thread = {m2/m1:.2f}")
 for line in open(sys.argv[1]):
     if line.startswith("mesocontact N="):
-        f = dict(x.split("=") for x in line.split()[1:])
+        f = dict(x.split("=", 1) for x in line.split()[1:] if "=" in x)
         print(f"  N = {f['N']:>6s}: {f['ns_per_particle_step']} ns per particle-step")
 PY

@@ -80,6 +80,16 @@ class _Figure:
         i = int(np.argmax(d))
         self.differences.append(Difference(self.name, curve, quantity, float(d[i]), f"{x_name} = {x[i]:.4g}", method))
 
+    def finish(self, xlabel, ylabel, title, legend_size=8, numerics=False):
+        """Labels, legend (with the integrators' markers when `numerics`), PNG and CSV."""
+        if numerics:
+            _legend_numerics(self.ax)
+        self.ax.set_xlabel(xlabel)
+        self.ax.set_ylabel(ylabel)
+        self.ax.legend(fontsize=legend_size)
+        self.save(title)
+        return self
+
     def save(self, title):
         self.ax.set_title(title, fontsize=10)
         self.fig.tight_layout()
@@ -184,12 +194,7 @@ def fig3_6(out):
         f.curve(f"fa={fa:g}", "v", v, e_exact=ex.e, e_closed=e_closed, e_cvode=_scatter(len(v), idx, cv.e))
         f.compare(f"fa={fa:g}", "e", v, ex.e, e_closed, "exact", x_name="v")
         f.compare(f"fa={fa:g}", "e", v[idx], cv.e, e_closed[idx], "cvode", x_name="v")
-    _legend_numerics(f.ax)
-    f.ax.set_xlabel("impact velocity v [m/s]")
-    f.ax.set_ylabel("e")
-    f.ax.legend(fontsize=8)
-    f.save("fig. 3.6: e(v) with non-contact adhesion (lines: 3.28 x 3.20b)")
-    return f
+    return f.finish("impact velocity v [m/s]", "e", "fig. 3.6: e(v) with non-contact adhesion (lines: 3.28 x 3.20b)", legend_size=8, numerics=True)
 
 
 def fig3_7(out):
@@ -201,12 +206,7 @@ def fig3_7(out):
     c1, c2 = analytics.chi_c1(4, 1), analytics.chi_c2(4, 1)
     f.ax.axvspan(c1, c2, color="r", alpha=0.1, label=f"sticking {c1:.3g} < chi < {c2:.4g}")
     f.ax.axvline(1.0, color="0.6", lw=0.8)
-    _legend_numerics(f.ax)
-    f.ax.set_xlabel("chi = v / v_p")
-    f.ax.set_ylabel("e_n")
-    f.ax.legend(fontsize=8)
-    f.save("fig. 3.7: eta = 4, beta = 1")
-    return f
+    return f.finish("chi = v / v_p", "e_n", "fig. 3.7: eta = 4, beta = 1", legend_size=8, numerics=True)
 
 
 def fig3_8(out):
@@ -231,11 +231,7 @@ def fig3_8(out):
         f.compare(f"phi_f'={phi:g}", "e_n", chi, ex.e_n, closed, "exact")
         f.compare(f"phi_f'={phi:g} vs reference (chi<1)", "e_n", chi, ex.e_n, ref, "exact", mask=chi < 1)
     f.ax.axvline(1.0, color="0.6", lw=0.8)
-    f.ax.set_xlabel("chi = v / v_p (reference law)")
-    f.ax.set_ylabel("e_n")
-    f.ax.legend(fontsize=8)
-    f.save("fig. 3.8: re-tuned plastic range (beta = 0, eta = 4)")
-    return f
+    return f.finish("chi = v / v_p (reference law)", "e_n", "fig. 3.8: re-tuned plastic range (beta = 0, eta = 4)", legend_size=8, numerics=False)
 
 
 def fig3_9(out):
@@ -266,11 +262,7 @@ def fig3_9(out):
         f.compare(f"chi={chi}", "delta_max/delta_max_p", [chi], [r.delta_max / dp], [closed / dp], "exact")
     f.ax.set_xlim(0, 1.3)
     f.ax.set_ylim(1.15 * f_lo, 1.1 * f_hi)
-    f.ax.set_xlabel("delta / delta_max^p")
-    f.ax.set_ylabel("force [N]")
-    f.ax.legend(fontsize=8)
-    f.save("fig. 3.9: force-overlap loops, eta = 4, beta = 1")
-    return f
+    return f.finish("delta / delta_max^p", "force [N]", "fig. 3.9: force-overlap loops, eta = 4, beta = 1", legend_size=8, numerics=False)
 
 
 def fig3_10(out):
@@ -292,12 +284,7 @@ def fig3_10(out):
             delta_c_cvode=_scatter(len(chi), idx, cv.delta_stick / dp))
     f.compare("eta=4 beta=1", "delta_c/delta_max_p", chi, ex.delta_stick / dp, closed, "exact")
     f.compare("eta=4 beta=1", "delta_c/delta_max_p", chi[idx], cv.delta_stick / dp, closed[idx], "cvode")
-    _legend_numerics(f.ax)
-    f.ax.set_xlabel("chi = v / v_p")
-    f.ax.set_ylabel("delta_c / delta_max^p")
-    f.ax.legend(fontsize=8)
-    f.save("fig. 3.10: kinetic-energy-free (sticking) overlap")
-    return f
+    return f.finish("chi = v / v_p", "delta_c / delta_max^p", "fig. 3.10: kinetic-energy-free (sticking) overlap", legend_size=8, numerics=True)
 
 
 def fig3_11(out):
@@ -318,11 +305,7 @@ def fig3_11(out):
                   analytics.restitution(4.0, beta, chi), "exact")
     _legend_numerics(f.ax)
     f.ax.plot([], [], "ks", mfc="none", ms=3, label="gamma0 = 5e-3 kg/s (exact)")
-    f.ax.set_xlabel("chi = v / v_p")
-    f.ax.set_ylabel("e_n")
-    f.ax.legend(fontsize=7)
-    f.save("fig. 3.11: eta = 4, beta/beta* = 1/3, 1, 3")
-    return f
+    return f.finish("chi = v / v_p", "e_n", "fig. 3.11: eta = 4, beta/beta* = 1/3, 1, 3", legend_size=7)
 
 
 def fig3_13(out):
@@ -340,11 +323,7 @@ def fig3_13(out):
                   mask=eta * chi[low] > 50)
     _legend_numerics(f.ax)
     f.ax.plot([], [], "k:", label="(eta chi)^(-1/2)")
-    f.ax.set_xlabel("chi = v / v_p")
-    f.ax.set_ylabel("e_n")
-    f.ax.legend(fontsize=7)
-    f.save("fig. 3.13: beta = 0")
-    return f
+    return f.finish("chi = v / v_p", "e_n", "fig. 3.13: beta = 0", legend_size=7)
 
 
 def fig3_14(out):
@@ -357,12 +336,7 @@ def fig3_14(out):
     c = np.geomspace(1e-2, 1, 10)
     f.ax.loglog(c, (50 * c) ** -0.5, "m-", lw=0.8, label="(eta chi)^(-1/2)")
     f.ax.loglog(c, 0.5 * c ** -0.25, "k-", lw=0.8, label="~ chi^(-1/4)")
-    _legend_numerics(f.ax)
-    f.ax.set_xlabel("chi = v / v_p")
-    f.ax.set_ylabel("e_n")
-    f.ax.legend(fontsize=7)
-    f.save("fig. 3.14: eta = 50")
-    return f
+    return f.finish("chi = v / v_p", "e_n", "fig. 3.14: eta = 50", legend_size=7, numerics=True)
 
 
 def fig3_15(out):
@@ -378,12 +352,7 @@ def fig3_15(out):
         f.ax.semilogx(chi[low], asym, ":", color=color)
         f.compare(f"{interp} asymptote, x > 50", "e_n", chi[low], ex.e_n[low], asym, "exact",
                   mask=(50 * (chi[low] if interp == "linear" else np.sqrt(chi[low]))) > 50)
-    _legend_numerics(f.ax)
-    f.ax.set_xlabel("chi = v / v_p")
-    f.ax.set_ylabel("e_n")
-    f.ax.legend(fontsize=8)
-    f.save("fig. 3.15: eta = 50, beta = 0, two interpolations")
-    return f
+    return f.finish("chi = v / v_p", "e_n", "fig. 3.15: eta = 50, beta = 0, two interpolations", legend_size=8, numerics=True)
 
 
 FIGURES = {"3.5": fig3_5, "3.6": fig3_6, "3.7": fig3_7, "3.8": fig3_8, "3.9": fig3_9, "3.10": fig3_10,

@@ -14,6 +14,8 @@
 //               the elastic history (a new contact starts virgin, as in most codes)
 //               and marks the pair as touched (jump-in -> reversible).
 // The branch logic acts on the elastic part only.
+#include <type_traits>
+
 #include "mesocontact/contact/branch.hpp"
 #include "mesocontact/contact/linear_spring_dashpot.hpp"
 #include "mesocontact/contact/luding.hpp"
@@ -105,7 +107,13 @@ class NormalModel {
 
   // The explicit-stepper update of a bulk DEM: history + new overlap -> new history,
   // then force = line(new).force(d, v).
-  [[nodiscard]] MESOCONTACT_HOT_INLINE State update(const State& s, double d) const { return settle(*this, s, d); }
+  [[nodiscard]] MESOCONTACT_HOT_INLINE State update(const State& s, double d) const {
+    // An elastic law without history or switches (the linear spring): in contact, the only
+    // switch is contact_end at d = 0, which no overlap d > 0 crosses. (settle would find the same.)
+    if constexpr (std::is_empty_v<typename Elastic::State>)
+      if (s.phase == Phase::in_contact && d > 0.0) return s;
+    return settle(*this, s, d);
+  }
 
   // Energies of appendix 3.B [J]: the branch potential (elastic branch plus the
   // adhesion energy) and the "available" elastic energy f_el^2/(2 k2), the energy

@@ -36,20 +36,25 @@ struct CoulombFriction {
   };
 
   // normal: unit contact normal; tangential_velocity: v_t (already in the tangent plane).
-  [[nodiscard]] MESOCONTACT_HOT_INLINE Result update(Vec3 displacement, const Vec3& normal, const Vec3& tangential_velocity, double dt,
-                              double normal_force) const {
+  // Written with selects rather than early returns: whether a contact slides flips from
+  // step to step in a sheared packing, and a mispredicted branch costs more than step 4.
+  [[nodiscard]] MESOCONTACT_HOT_INLINE Result update(Vec3 displacement, const Vec3& normal,
+                                                     const Vec3& tangential_velocity, double dt,
+                                                     double normal_force) const {
     const double length2 = dot(displacement, displacement);
     displacement -= dot(displacement, normal) * normal;  // step 1
     const double projected2 = dot(displacement, displacement);
-    if (projected2 > 0.0 && projected2 != length2) displacement *= std::sqrt(length2 / projected2);
+    const double keep = projected2 > 0.0 ? std::sqrt(length2 / projected2) : 1.0;
+    displacement *= keep;
     displacement += dt * tangential_velocity;  // step 2
     Vec3 force = -stiffness * displacement - damping * tangential_velocity;  // step 3
     const double limit = friction * std::fabs(normal_force);
     const double magnitude2 = dot(force, force);
-    if (magnitude2 <= limit * limit) return {force, displacement, false};
-    force *= limit / std::sqrt(magnitude2);  // step 4 (magnitude2 > limit^2 >= 0)
-    displacement = (-1.0 / stiffness) * (force + damping * tangential_velocity);
-    return {force, displacement, true};
+    const bool sliding = magnitude2 > limit * limit;
+    const double scale = sliding ? limit / std::sqrt(magnitude2) : 1.0;  // step 4 (magnitude2 > 0 when sliding)
+    force *= scale;
+    const Vec3 slid = (-1.0 / stiffness) * (force + damping * tangential_velocity);
+    return {force, sliding ? slid : displacement, sliding};
   }
 };
 

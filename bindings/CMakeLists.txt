@@ -29,10 +29,12 @@ endforeach()
 configure_file(mesocontact.in ${PROJECT_BINARY_DIR}/mesocontact @ONLY
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
-# cmake --install: into the interpreter's site directory unless MESOCONTACT_PYTHON_INSTALL_DIR is set.
+# cmake --install: into <prefix>/lib/python3.X/dist-packages (Debian; site-packages elsewhere), a path
+# relative to the install prefix so that `cmake --install build --prefix DIR` works; the default prefix
+# /usr/local is on the path of Debian's /usr/bin/python3. MESOCONTACT_PYTHON_INSTALL_DIR overrides it.
 if(NOT MESOCONTACT_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c
-    "import sysconfig; print(sysconfig.get_path('platlib', vars={'base': '${CMAKE_INSTALL_PREFIX}', 'platbase': '${CMAKE_INSTALL_PREFIX}'}))"
+    "import sys, sysconfig; d = 'dist-packages' if 'dist-packages' in sysconfig.get_path('purelib') else 'site-packages'; print(f'lib/python{sys.version_info[0]}.{sys.version_info[1]}/{d}')"
     OUTPUT_VARIABLE MESOCONTACT_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 install(TARGETS mesocontact_python LIBRARY DESTINATION ${MESOCONTACT_PYTHON_INSTALL_DIR}/mesocontact)

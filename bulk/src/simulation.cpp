@@ -2,8 +2,6 @@
 // (formats documented in bulk/README.md), and the LAMMPS data reader.
 #include "mesocontact/bulk/simulation.hpp"
 
-#include <omp.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -16,13 +14,6 @@
 #include "system.hpp"
 
 namespace mesocontact::bulk {
-
-namespace detail {
-template <class Model>
-int System<Model>::omp_threads_default() {
-  return omp_get_max_threads();
-}
-}  // namespace detail
 
 struct Simulation::Impl {
   std::unique_ptr<detail::Engine> engine;

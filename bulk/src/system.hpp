@@ -255,8 +255,7 @@ class System final : public Engine {
     std::size_t lo = 0, hi = 0, begin = 0, end = 0;  // particle span, pair range
   };
 
-  [[nodiscard]] int threads() const { return config.threads > 0 ? config.threads : omp_threads_default(); }
-  static int omp_threads_default();
+  [[nodiscard]] int threads() const { return config.threads > 0 ? config.threads : omp_get_max_threads(); }
 
   void check_domain() const {
     const Geometry& g = config.geometry;

@@ -1,14 +1,15 @@
 // Bulk DEM benchmark on LAMMPS's settled packing (../shared/bench/lammps, not a test).
 //
-//   bench_bulk DATA MU STEPS THREADS [TILE] [SLAB_HEIGHT]
+//   bench_bulk DATA MU STEPS THREADS [TILE] [CROP]
 //
 // The problem of ../shared/bench/lammps: polydisperse spheres periodic in x and y on a
 // granular floor at z = 0, gravity 9.81, linear spring-dashpot kn = 100 N/m with exactly
 // 0.002 kg/s normal viscosity (pair granular's "damping velocity"), kt = 2/7 kn, no
 // tangential damping, Coulomb mu, dt = t_c/50 = 5.28332e-6 s, skin 0.11 mm.
-// TILE n copies the periodic box n x n times (N = 1e4 n^2); SLAB_HEIGHT > 0 keeps only the
-// particles below it (a smaller system, still periodic). 1000 warm-up steps, then STEPS
-// timed ones; prints particle-steps per second.
+// TILE n copies the periodic box n x n times (N = 1e4 n^2); CROP L > 0 keeps the full-depth
+// column x, y < L [m] as a periodic box of side L, without the particles that would overlap
+// an image across the new seam (N ~ 1e4 (L/24 mm)^2, the same packing structure).
+// 1000 warm-up steps, then STEPS timed ones; prints particle-steps per second.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,15 +31,28 @@ int main(int argc, char** argv) {
   const long steps = std::atol(argv[3]);
   const int threads = std::atoi(argv[4]);
   const int tile = argc > 5 ? std::atoi(argv[5]) : 1;
-  const double slab = argc > 6 ? std::atof(argv[6]) : 0.0;
+  const double crop = argc > 6 ? std::atof(argv[6]) : 0.0;
   const LammpsData data = read_lammps_data(path);
   const double lx = data.box[1] - data.box[0], ly = data.box[3] - data.box[2];
   Particles p;
+  const double box_x = crop > 0 ? crop : tile * lx, box_y = crop > 0 ? crop : tile * ly;
   for (int a = 0; a < tile; ++a)
     for (int b = 0; b < tile; ++b)
       for (std::size_t i = 0; i < data.particles.size(); ++i) {
         Vec3 x = data.particles.position[i];
-        if (slab > 0 && x.z > slab) continue;
+        const double ai = data.particles.radius[i];
+        if (crop > 0) {
+          if (x.x >= crop || x.y >= crop) continue;
+          bool clash = false;  // against the kept particles' images across the new seam
+          for (std::size_t k = 0; k < p.size() && !clash; ++k)
+            for (int sx = -1; sx <= 1 && !clash; ++sx)
+              for (int sy = -1; sy <= 1 && !clash; ++sy) {
+                if (sx == 0 && sy == 0) continue;
+                const Vec3 y{p.position[k].x + sx * crop, p.position[k].y + sy * crop, p.position[k].z};
+                clash = norm(y - x) < ai + p.radius[k];
+              }
+          if (clash) continue;
+        }
         x.x += a * lx;
         x.y += b * ly;
         p.add(x, data.particles.radius[i], data.particles.density[i], Kind::mobile, data.particles.velocity[i],
@@ -46,8 +60,8 @@ int main(int argc, char** argv) {
       }
   Config c;
   c.geometry.kind = Geometry::Kind::box;
-  c.geometry.length_x = tile * lx;
-  c.geometry.length_y = tile * ly;
+  c.geometry.length_x = box_x;
+  c.geometry.length_y = box_y;
   c.law.normal = ContactLaw::Normal::spring_dashpot;
   c.law.stiffness = 100.0;
   c.law.normal_viscosity = 0.002;

@@ -5,7 +5,8 @@
 # Settles the two packings with ../shared/bench/lammps/in.settle once (about 3 min each),
 # then alternates LAMMPS (gran/hooke/history and pair granular, 1 and 2 MPI ranks) and
 # mesocontact (1 and 2 threads) on the same settled_mu*.data, REPS times, and prints
-# medians and ratios. Also the cost per particle-step from 1e3 to 9e4 particles.
+# medians and ratios. Also the cost per particle-step from 1e3 (a 7.6 mm column of the same
+# packing) to 9e4 particles (3 x 3 tiles).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 steps=${1:-20000}; reps=${2:-3}; work=${3:-/tmp/mesocontact-lammps}
@@ -35,7 +36,7 @@ for rep in $(seq 1 $reps); do
   done
 done
 echo "scaling (mu 0.5, 1 thread, 2000 steps):" >> $out
-for spec in "1 0.0024" "1 0" "2 0" "3 0"; do
+for spec in "1 0.0076" "1 0" "2 0" "3 0"; do
   set -- $spec
   "$bench" settled_mu0.5.data 0.5 2000 1 $1 $2 >> $out
 done

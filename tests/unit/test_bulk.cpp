@@ -196,6 +196,65 @@ BOOST_AUTO_TEST_CASE(the_periodic_wedge_is_invariant_under_moving_the_seam) {
   BOOST_TEST(std::fabs(seam.energies().elastic - middle.energies().elastic) <= 1e-8 * middle.energies().elastic);
 }
 
+BOOST_AUTO_TEST_CASE(a_rigidly_rotating_packing_stays_rigid_across_the_seam) {
+  // Force-free spheres given the rigid rotation v = Omega z x r, w = Omega z move on straight
+  // lines, so every distance, measured through the wedge images, grows by the same factor
+  // sqrt(1 + (Omega t)^2); the particles cross the seam on the way (positions and velocities wrapped).
+  Geometry g;
+  g.kind = Geometry::Kind::ring;
+  g.inner_radius = 0.02, g.outer_radius = 0.2, g.split_radius = 0.1;
+  g.wedge_angle = 30.0 * std::numbers::pi / 180.0;
+  g.walls = false;
+  Config c = open_config(100.0, 0.002, 200.0 / 7.0, 0.5);
+  c.geometry = g;
+  const double omega = 20.0;
+  Particles p;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  while (p.size() < 40) {
+    const double r = 0.04 + 0.03 * u(rng), phi = g.wedge_angle * u(rng), z = 0.02 * u(rng);
+    const Vec3 x{r * std::cos(phi), r * std::sin(phi), z};
+    bool ok = true;
+    for (const Vec3& y : p.position) ok = ok && norm(y - x) > 4 * kA;
+    if (ok) p.add(x, kA, kRho, Kind::mobile, {-omega * x.y, omega * x.x, 0.0}, {0.0, 0.0, omega});
+  }
+  auto rotate = [&](const Vec3& b, int k) {
+    const double t = k * g.wedge_angle;
+    return Vec3{std::cos(t) * b.x - std::sin(t) * b.y, std::sin(t) * b.x + std::cos(t) * b.y, b.z};
+  };
+  Simulation s(c, p);
+  const long steps = static_cast<long>(0.3 / omega / c.time_step);  // turns each by atan(0.3) < Theta
+  s.step(steps);
+  const double grow = std::sqrt(1.0 + std::pow(omega * s.time(), 2));
+  const auto& q = s.particles();
+  std::vector<std::size_t> at(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) at[q.id[i]] = i;
+  double worst = 0;
+  int crossed = 0;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    const Vec3& xa = q.position[at[a]];
+    crossed += std::atan2(xa.y, xa.x) < std::atan2(p.position[a].y, p.position[a].x);
+    worst = std::max(worst, std::fabs(std::hypot(xa.x, xa.y) / (std::hypot(p.position[a].x, p.position[a].y) * grow) - 1));
+    worst = std::max(worst, std::fabs(norm(q.velocity[at[a]]) / norm(p.velocity[a]) - 1));
+    for (std::size_t b = a + 1; b < p.size(); ++b) {
+      // through the images: R_k commutes with the rotation, so each image's in-plane offset grows alike
+      double actual = INFINITY, expected = INFINITY;
+      for (int k = -3; k <= 3; ++k) {
+        actual = std::min(actual, norm(rotate(q.position[at[b]], k) - xa));
+        const Vec3 d0 = rotate(p.position[b], k) - p.position[a];
+        expected = std::min(expected, std::hypot(std::hypot(d0.x, d0.y) * grow, d0.z));
+      }
+      worst = std::max(worst, std::fabs(actual / expected - 1));
+    }
+  }
+  BOOST_TEST_MESSAGE(crossed << " of " << p.size() << " particles crossed the seam; worst relative error " << worst);
+  BOOST_TEST(crossed > 10);
+  BOOST_TEST(s.contacts().empty());
+  // rounding of ~1500 drift steps and the wraps (n eps ~ 1e-12); a velocity or image not
+  // rotated with its particle would be off by O(Theta)
+  BOOST_TEST(worst < 1e-10);
+}
+
 BOOST_AUTO_TEST_CASE(glued_particles_rotate_rigidly_across_the_seam) {
   auto s = bulk::preset("ci");
   s.settle_time = 0;

@@ -140,6 +140,18 @@ def _scatter(n, idx, values):
     return out
 
 
+def _closed_total_restitution(law, pair, v):
+    """(e_n, e) from the closed forms for a jump-in law: e_n from 3.28-3.30 at chi = v/v_p (no pull-in,
+    e_i = 1), then the pull-off 3.20b at the separation speed e_n v (0 where the pair sticks)."""
+    en = analytics.restitution(law.eta, law.beta, v / law.v_p(pair))
+    if law.fa == 0:
+        return en, en
+    leaves = en > 0
+    eo = np.zeros_like(en)
+    eo[leaves] = analytics.pull_off_restitution(law.fa, law.kc_adh, pair.reduced_mass, en[leaves] * v[leaves])
+    return en, en * eo
+
+
 def _legend_numerics(ax):
     ax.plot([], [], "k.", ms=3, label="exact integrator")
     ax.plot([], [], "ko", mfc="none", ms=5, label="CVODE")
@@ -155,9 +167,7 @@ def fig3_5(out):
     ex, idx, cv = _numerics(law, pair, v)
     va = float(analytics.separation_speed_limit(fa, law.kc_adh, pair.reduced_mass))
     # Closed form: e_n from 3.28-3.30 at chi = v/v_p (jump-in: e_i = 1), then the pull-off 3.20b at v_s = e_n v.
-    chi = v / law.v_p(pair)
-    en_closed = analytics.restitution(law.eta, law.beta, chi)
-    e_closed = en_closed * analytics.pull_off_restitution(fa, law.kc_adh, pair.reduced_mass, en_closed * v + 1e-300)
+    en_closed, e_closed = _closed_total_restitution(law, pair, v)
     ax = f.ax
     ax.semilogx(v, e_closed, "k-", lw=1.5, label="e closed form (3.28, 3.20b)")
     ax.semilogx(v, en_closed, "b--", lw=1.2, label="e_n closed form (3.28)")
@@ -185,9 +195,7 @@ def fig3_6(out):
     for fa, color in zip((0.0, 1e-7, 5e-7, 2e-6), ("k", "b", "g", "r")):
         law = reference_law(fa=fa)
         ex, idx, cv = _numerics(law, pair, v)
-        chi = v / law.v_p(pair)
-        en = analytics.restitution(law.eta, law.beta, chi)
-        e_closed = en if fa == 0 else en * analytics.pull_off_restitution(fa, law.kc_adh, pair.reduced_mass, en * v + 1e-300)
+        _, e_closed = _closed_total_restitution(law, pair, v)
         f.ax.semilogx(v, e_closed, "-", color=color, label=f"f_a = {fa:g} N")
         f.ax.semilogx(v, ex.e, ".", color=color, ms=3)
         f.ax.semilogx(v[idx], cv.e, "o", mfc="none", color=color, ms=5)

@@ -58,6 +58,16 @@ Config open_config(double k, double gamma, double kt, double mu) {
   return c;
 }
 
+// A 30 deg periodic wedge without walls or gravity, frictional damped spring contacts.
+Config open_wedge() {
+  Config c = open_config(100.0, 0.002, 200.0 / 7.0, 0.5);
+  c.geometry.kind = Geometry::Kind::ring;
+  c.geometry.inner_radius = 0.02, c.geometry.outer_radius = 0.2, c.geometry.split_radius = 0.1;
+  c.geometry.wedge_angle = 30.0 * std::numbers::pi / 180.0;
+  c.geometry.walls = false;
+  return c;
+}
+
 double total_energy(const Simulation& s) {
   const auto e = s.energies();
   return e.kinetic + e.elastic + e.gravitational;
@@ -159,13 +169,8 @@ BOOST_AUTO_TEST_CASE(a_bulk_collision_reproduces_the_collision_module) {
 BOOST_AUTO_TEST_CASE(the_periodic_wedge_is_invariant_under_moving_the_seam) {
   // The same cluster, once straddling the seam phi = 0 and once rotated to mid-wedge:
   // everything invariant under rotation about z must agree.
-  Geometry g;
-  g.kind = Geometry::Kind::ring;
-  g.inner_radius = 0.02, g.outer_radius = 0.2, g.split_radius = 0.1;
-  g.wedge_angle = 30.0 * std::numbers::pi / 180.0;
-  g.walls = false;
-  Config c = open_config(100.0, 0.002, 200.0 / 7.0, 0.5);
-  c.geometry = g;
+  const Config c = open_wedge();
+  const Geometry& g = c.geometry;
   const Particles base = cluster(70, 6 * kA, {0.05, 0.0, 0.01}, 9, 0.1);
   auto rotated = [&](double angle) {
     Particles p = base;
@@ -200,13 +205,8 @@ BOOST_AUTO_TEST_CASE(a_rigidly_rotating_packing_stays_rigid_across_the_seam) {
   // Force-free spheres given the rigid rotation v = Omega z x r, w = Omega z move on straight
   // lines, so every distance, measured through the wedge images, grows by the same factor
   // sqrt(1 + (Omega t)^2); the particles cross the seam on the way (positions and velocities wrapped).
-  Geometry g;
-  g.kind = Geometry::Kind::ring;
-  g.inner_radius = 0.02, g.outer_radius = 0.2, g.split_radius = 0.1;
-  g.wedge_angle = 30.0 * std::numbers::pi / 180.0;
-  g.walls = false;
-  Config c = open_config(100.0, 0.002, 200.0 / 7.0, 0.5);
-  c.geometry = g;
+  const Config c = open_wedge();
+  const Geometry& g = c.geometry;
   const double omega = 20.0;
   Particles p;
   std::mt19937_64 rng(11);

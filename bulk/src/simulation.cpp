@@ -207,6 +207,7 @@ void Simulation::write_snapshot(const std::string& path) const {
                               e.p.radius[i], e.p.density[i]};
       std::fwrite(rec, sizeof(double), 11, f.f);
       put(f.f, static_cast<std::uint8_t>(e.p.kind[i]));
+      put(f.f, e.p.id[i]);
     }
     for (const auto& c : contacts) {
       put(f.f, c.first);

@@ -41,6 +41,8 @@ def test_snapshot_round_trip(tmp_path):
     snap = bulk.read_snapshot(path)
     assert snap["time"] == pytest.approx(s.time)
     np.testing.assert_array_equal(snap["particles"]["position"], s.positions)
+    np.testing.assert_array_equal(snap["particles"]["id"], s.ids)
+    np.testing.assert_array_equal(snap["particles"]["radius"], s.radii)
     assert len(snap["contacts"]) == 1
     c = snap["contacts"][0]
     assert c["overlap"] > 0 and c["normal_force"] == pytest.approx(100.0 * c["overlap"], rel=1e-12)

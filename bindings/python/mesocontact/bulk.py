@@ -21,14 +21,14 @@ __all__ = ["ContactLaw", "Geometry", "RingShear", "Simulation", "preset", "prese
            "angular_velocity_profile", "plot_profile", "plot_snapshot", "main"]
 
 _PARTICLE = np.dtype([("position", "<f8", 3), ("velocity", "<f8", 3), ("spin", "<f8", 3), ("radius", "<f8"),
-                      ("density", "<f8"), ("kind", "u1")])
+                      ("density", "<f8"), ("kind", "u1"), ("id", "<u4")])
 _CONTACT = np.dtype([("first", "<i8"), ("second", "<i8"), ("force", "<f8", 3), ("branch", "<f8", 3),
                      ("overlap", "<f8"), ("normal_force", "<f8")])
 
 
 def read_snapshot(path):
     """A snapshot written by Simulation.write_snapshot / run(): a dict with time, rotation_rate,
-    particles (structured array: position, velocity, spin, radius, density, kind) and contacts
+    particles (structured array: position, velocity, spin, radius, density, kind, id) and contacts
     (first, second, force on first, branch vector first->second, overlap, normal_force; walls as
     second = -1 floor, -2 inner cylinder, -3 outer cylinder). Layout: bulk/README.md."""
     with open(path, "rb") as f:

@@ -19,6 +19,11 @@ struct Simulation::Impl {
   std::unique_ptr<detail::Engine> engine;
 };
 
+using detail::get;
+using detail::get_vec;
+using detail::put;
+using detail::put_vec;
+
 namespace {
 
 using contact::LudingModel;
@@ -89,29 +94,6 @@ std::unique_ptr<detail::Engine> make_engine(const Config& c, const Particles& p,
 
 constexpr char kMagic[8] = {'M', 'E', 'S', 'O', 'C', 'K', 'P', 'T'};
 constexpr std::uint32_t kVersion = 1;
-
-template <class T>
-void put(std::FILE* f, const T& x) {
-  if (std::fwrite(&x, sizeof(T), 1, f) != 1) throw std::runtime_error("bulk: write failed");
-}
-template <class T>
-void get(std::FILE* f, T& x) {
-  if (std::fread(&x, sizeof(T), 1, f) != 1) throw std::runtime_error("bulk: checkpoint truncated");
-}
-template <class T>
-void put_vec(std::FILE* f, const std::vector<T>& v) {
-  const std::uint64_t n = v.size();
-  put(f, n);
-  if (n && std::fwrite(v.data(), sizeof(T), n, f) != n) throw std::runtime_error("bulk: write failed");
-}
-template <class T>
-void get_vec(std::FILE* f, std::vector<T>& v) {
-  std::uint64_t n = 0;
-  get(f, n);
-  if (n > (1ull << 31)) throw std::runtime_error("bulk: checkpoint corrupt (array length)");
-  v.resize(n);
-  if (n && std::fread(v.data(), sizeof(T), n, f) != n) throw std::runtime_error("bulk: checkpoint truncated");
-}
 
 struct File {
   std::FILE* f;

@@ -15,6 +15,7 @@
 
 #include <omp.h>
 
+#include "binary_io.hpp"
 #include "domain.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 #include "mesocontact/contact/normal_model.hpp"
@@ -219,28 +220,28 @@ class System final : public Engine {
 
   // ---- checkpoint: everything the next step reads, raw (same build and machine) ----
   void save(std::FILE* f) const override {
-    write_vec(f, ref_position_);
-    write_vec(f, pairs_);
-    write_vec(f, walls_);
-    write_vec(f, force_);
-    write_vec(f, torque_);
-    write_vec(f, pair_force_);
-    write_vec(f, pair_normal_);
-    write_vec(f, wall_force_);
-    write_vec(f, wall_normal_);
-    write_pod(f, rebuilds_);
+    put_vec(f, ref_position_);
+    put_vec(f, pairs_);
+    put_vec(f, walls_);
+    put_vec(f, force_);
+    put_vec(f, torque_);
+    put_vec(f, pair_force_);
+    put_vec(f, pair_normal_);
+    put_vec(f, wall_force_);
+    put_vec(f, wall_normal_);
+    put(f, rebuilds_);
   }
   void load(std::FILE* f) override {
-    read_vec(f, ref_position_);
-    read_vec(f, pairs_);
-    read_vec(f, walls_);
-    read_vec(f, force_);
-    read_vec(f, torque_);
-    read_vec(f, pair_force_);
-    read_vec(f, pair_normal_);
-    read_vec(f, wall_force_);
-    read_vec(f, wall_normal_);
-    read_pod(f, rebuilds_);
+    get_vec(f, ref_position_);
+    get_vec(f, pairs_);
+    get_vec(f, walls_);
+    get_vec(f, force_);
+    get_vec(f, torque_);
+    get_vec(f, pair_force_);
+    get_vec(f, pair_normal_);
+    get_vec(f, wall_force_);
+    get_vec(f, wall_normal_);
+    get(f, rebuilds_);
     if (ref_position_.size() != p.size() || force_.size() != p.size() || walls_.size() != p.size() * kWalls ||
         pair_force_.size() != pairs_.size() || pair_normal_.size() != pairs_.size())
       throw std::runtime_error("bulk: checkpoint inconsistent (array sizes)");
@@ -675,29 +676,6 @@ class System final : public Engine {
     compute_forces();
     for (std::size_t k = 0; k < pairs_.size(); ++k) pairs_[k].h = pairs[k].h;
     walls_ = walls;
-  }
-
-  template <class T>
-  static void write_pod(std::FILE* f, const T& x) {
-    if (std::fwrite(&x, sizeof(T), 1, f) != 1) throw std::runtime_error("bulk: checkpoint write failed");
-  }
-  template <class T>
-  static void read_pod(std::FILE* f, T& x) {
-    if (std::fread(&x, sizeof(T), 1, f) != 1) throw std::runtime_error("bulk: checkpoint truncated");
-  }
-  template <class T>
-  static void write_vec(std::FILE* f, const std::vector<T>& v) {
-    const std::uint64_t n = v.size();
-    write_pod(f, n);
-    if (n && std::fwrite(v.data(), sizeof(T), n, f) != n) throw std::runtime_error("bulk: checkpoint write failed");
-  }
-  template <class T>
-  static void read_vec(std::FILE* f, std::vector<T>& v) {
-    std::uint64_t n = 0;
-    read_pod(f, n);
-    if (n > (1ull << 34)) throw std::runtime_error("bulk: checkpoint corrupt (array length)");
-    v.resize(n);
-    if (n && std::fread(v.data(), sizeof(T), n, f) != n) throw std::runtime_error("bulk: checkpoint truncated");
   }
 
   Model model_;

@@ -122,7 +122,9 @@ void validate_setup(const RingShear& s) {
   positive(s.output_interval, "output_interval");
   if (!(s.solid_fraction > 0.1 && s.solid_fraction < 0.74)) throw std::invalid_argument("bulk: solid_fraction must be in (0.1, 0.74)");
   if (!(s.glued_coverage >= 0.0 && s.glued_coverage < 0.9)) throw std::invalid_argument("bulk: glued_coverage must be in [0, 0.9)");
-  if (!(s.settle_time >= 0.0) || !(s.run_time >= 0.0)) throw std::invalid_argument("bulk: settle_time and run_time must be >= 0");
+  if (!(s.settle_time >= 0.0 && std::isfinite(s.settle_time)) || !(s.run_time >= 0.0 && std::isfinite(s.run_time)))
+    throw std::invalid_argument("bulk: settle_time and run_time must be finite and >= 0");
+  if (!(s.checkpoint_interval > 0.0)) throw std::invalid_argument("bulk: checkpoint_interval must be > 0");
 }
 
 }  // namespace
@@ -279,6 +281,7 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   namespace fs = std::filesystem;
   fs::create_directories(fs::path(o.output_dir) / "snapshots");
   if (o.vtk) fs::create_directories(fs::path(o.output_dir) / "vtk");
+  if (!std::isfinite(o.run_time)) throw std::invalid_argument("bulk: the run time must be finite");
   const double run_time = o.run_time >= 0 ? o.run_time : s.run_time;
   const double t_shear = s.settle_time, t_end = s.settle_time + run_time;
   const std::string checkpoint = (fs::path(o.output_dir) / "checkpoint.bin").string();

@@ -121,6 +121,7 @@ void Simulation::step(long count) {
   impl_->engine->step(count);
 }
 void Simulation::run_until(double t_end) {
+  if (!std::isfinite(t_end)) throw std::invalid_argument("bulk: run_until needs a finite end time");
   auto& e = *impl_->engine;
   const double dt = e.config.time_step;
   while (e.time + 0.5 * dt < t_end && !e.stop.load()) e.step(1);

@@ -67,6 +67,12 @@ def test_errors_are_value_errors():
         bulk.Geometry("sphere")
     with pytest.raises(ValueError, match="unknown preset"):
         bulk.preset("big")
+    with pytest.raises(ValueError, match="finite"):
+        two_spheres().run_until(float("inf"))
+    setup = bulk.preset("ci")
+    setup.run_time = float("inf")
+    with pytest.raises(ValueError, match="finite"):
+        bulk.run(setup, "/tmp/never-written", quiet=True)
     with pytest.raises(RuntimeError, match="cannot open"):
         bulk.Simulation.load("/nonexistent/ck.bin")
 

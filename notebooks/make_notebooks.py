@@ -239,6 +239,64 @@ the bulk engine does for every contact, from the same law definition."""),
 ]
 
 
+RINGSHEAR = [
+    ("md", """# The split-bottom ring shear cell: from contacts to the shear band
+
+The bulk engine (`mesocontact.bulk`) runs the thesis's split-bottom ring shear cell on the same contact
+laws as the collision integrators: the outer cylinder and the bottom beyond the split $R_s$ rotate at
+$\\Omega$, the rest stands still, and a wide shear band starts at the split (spec ring-shear.md §1, §4).
+This notebook runs the seconds-long `ci` preset; `demo` (minutes) and `thesis` (about an hour on 2 cores)
+take the same calls."""),
+    ("code", """import os, glob, tempfile
+import numpy as np
+import matplotlib.pyplot as plt
+from mesocontact import bulk
+
+setup = bulk.preset("ci")
+print(setup.why)
+out = os.path.join(tempfile.mkdtemp(), "ci")
+summary = bulk.run(setup, out, quiet=True)
+print(f"{summary['steps']} steps, {summary['particle_steps_per_second']:.3g} particle-steps/s, "
+      f"checkpoint {os.path.basename(summary['checkpoint'])}")"""),
+    ("md", """## The azimuthal velocity profile
+
+$\\omega(r) = \\langle v_\\phi \\rangle / (r\\Omega)$ over the second half of the shearing, with the erf fit of
+eq. 2.1, $\\omega = A_1 + A_2\\,\\mathrm{erf}((r - R_c)/W)$, from the snapshot files."""),
+    ("code", """from scipy.optimize import curve_fit
+from scipy.special import erf
+
+snaps = [bulk.read_snapshot(f) for f in sorted(glob.glob(os.path.join(out, "snapshots", "*.bin")))]
+late = [s for s in snaps if s["time"] >= setup.settle_time + 0.5 * setup.run_time]
+r, om = bulk.angular_velocity_profile(late, np.linspace(setup.geometry.inner_radius, setup.geometry.outer_radius, 31))
+ok = np.isfinite(om)
+f = lambda x, a1, a2, rc, w: a1 + a2 * erf((x - rc) / w)
+p, cov = curve_fit(f, r[ok], om[ok], p0=(0.5, 0.5, setup.geometry.split_radius, 0.01))
+print(f"R_c = {p[2]*1e3:.1f} +- {np.sqrt(cov[2,2])*1e3:.1f} mm (split at {setup.geometry.split_radius*1e3:.0f} mm), "
+      f"W = {abs(p[3])*1e3:.1f} mm = {abs(p[3])/(2*setup.mean_radius):.1f} mean diameters")
+plt.plot(r[ok] * 1e3, om[ok], "ko", label="DEM")
+xx = np.linspace(r[ok].min(), r[ok].max(), 200)
+plt.plot(xx * 1e3, f(xx, *p), "b-", label="erf fit (eq. 2.1)")
+plt.axvline(setup.geometry.split_radius * 1e3, color="r", lw=0.8, label="split")
+plt.xlabel("r [mm]"); plt.ylabel("omega"); plt.legend(); plt.show()"""),
+    ("md", """## Contacts and stress
+
+Each snapshot carries the contacts (both particles, force, branch vector, overlap), the input of the
+micro-macro averaging (eq. 2.7). Here the contact part of the mean stress of the whole packing:
+$\\sigma_{ij} = -\\frac{1}{V}\\sum_c f_i^c l_j^c$ (compression positive)."""),
+    ("code", """s = late[-1]
+c = s["contacts"]
+between = c[c["second"] >= 0]
+sigma = -np.einsum("ci,cj->ij", between["force"], between["branch"])
+print(f"{len(c)} contacts ({len(c) - len(between)} with walls); "
+      f"mean overlap {between['overlap'].mean()*1e6:.2f} um = {between['overlap'].mean()/(2*setup.mean_radius):.1e} d")
+print("sum of -f l over particle contacts (N m), symmetric part:")
+print(np.round(0.5 * (sigma + sigma.T), 6))
+bulk.plot_snapshot(s, os.path.join(out, "snapshot.png"))
+from IPython.display import Image
+Image(os.path.join(out, "snapshot.png"))"""),
+]
+
+
 def build(name, cells):
     nb = new_notebook()
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
@@ -250,6 +308,7 @@ NOTEBOOKS = {
     "restitution_adhesive_elasto_plastic.ipynb": RESTITUTION,
     "tuning_and_calibration.ipynb": TUNING,
     "dem_time_step_vs_event_location.ipynb": TIMESTEP,
+    "ring_shear_cell.ipynb": RINGSHEAR,
 }
 
 

@@ -139,24 +139,8 @@ std::size_t Simulation::neighbour_rebuilds() const { return impl_->engine->rebui
 std::size_t Simulation::pair_count() const { return impl_->engine->pair_count(); }
 double Simulation::shortest_contact_time() const { return impl_->engine->shortest_contact_time(); }
 
-Vec3 Simulation::momentum() const {
-  const auto& p = impl_->engine->p;
-  Vec3 m{};
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == Kind::mobile)
-      m += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3) * p.density[i] * p.velocity[i];
-  return m;
-}
-Vec3 Simulation::angular_momentum() const {
-  const auto& p = impl_->engine->p;
-  Vec3 l{};
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == Kind::mobile) {
-      const double m = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3) * p.density[i];
-      l += m * detail::cross(p.position[i], p.velocity[i]) + 0.4 * m * p.radius[i] * p.radius[i] * p.spin[i];
-    }
-  return l;
-}
+Vec3 Simulation::momentum() const { return impl_->engine->momentum(); }
+Vec3 Simulation::angular_momentum() const { return impl_->engine->angular_momentum(); }
 
 void Simulation::set_velocities(const std::vector<Vec3>& v, const std::vector<Vec3>& w) {
   auto& p = impl_->engine->p;

@@ -41,6 +41,8 @@ struct Engine {
   virtual std::vector<Vec3> forces() const = 0;
   virtual std::vector<ContactRecord> contacts() const = 0;
   virtual Energies energies() const = 0;
+  virtual Vec3 momentum() const = 0;          // of the mobile particles
+  virtual Vec3 angular_momentum() const = 0;  // about the origin, spins included
   virtual std::size_t rebuilds() const = 0;
   virtual std::size_t pair_count() const = 0;
   virtual double shortest_contact_time() const = 0;
@@ -175,8 +177,8 @@ class System final : public Engine {
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
       const Pair& q = pairs_[k];
       if (q.h.normal.phase == Model::Phase::apart) continue;
-      const Vec3 rel = domain_.apply(q.image, p.position[q.j]) - p.position[q.i];
-      const double d = p.radius[q.i] + p.radius[q.j] - norm(rel);
+      Vec3 rel;
+      const double d = overlap(q, rel);
       out.push_back({q.i, q.j, pair_force_[k], rel, d, pair_normal_[k]});
     }
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -184,11 +186,25 @@ class System final : public Engine {
         const std::size_t slot = i * kWalls + static_cast<std::size_t>(w);
         if (walls_[slot].normal.phase == Model::Phase::apart) continue;
         Vec3 nrm;
-        const double d = wall_overlap(i, w, nrm);
+        const double d = wall_overlap(i, w, radial(i), nrm);
         out.push_back({static_cast<std::int64_t>(i), -1 - w, wall_force_[slot], (p.radius[i] - d) * nrm, d,
                        wall_normal_[slot]});
       }
     return out;
+  }
+
+  Vec3 momentum() const override {
+    Vec3 m{};
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == Kind::mobile) m += mass_[i] * p.velocity[i];
+    return m;
+  }
+  Vec3 angular_momentum() const override {
+    Vec3 l{};
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == Kind::mobile)
+        l += mass_[i] * cross(p.position[i], p.velocity[i]) + (1.0 / inv_inertia_[i]) * p.spin[i];
+    return l;
   }
 
   Energies energies() const override {
@@ -201,8 +217,8 @@ class System final : public Engine {
     }
     for (const Pair& q : pairs_) {
       if (q.h.normal.phase == Model::Phase::apart) continue;
-      const Vec3 rel = domain_.apply(q.image, p.position[q.j]) - p.position[q.i];
-      const double d = p.radius[q.i] + p.radius[q.j] - norm(rel);
+      Vec3 rel;
+      const double d = overlap(q, rel);
       e.elastic += pair_model(q.i, q.j).potential(q.h.normal, d);
       e.elastic += 0.5 * config.law.tangential_stiffness * dot(q.h.spring, q.h.spring);
     }
@@ -211,7 +227,7 @@ class System final : public Engine {
         const History& h = walls_[i * kWalls + static_cast<std::size_t>(w)];
         if (h.normal.phase == Model::Phase::apart) continue;
         Vec3 nrm;
-        const double d = wall_overlap(i, w, nrm);
+        const double d = wall_overlap(i, w, radial(i), nrm);
         e.elastic += wall_model(i).potential(h.normal, d) +
                      0.5 * config.law.tangential_stiffness * dot(h.spring, h.spring);
       }
@@ -297,23 +313,37 @@ class System final : public Engine {
     else return (void)i, model_;
   }
 
-  // Overlap with wall w and the unit normal from the particle towards the wall.
-  [[nodiscard]] double wall_overlap(std::size_t i, int w, Vec3& n) const {
+  // Overlap of a listed pair and its branch vector rel = x_j (through the image) - x_i.
+  [[nodiscard]] double overlap(const Pair& q, Vec3& rel) const {
+    rel = domain_.apply(q.image, p.position[q.j]) - p.position[q.i];
+    return p.radius[q.i] + p.radius[q.j] - norm(rel);
+  }
+
+  // A particle's distance from the axis and radial unit vector, shared by its three walls.
+  struct Radial {
+    double r = 0.0;
+    Vec3 er{1.0, 0.0, 0.0};
+  };
+  [[nodiscard]] Radial radial(std::size_t i) const {
     const Vec3& x = p.position[i];
+    const double r = std::hypot(x.x, x.y);
+    return {r, r > 0 ? Vec3{x.x / r, x.y / r, 0} : Vec3{1, 0, 0}};
+  }
+  // Overlap with wall w and the unit normal from the particle towards the wall (rad is
+  // only read for the cylinders, w > 0).
+  [[nodiscard]] double wall_overlap(std::size_t i, int w, const Radial& rad, Vec3& n) const {
     const double a = p.radius[i];
     const Geometry& g = config.geometry;
     if (w == 0) {
       n = {0, 0, -1};
-      return a - x.z;
+      return a - p.position[i].z;
     }
-    const double r = std::hypot(x.x, x.y);
-    const Vec3 er = r > 0 ? Vec3{x.x / r, x.y / r, 0} : Vec3{1, 0, 0};
     if (w == 1) {
-      n = -er;
-      return a - (r - g.inner_radius);
+      n = -rad.er;
+      return a - (rad.r - g.inner_radius);
     }
-    n = er;
-    return a - (g.outer_radius - r);
+    n = rad.er;
+    return a - (g.outer_radius - rad.r);
   }
   [[nodiscard]] int wall_count() const {
     if (!config.geometry.walls) return 0;
@@ -324,10 +354,12 @@ class System final : public Engine {
     }
     return 0;
   }
-  [[nodiscard]] bool wall_rotates(int w, const Vec3& x) const {
+  // Whether wall w moves where a particle at distance r from the axis touches it (the
+  // floor's contact point lies straight below the centre, at the same r).
+  [[nodiscard]] bool wall_rotates(int w, double r) const {
     if (config.geometry.kind != Geometry::Kind::ring) return false;
     if (w == 2) return true;
-    if (w == 0) return std::hypot(x.x, x.y) > config.geometry.split_radius;
+    if (w == 0) return r > config.geometry.split_radius;
     return false;
   }
 
@@ -636,12 +668,13 @@ class System final : public Engine {
           f += acc.force[i - acc.lo];
           t += acc.torque[i - acc.lo];
         }
+      const Radial rad = nw > 1 && p.kind[i] == Kind::mobile ? radial(i) : Radial{};
       if (p.kind[i] == Kind::mobile)
         for (int w = 0; w < nw; ++w) {
           const std::size_t slot = i * kWalls + static_cast<std::size_t>(w);
           History& h = walls_[slot];
           Vec3 nrm;
-          const double d = wall_overlap(i, w, nrm);
+          const double d = wall_overlap(i, w, rad, nrm);
           if (d <= 0.0 && h.normal.phase == Model::Phase::apart && !adhesive_range) {
             h.spring = {};
             wall_force_[slot] = {};
@@ -651,7 +684,7 @@ class System final : public Engine {
           const double a = p.radius[i];
           // the wall as a body: contact point velocity, no spin, infinite radius
           const Vec3 xc = p.position[i] + (a - 0.5 * d) * nrm;
-          const Vec3 vw = wall_rotates(w, xc) ? Vec3{-omega * xc.y, omega * xc.x, 0.0} : Vec3{};
+          const Vec3 vw = wall_rotates(w, rad.r) ? Vec3{-omega * xc.y, omega * xc.x, 0.0} : Vec3{};
           const Vec3 rel = (a - d) * nrm;  // to the mirror point: dist = a - d, so a + 0 - dist = d
           Vec3 fw, ti, tj;
           double fn;

@@ -189,10 +189,7 @@ engine's (spatially sorted) order; `ids` maps them to the input order.)doc")
            "spins"_a = py::none(), "kinds"_a = py::none(), "gravity"_a = std::array<double, 3>{0, 0, -9.81}, "skin"_a = 0.0,
            "threads"_a = 0)
       .def_static("from_preset", [](const RingShear& s, int threads) {
-             Config c;
-             c.law = s.law, c.geometry = s.geometry, c.time_step = s.time_step, c.gravity = {0, 0, -s.gravity};
-             c.threads = threads;
-             return Simulation(c, fill(s));
+             return Simulation(simulation_config(s, threads), fill(s));
            }, "setup"_a, "threads"_a = 0, "The preset's filling (not yet settled), rotating at the preset's Omega.")
       .def_static("load", &Simulation::load, "path"_a, "threads"_a = -1, "Continue from a checkpoint (bit-identically).")
       .def("step", [](Simulation& s, long n) {

@@ -129,6 +129,16 @@ void validate_setup(const RingShear& s) {
 
 }  // namespace
 
+Config simulation_config(const RingShear& s, int threads) {
+  Config c;
+  c.law = s.law;
+  c.geometry = s.geometry;
+  c.time_step = s.time_step;
+  c.gravity = {0, 0, -s.gravity};
+  c.threads = threads;
+  return c;
+}
+
 Particles fill(const RingShear& s) {
   validate_setup(s);
   const Geometry& g = s.geometry;
@@ -288,13 +298,8 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
 
   auto make = [&]() {
     if (!o.resume.empty()) return Simulation::load(o.resume, o.threads);
-    Config c;
-    c.law = s.law;
-    c.geometry = s.geometry;
+    Config c = simulation_config(s, o.threads);
     c.geometry.rotation_rate = 0.0;  // settling first
-    c.time_step = s.time_step;
-    c.gravity = {0, 0, -s.gravity};
-    c.threads = o.threads;
     return Simulation(c, fill(s));
   };
   Simulation sim = make();

@@ -259,10 +259,7 @@ BOOST_AUTO_TEST_CASE(glued_particles_rotate_rigidly_across_the_seam) {
   auto s = bulk::preset("ci");
   s.settle_time = 0;
   Particles p = bulk::fill(s);
-  Config c;
-  c.law = s.law;
-  c.geometry = s.geometry;
-  c.time_step = s.time_step;
+  Config c = bulk::simulation_config(s);
   c.geometry.rotation_rate = 2 * std::numbers::pi * 2.0;  // fast: many seam crossings
   Simulation sim(c, p);
   auto invariants = [](const Particles& q) {
@@ -284,11 +281,7 @@ BOOST_AUTO_TEST_CASE(glued_particles_rotate_rigidly_across_the_seam) {
 
 BOOST_AUTO_TEST_CASE(restart_continues_bit_identically) {
   auto s = bulk::preset("ci");
-  Config c;
-  c.law = s.law;
-  c.geometry = s.geometry;  // rotating, so springs and images cross the seam
-  c.time_step = s.time_step;
-  c.threads = 2;
+  const Config c = bulk::simulation_config(s, 2);  // rotating, so springs and images cross the seam
   const auto path = (std::filesystem::temp_directory_path() / "mesocontact_restart_test.bin").string();
   Simulation a(c, bulk::fill(s));
   a.step(4000);
@@ -317,12 +310,8 @@ BOOST_AUTO_TEST_CASE(restart_continues_bit_identically) {
 
 BOOST_AUTO_TEST_CASE(results_do_not_depend_on_the_thread_count_for_a_given_count) {
   auto s = bulk::preset("ci");
-  Config c;
-  c.law = s.law;
-  c.geometry = s.geometry;
-  c.time_step = s.time_step;
+  const Config c = bulk::simulation_config(s, 2);
   const Particles p = bulk::fill(s);
-  c.threads = 2;
   Simulation a(c, p), b(c, p);
   a.step(2000);
   b.step(2000);

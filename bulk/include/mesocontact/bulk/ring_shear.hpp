@@ -34,6 +34,10 @@ struct RingShear {
 RingShear preset(const std::string& name);
 std::vector<std::string> preset_names();
 
+// The engine configuration of a set-up while shearing (its law, geometry with Omega,
+// time step and gravity).
+Config simulation_config(const RingShear& setup, int threads = 0);
+
 // Glued wall particles and the mobile particles inserted on a jittered lattice above
 // the floor (to be settled), from the preset's size distribution.
 Particles fill(const RingShear& setup);

@@ -152,6 +152,16 @@ def _closed_total_restitution(law, pair, v):
     return en, en * eo
 
 
+def _asymptote(f, chi, e_n, eta, color, curve, interpolation="linear", plot=None, **style):
+    """The beta = 0 asymptote (3.42 / 3.45) over chi <= 1, dotted, compared with the exact e_n
+    where x = eta chi (linear) or eta sqrt(chi) (square root) exceeds 50."""
+    low = chi <= 1
+    asym = analytics.restitution_asymptotic(eta, chi[low], interpolation)
+    plot(chi[low], asym, ":", color=color, **style)
+    x = eta * (chi[low] if interpolation == "linear" else np.sqrt(chi[low]))
+    f.compare(curve, "e_n", chi[low], e_n[low], asym, "exact", mask=x > 50)
+
+
 def _legend_numerics(ax):
     ax.plot([], [], "k.", ms=3, label="exact integrator")
     ax.plot([], [], "ko", mfc="none", ms=5, label="CVODE")
@@ -324,11 +334,7 @@ def fig3_13(out):
     for eta, color in zip((5.0, 50.0, 500.0), ("r", "g", "b")):
         law = law_for(eta, 0.0)
         ex = _restitution_panel(f, law, pair, chi, f"eta={eta:g}", color, logy=True)
-        low = chi <= 1
-        asym = analytics.restitution_asymptotic(eta, chi[low])
-        f.ax.loglog(chi[low], asym, ":", color=color, lw=1)
-        f.compare(f"eta={eta:g} asymptote (3.42), eta chi > 50", "e_n", chi[low], ex.e_n[low], asym, "exact",
-                  mask=eta * chi[low] > 50)
+        _asymptote(f, chi, ex.e_n, eta, color, f"eta={eta:g} asymptote (3.42), eta chi > 50", plot=f.ax.loglog, lw=1)
     _legend_numerics(f.ax)
     f.ax.plot([], [], "k:", label="(eta chi)^(-1/2)")
     return f.finish("chi = v / v_p", "e_n", "fig. 3.13: beta = 0", legend_size=7)
@@ -355,11 +361,8 @@ def fig3_15(out):
     for interp, color in (("linear", "r"), ("sqrt", "b")):
         law = law_for(50.0, 0.0, interpolation=interp)
         ex = _restitution_panel(f, law, pair, chi, f"{interp}", color, interpolation=interp)
-        low = chi <= 1
-        asym = analytics.restitution_asymptotic(50.0, chi[low], interp)
-        f.ax.semilogx(chi[low], asym, ":", color=color)
-        f.compare(f"{interp} asymptote, x > 50", "e_n", chi[low], ex.e_n[low], asym, "exact",
-                  mask=(50 * (chi[low] if interp == "linear" else np.sqrt(chi[low]))) > 50)
+        _asymptote(f, chi, ex.e_n, 50.0, color, f"{interp} asymptote, x > 50", interpolation=interp,
+                   plot=f.ax.semilogx)
     return f.finish("chi = v / v_p", "e_n", "fig. 3.15: eta = 50, beta = 0, two interpolations", legend_size=8, numerics=True)
 
 

@@ -272,7 +272,15 @@ class System final : public Engine {
     std::size_t lo = 0, hi = 0, begin = 0, end = 0;  // particle span, pair range
   };
 
-  [[nodiscard]] int threads() const { return config.threads > 0 ? config.threads : omp_get_max_threads(); }
+  // threads = 0 (automatic): all cores, except below kSerialBelow particles, where a step
+  // takes tens of microseconds and the three thread barriers per step would dominate; when
+  // other processes hold the cores, a spinning barrier there costs a scheduler slice (ms)
+  // per step. An explicit thread count is always used as given.
+  static constexpr std::size_t kSerialBelow = 1000;
+  [[nodiscard]] int threads() const {
+    if (config.threads > 0) return config.threads;
+    return p.size() < kSerialBelow ? 1 : omp_get_max_threads();
+  }
 
   void check_domain() const {
     const Geometry& g = config.geometry;

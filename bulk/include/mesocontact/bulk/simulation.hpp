@@ -89,7 +89,7 @@ struct Config {
   double time_step = 0;             // dt [s]; refused above t_c/10 of the shortest contact
   Vec3 gravity{0, 0, -9.81};        // [m/s^2]
   double skin = 0;                  // Verlet skin [m]; 0: 0.1 mean diameter
-  int threads = 0;                  // OpenMP threads; 0: all cores
+  int threads = 0;                  // OpenMP threads; 0: all cores (one below 1000 particles)
 };
 
 // One contact of a snapshot (both particles, force on the first, branch vector from

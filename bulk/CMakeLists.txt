@@ -1,11 +1,12 @@
 # The bulk DEM engine (split-bottom ring shear). Forces come from contact/ through
 # NormalModel::update and CoulombFriction::update; OpenMP over pairs and particles.
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # GCC's libgomp
-add_library(mesocontact_bulk src/simulation.cpp src/ring_shear.cpp)
+add_library(mesocontact_bulk src/simulation.cpp src/ring_shear.cpp src/coarse_graining.cpp src/cg_volume.cpp)
 add_library(mesocontact::bulk ALIAS mesocontact_bulk)
 target_include_directories(mesocontact_bulk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(mesocontact_bulk PUBLIC mesocontact::contact PRIVATE OpenMP::OpenMP_CXX)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # libeigen3-dev: tensors and eigen-decompositions of the coarse-grained fields
+target_link_libraries(mesocontact_bulk PUBLIC mesocontact::contact PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 set_target_properties(mesocontact_bulk PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # sqrt without the errno branch (results unchanged: no input here is negative or NaN by design).
 target_compile_options(mesocontact_bulk PRIVATE -fno-math-errno)

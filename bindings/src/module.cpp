@@ -204,6 +204,7 @@ auto vec(F f) {
 }  // namespace
 
 void bind_bulk(py::module_& root);  // bulk.cpp
+void bind_cg(py::module_& root);    // cg.cpp
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "mesocontact compiled core: contact laws, binary collisions (CVODE / exact / Verlet), closed forms.";
@@ -497,5 +498,6 @@ d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). ValueError where the pair does not st
         "reduced_mass"_a, "steps_per_contact"_a = 50.0, "t_c/steps with t_c = pi sqrt(m_r/k) [s]");
 
   bind_bulk(m);
+  bind_cg(m);
   m.attr("__version__") = "0.1.0";
 }

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 namespace mesocontact::bulk {
@@ -286,6 +287,28 @@ std::string duration(double s) {
 }
 }  // namespace
 
+std::string to_json(const RingShear& s) {
+  std::ostringstream o;
+  o.precision(17);
+  const Geometry& g = s.geometry;
+  const ContactLaw& l = s.law;
+  o << "{\n  \"name\": \"" << s.name << "\",\n"
+    << "  \"geometry\": {\"inner_radius\": " << g.inner_radius << ", \"outer_radius\": " << g.outer_radius
+    << ", \"split_radius\": " << g.split_radius << ", \"wedge_angle\": " << g.wedge_angle
+    << ", \"rotation_rate\": " << g.rotation_rate << "},\n"
+    << "  \"law\": {\"normal\": \"" << (l.normal == ContactLaw::Normal::luding ? "luding" : "spring_dashpot")
+    << "\", \"k\": " << l.stiffness << ", \"kp\": " << l.limit_stiffness << ", \"kc\": " << l.adhesive_stiffness
+    << ", \"phi_f\": " << l.plasticity_depth << ", \"gamma_n\": " << l.normal_viscosity
+    << ", \"kt\": " << l.tangential_stiffness << ", \"gamma_t\": " << l.tangential_viscosity << ", \"mu\": " << l.friction
+    << "},\n"
+    << "  \"mean_radius\": " << s.mean_radius << ",\n  \"density\": " << s.density << ",\n  \"fill_height\": "
+    << s.fill_height << ",\n  \"solid_fraction\": " << s.solid_fraction << ",\n  \"glued_coverage\": "
+    << s.glued_coverage << ",\n  \"time_step\": " << s.time_step << ",\n  \"settle_time\": " << s.settle_time
+    << ",\n  \"run_time\": " << s.run_time << ",\n  \"output_interval\": " << s.output_interval
+    << ",\n  \"gravity\": " << s.gravity << ",\n  \"seed\": " << s.seed << "\n}\n";
+  return o.str();
+}
+
 RunSummary run(const RingShear& s, const RunOptions& o) {
   validate_setup(s);
   namespace fs = std::filesystem;
@@ -293,6 +316,12 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   if (o.vtk) fs::create_directories(fs::path(o.output_dir) / "vtk");
   if (!std::isfinite(o.run_time)) throw std::invalid_argument("bulk: the run time must be finite");
   const double run_time = o.run_time >= 0 ? o.run_time : s.run_time;
+  {
+    RingShear effective = s;
+    effective.run_time = run_time;
+    std::ofstream setup_file(fs::path(o.output_dir) / "setup.json");
+    setup_file << to_json(effective);
+  }
   const double t_shear = s.settle_time, t_end = s.settle_time + run_time;
   const std::string checkpoint = (fs::path(o.output_dir) / "checkpoint.bin").string();
 

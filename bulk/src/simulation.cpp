@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "mesocontact/bulk/coarse_graining.hpp"
 #include "system.hpp"
 
 namespace mesocontact::bulk {
@@ -185,6 +186,50 @@ void Simulation::write_snapshot(const std::string& path) const {
     }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("bulk: cannot write " + path);
+}
+
+cg::Snapshot cg::read_snapshot(const std::string& path) {
+  File f(path, "rb");
+  char magic[8];
+  if (std::fread(magic, 1, 8, f.f) != 8 || std::memcmp(magic, "MESOSNAP", 8) != 0)
+    throw std::invalid_argument("bulk: " + path + " is not a mesocontact snapshot");
+  std::uint32_t version = 0;
+  get(f.f, version);
+  if (version != 1) throw std::invalid_argument("bulk: " + path + ": snapshot version " + std::to_string(version) + " is not supported");
+  Snapshot s;
+  double omega = 0;
+  std::uint64_t n = 0, nc = 0;
+  get(f.f, s.time), get(f.f, omega), get(f.f, n), get(f.f, nc);
+  // refuse counts the file cannot hold before allocating
+  std::fseek(f.f, 0, SEEK_END);
+  const auto size = static_cast<std::uint64_t>(std::ftell(f.f));
+  const std::uint64_t need = 44 + n * 93 + nc * 80;
+  if (n > size || nc > size || need != size)
+    throw std::invalid_argument("bulk: " + path + " claims " + std::to_string(n) + " particles and " + std::to_string(nc) +
+                                " contacts (" + std::to_string(need) + " bytes) but holds " + std::to_string(size) + " bytes");
+  std::fseek(f.f, 44, SEEK_SET);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    double rec[11];
+    std::uint8_t kind = 0;
+    std::uint32_t id = 0;
+    if (std::fread(rec, sizeof(double), 11, f.f) != 11) throw std::runtime_error("bulk: " + path + " truncated");
+    get(f.f, kind), get(f.f, id);
+    if (kind > 2) throw std::invalid_argument("bulk: " + path + ": particle kind " + std::to_string(kind) + " is not 0, 1 or 2");
+    s.particles.add({rec[0], rec[1], rec[2]}, rec[9], rec[10], static_cast<Kind>(kind), {rec[3], rec[4], rec[5]},
+                    {rec[6], rec[7], rec[8]});
+    s.particles.id.back() = id;
+  }
+  s.contacts.resize(nc);
+  for (auto& c : s.contacts) {
+    double rec[8];
+    get(f.f, c.first), get(f.f, c.second);
+    if (std::fread(rec, sizeof(double), 8, f.f) != 8) throw std::runtime_error("bulk: " + path + " truncated");
+    c.force = {rec[0], rec[1], rec[2]}, c.branch = {rec[3], rec[4], rec[5]}, c.overlap = rec[6], c.normal_force = rec[7];
+    if (c.first < 0 || static_cast<std::uint64_t>(c.first) >= n || c.second >= static_cast<std::int64_t>(n) || c.second < -3)
+      throw std::invalid_argument("bulk: " + path + ": a contact refers to particles " + std::to_string(c.first) + ", " +
+                                  std::to_string(c.second) + " of " + std::to_string(n));
+  }
+  return s;
 }
 
 void Simulation::write_vtu(const std::string& path) const {

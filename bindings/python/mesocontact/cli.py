@@ -4,6 +4,8 @@
             and the largest differences between them
   sweep     a restitution sweep of your own law, from flags or a TOML/JSON config
   ringshear the split-bottom ring shear cell (bulk DEM): ringshear --preset demo, --help
+  cg        continuum fields of a run (stress, fabric, strain rate, mu, I, p*), the band's
+            fit, CSV/VTK/plots: cg RUN_DIR --kernel gauss --width 1d, --help
 
 Config file (TOML shown; JSON with the same keys works too):
 
@@ -187,16 +189,21 @@ def _ringshear(args):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ["ringshear"]:  # its own parser (bulk.main), flags passed through
+    if argv[:1] in (["ringshear"], ["cg"]):  # their own parsers (bulk.main, cg.main), flags passed through
         try:
-            from . import bulk
-
-            return bulk.main(argv[1:])
+            if argv[0] == "ringshear":
+                from . import bulk as mod
+            else:
+                from . import cg as mod
+            return mod.main(argv[1:])
         except SystemExit as e:  # argparse: --help or a usage error
             return e.code if isinstance(e.code, int) else 2
+        except FileNotFoundError as e:
+            print(f"mesocontact {argv[0]}: error: {e}", file=sys.stderr)
+            return 1
         except (ValueError, OSError, RuntimeError) as e:
-            print(f"mesocontact ringshear: error: {e}", file=sys.stderr)
-            return 2
+            print(f"mesocontact {argv[0]}: error: {e}", file=sys.stderr)
+            return 1
     ap = argparse.ArgumentParser(prog="mesocontact", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -224,6 +231,8 @@ def main(argv=None):
     r = sub.add_parser("ringshear", help="split-bottom ring shear (bulk DEM); see ringshear --help", add_help=False)
     r.add_argument("rest", nargs=argparse.REMAINDER)
     r.set_defaults(run=_ringshear)
+    c = sub.add_parser("cg", help="coarse-grained continuum fields of a ring-shear run; see cg --help", add_help=False)
+    c.add_argument("rest", nargs=argparse.REMAINDER)
     args = ap.parse_args(argv)
     if args.command == "sweep" and not args.config and not (args.chi or args.v):
         ap.error("sweep needs a config file or a range (--chi MIN MAX or --v MIN MAX)")

@@ -42,6 +42,10 @@ Config simulation_config(const RingShear& setup, int threads = 0);
 // the floor (to be settled), from the preset's size distribution.
 Particles fill(const RingShear& setup);
 
+// The set-up as JSON (every field; run() writes it to <output_dir>/setup.json so that a run
+// directory says what it ran with).
+std::string to_json(const RingShear& setup);
+
 // Mean azimuthal velocity in bins of (r, z), accumulated over snapshots.
 struct VelocityProfile {
   std::vector<double> r_edges, z_edges;

@@ -1,0 +1,1001 @@
+"""Coarse-graining: continuum fields of bulk runs (the micro-macro transition, thesis sec. 2.3.2).
+
+    >>> from mesocontact import bulk, cg
+    >>> ds = cg.coarse_grain("out-demo", kernel="gauss", width="1d")   # a run folder: its snapshots, time-averaged
+    >>> ds.friction.plot(x="r", y="z")                                 # mu = tau / p in (r, z)
+    >>> band = cg.fit_band(ds)                                         # R_c(h), W(h) with uncertainties (eq. 2.1)
+
+The fields come from the C++ component (bulk/coarse_graining.hpp): kernel sums over the
+particles and contacts of each snapshot (density, momentum, volume fraction, kinetic and
+contact stress along the branch vectors (eq. 2.7), fabric (eq. 2.8), analytic kernel gradients),
+averaged over snapshots and turned into the derived fields (velocity, strain rate, eigen-
+decompositions, p, tau, mu, F_v, F_dev, gamma_dot, I (2.4), p* (6.11)). Every field of the
+returned ``xarray.Dataset`` carries its unit in ``attrs["units"]``; masked points (too few
+particles) are NaN, never zero.
+
+Conventions: stress counts compression positive (p = tr(sigma)/3 > 0); in (r, z) vectors and
+tensors are in the local cylindrical basis (r, phi, z); the strain rate's first eigenvector
+(smallest eigenvalue) is the compressive direction. Time modes: "average" (sums averaged over
+the snapshots of a window, so that the kinetic stress is the fluctuation about the time-averaged
+mean velocity), "resolved" (one field per snapshot) and "smoothed" (a Gaussian of width
+``time_width`` in time around each snapshot).
+"""
+import glob
+import json
+import math
+import os
+import sys
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._core import cg as _cg
+
+__all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band",
+           "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
+           "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
+           "sphere_volume_in_ring_cell", "sphere_volume_in_slab", "UNITS", "main"]
+
+sphere_volume_in_ring_cell = np.vectorize(_cg.sphere_volume_in_ring_cell, otypes=[float])
+sphere_volume_in_ring_cell.__doc__ = """Exact volume [m^3] of a sphere (centre r_c, z_c; radius a) inside the ring cell
+r1 <= r <= r2, z1 <= z <= z2 over all azimuths (element-wise)."""
+sphere_volume_in_slab = np.vectorize(_cg.sphere_volume_in_slab, otypes=[float])
+sphere_volume_in_slab.__doc__ = "Exact volume [m^3] of a sphere (centre z_c, radius a) inside the slab z1 <= z <= z2."
+
+UNITS = {
+    "density": "kg/m^3", "volume_fraction": "1", "number_density": "1/m^3", "velocity": "m/s", "omega": "1",
+    "kinetic_stress": "Pa", "contact_stress": "Pa", "stress": "Pa", "fabric": "1", "coordination": "1",
+    "velocity_gradient": "1/s", "strain_rate": "1/s", "wall_force": "N/m^3", "stress_eigenvalues": "Pa",
+    "stress_eigenvectors": "1", "fabric_eigenvalues": "1", "fabric_eigenvectors": "1", "strain_rate_eigenvalues": "1/s",
+    "strain_rate_eigenvectors": "1", "pressure": "Pa", "shear_stress": "Pa", "friction": "1", "fabric_volumetric": "1",
+    "fabric_deviatoric": "1", "shear_rate": "1/s", "inertial_number": "1", "p_star": "1", "samples": "1",
+}
+_MEANING = {
+    "density": "rho = sum m phi", "volume_fraction": "nu = sum V_p phi", "number_density": "sum phi",
+    "velocity": "V = momentum / rho", "omega": "V_phi / (r Omega), scaled angular velocity",
+    "kinetic_stress": "sum m v v phi - rho V V", "contact_stress": "sum f (x) l along the branch (eq. 2.7)",
+    "stress": "kinetic + contact stress, compression positive", "fabric": "sum V_p phi sum_c n n (eq. 2.8)",
+    "coordination": "C = tr(F) / nu", "velocity_gradient": "L_ij = dV_i/dx_j", "strain_rate": "D = (L + L^T)/2",
+    "wall_force": "force density of walls and glued particles on the material", "pressure": "p = tr(sigma)/3",
+    "shear_stress": "tau = sigma_dev", "friction": "mu = tau / p", "fabric_volumetric": "F_v = tr(F)/3",
+    "fabric_deviatoric": "F_dev", "shear_rate": "gamma_dot = sqrt(2 D':D')",
+    "inertial_number": "I = gamma_dot <d> sqrt(rho_p / p) (eq. 2.4)", "p_star": "p* = p <d> / kn (eq. 6.11)",
+}
+
+
+@dataclass(frozen=True)
+class Options:
+    """What and where to coarse-grain.
+
+    Parameters
+    ----------
+    coordinates : {"rz", "z", "xyz"}
+        "rz": averaged over the azimuth (the ring; cylindrical components), "z": averaged over
+        x and y of a box, "xyz": full 3-D.
+    kernel : {"gauss", "lucy", "heaviside"}
+        Gaussian (cut off at ``cutoff`` widths), Lucy polynomial, or bins (the grid's cells).
+    width : float
+        Kernel width w [m]: the standard deviation along each coordinate (gauss and lucy).
+    axes : tuple of (min, max, n)
+        The grid: n points at the cell centres of [min, max] per coordinate [m].
+    wedge_angle : float
+        Theta [rad] of the periodic wedge (rz).
+    area : float
+        x-y area [m^2] (z).
+    rotation_rate : float
+        Omega [rad/s]; omega = V_phi / (r Omega).
+    min_samples : int
+        Points with fewer mobile particle centres in the kernel's support are masked (NaN).
+    normal_stiffness, mean_diameter, particle_density : float
+        kn [N/m], <d> [m], rho_p [kg/m^3] for p* and I (0: those fields are NaN).
+    """
+    coordinates: str = "rz"
+    kernel: str = "gauss"
+    width: float = 0.0
+    axes: tuple = ()
+    cutoff: float = 3.0
+    wedge_angle: float = 2 * math.pi
+    area: float = 0.0
+    rotation_rate: float = 0.0
+    min_samples: int = 1
+    normal_stiffness: float = 0.0
+    mean_diameter: float = 0.0
+    particle_density: float = 0.0
+
+    def core(self):
+        """The compiled options (validated: ValueError naming the value and the rule)."""
+        return _cg.Options(self.coordinates, self.kernel, float(self.width), float(self.cutoff),
+                           [_cg.Axis(float(a), float(b), int(n)) for a, b, n in self.axes], float(self.wedge_angle),
+                           float(self.area), float(self.rotation_rate), int(self.min_samples),
+                           float(self.normal_stiffness), float(self.mean_diameter), float(self.particle_density))
+
+    @property
+    def axis_names(self):
+        return {"rz": ("r", "z"), "z": ("z",), "xyz": ("x", "y", "z")}[self.coordinates]
+
+    @property
+    def components(self):
+        return ("r", "phi", "z") if self.coordinates == "rz" else ("x", "y", "z")
+
+    def grid(self):
+        """The grid points of each axis, {name: array} [m]."""
+        return {nm: (np.arange(n) + 0.5) * (b - a) / n + a for nm, (a, b, n) in zip(self.axis_names, self.axes)}
+
+
+def _setup_dict(setup):
+    """A set-up as a dict: a bulk.RingShear, a setup.json dict or a path to it."""
+    if setup is None:
+        return None
+    if isinstance(setup, dict):
+        return setup
+    if isinstance(setup, (str, os.PathLike)):
+        with open(setup) as f:
+            return json.load(f)
+    g, law = setup.geometry, setup.law
+    return {"name": setup.name, "geometry": {"inner_radius": g.inner_radius, "outer_radius": g.outer_radius,
+                                             "split_radius": g.split_radius, "wedge_angle": g.wedge_angle,
+                                             "rotation_rate": g.rotation_rate},
+            "law": {"normal": law.normal, "k": law.k, "kc": law.kc, "mu": law.mu}, "mean_radius": setup.mean_radius,
+            "density": setup.density, "fill_height": setup.fill_height}
+
+
+def _mean_diameter(setup):
+    # radii uniform in [a/sqrt 2, sqrt 2 a]: <d> = 2 a (sqrt 2 + 1/sqrt 2)/2
+    return setup["mean_radius"] * (math.sqrt(2) + 1 / math.sqrt(2))
+
+
+def _length(x, d):
+    """A length [m], or a string "2d" meaning two mean diameters."""
+    if isinstance(x, str):
+        if not x.endswith("d"):
+            raise ValueError(f"a length is a number [m] or a multiple of the mean diameter like '2d', got {x!r}")
+        if d is None:
+            raise ValueError(f"{x!r} needs the mean diameter: pass setup= or mean_diameter=")
+        return float(x[:-1] or 1) * d
+    return float(x)
+
+
+def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=3.0, r=None, z=None, x=None, y=None,
+            spacing=None, wedge_angle=None, area=None, rotation_rate=None, min_samples=1, normal_stiffness=None,
+            mean_diameter=None, particle_density=None):
+    """Options for a ring-shear set-up, defaults from the set-up.
+
+    Parameters
+    ----------
+    setup : bulk.RingShear, dict or path to setup.json, optional
+        Supplies the wedge angle, Omega, kn, <d>, rho_p and the default grid: r over [R_i, R_o],
+        z over [0, 1.3 H], points ``spacing`` apart.
+    width : float or str
+        Kernel width [m], or "2d" for two mean diameters (default one).
+    r, z, x, y : (min, max, n), optional
+        Axes [m]; override the defaults.
+    spacing : float or str, optional
+        Default grid spacing [m] (default width / 2; for heaviside the width itself).
+    Other parameters as in `Options`; an explicit value overrides the set-up's.
+
+    Returns
+    -------
+    Options
+    """
+    s = _setup_dict(setup)
+    d = mean_diameter if mean_diameter is not None else (_mean_diameter(s) if s else None)
+    w = _length(width, d)
+    h = _length(spacing, d) if spacing is not None else (w if kernel == "heaviside" else w / 2)
+    if not (h > 0):
+        raise ValueError(f"the grid spacing must be > 0 [m], got {h}")
+
+    def axis(given, lo, hi, name):
+        if given is not None:
+            if len(given) != 3:
+                raise ValueError(f"axis {name} is (min, max, n), got {given!r}")
+            return (float(given[0]), float(given[1]), int(given[2]))
+        if lo is None:
+            raise ValueError(f"axis {name} needs (min, max, n) when no set-up gives its range")
+        return (lo, hi, max(1, int(round((hi - lo) / h))))
+
+    g = s["geometry"] if s else {}
+    top = 1.3 * s["fill_height"] if s else None
+    if coordinates == "rz":
+        axes = (axis(r, g.get("inner_radius"), g.get("outer_radius"), "r"), axis(z, 0.0 if s else None, top, "z"))
+    elif coordinates == "z":
+        axes = (axis(z, 0.0 if s else None, top, "z"),)
+    elif coordinates == "xyz":
+        axes = (axis(x, None, None, "x"), axis(y, None, None, "y"), axis(z, 0.0 if s else None, top, "z"))
+    else:
+        raise ValueError(f"coordinates must be 'rz', 'z' or 'xyz', got {coordinates!r}")
+    o = Options(coordinates=coordinates, kernel=kernel, width=w if kernel != "heaviside" else 0.0, axes=axes,
+                cutoff=cutoff,
+                wedge_angle=wedge_angle if wedge_angle is not None else (g.get("wedge_angle") or 2 * math.pi),
+                area=area if area is not None else 0.0,
+                rotation_rate=rotation_rate if rotation_rate is not None else g.get("rotation_rate", 0.0),
+                min_samples=min_samples,
+                normal_stiffness=normal_stiffness if normal_stiffness is not None else (s["law"]["k"] if s else 0.0),
+                mean_diameter=d or 0.0,
+                particle_density=particle_density if particle_density is not None else (s["density"] if s else 0.0))
+    o.core()  # validate now
+    return o
+
+
+# ---- sources: a live Simulation, snapshot dicts, snapshot files, run folders ----
+
+def snapshots_of(source):
+    """The snapshots a source stands for, in time order: a list of items that `sums` takes.
+
+    A run folder gives its ``snapshots/*.bin``; a file, a snapshot dict (bulk.read_snapshot) or a
+    live ``bulk.Simulation`` stands for itself; a list is flattened. Missing paths raise
+    FileNotFoundError.
+    """
+    if isinstance(source, (list, tuple)):
+        out = []
+        for s in source:
+            out += snapshots_of(s)
+        return out
+    if isinstance(source, (str, os.PathLike)):
+        p = os.fspath(source)
+        if os.path.isdir(p):
+            files = sorted(glob.glob(os.path.join(p, "snapshots", "*.bin"))) or sorted(glob.glob(os.path.join(p, "*.bin")))
+            if not files:
+                raise FileNotFoundError(f"{p} holds no snapshots (snapshots/*.bin)")
+            return files
+        if not os.path.exists(p):
+            raise FileNotFoundError(p)
+        return [p]
+    return [source]
+
+
+def _setup_of(source):
+    src = source[0] if isinstance(source, (list, tuple)) and source else source
+    if isinstance(src, (str, os.PathLike)):
+        p = os.fspath(src)
+        for cand in (os.path.join(p, "setup.json"), os.path.join(os.path.dirname(p), "..", "setup.json")):
+            if os.path.isfile(cand):
+                return cand
+    return None
+
+
+def sums(item, opts):
+    """(time [s], kernel sums) of one snapshot: a file path, a snapshot dict or a live Simulation."""
+    core = opts.core() if isinstance(opts, Options) else opts
+    if isinstance(item, (str, os.PathLike)):
+        if not os.path.exists(item):
+            raise FileNotFoundError(item)
+        t, s = _cg.coarse_grain_file(os.fspath(item), core)
+        return t, s
+    if isinstance(item, dict):
+        p, c = item["particles"], item["contacts"]
+        s = _cg.coarse_grain_arrays(float(item["time"]), p["position"], p["velocity"], p["radius"], p["density"],
+                                    p["kind"].astype(np.int64), c["first"], c["second"], c["force"], c["branch"],
+                                    c["overlap"], core)
+        return float(item["time"]), s
+    return float(item.time), _cg.coarse_grain_simulation(item, core)
+
+
+def derive(s, opts):
+    """Derived fields (dict of arrays shaped like the grid) of kernel sums."""
+    core = opts.core() if isinstance(opts, Options) else opts
+    f = _cg.derive(s, core)
+    f["samples"] = np.asarray(s.samples) / s.weight
+    return f
+
+
+class _Progress:
+    """A progress bar with ETA on stderr (silent when quiet or when there is one item)."""
+
+    def __init__(self, n, label, quiet):
+        self.n, self.label, self.quiet, self.t0, self.k = n, label, quiet or n < 2, _time.time(), 0
+
+    def step(self):
+        self.k += 1
+        if self.quiet:
+            return
+        el = _time.time() - self.t0
+        eta = el / self.k * (self.n - self.k)
+        bar = "#" * int(30 * self.k / self.n)
+        sys.stderr.write(f"\r{self.label} [{bar:<30}] {self.k}/{self.n}  {el:.1f}s, ETA {eta:.1f}s ")
+        if self.k == self.n:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def _dataset(fields, opts, times=None, attrs=None):
+    import xarray as xr
+
+    names = opts.axis_names
+    shape = tuple(n for _, _, n in opts.axes)
+    comp = list(opts.components)
+    lead = ("time",) if times is not None else ()
+    coords = {k: v for k, v in opts.grid().items()}
+    coords.update({"i": comp, "j": comp, "k": [1, 2, 3]})
+    if times is not None:
+        coords["time"] = np.asarray(times)
+    data = {}
+    for key, v in fields.items():
+        v = np.asarray(v)
+        nt = (v.shape[0],) if times is not None else ()
+        per = v.shape[len(nt) + 1:]
+        arr = v.reshape(nt + shape + per)
+        if key.endswith("eigenvalues"):
+            dims = names + ("k",)
+        elif key.endswith("eigenvectors"):
+            dims = names + ("i", "k")
+        elif per == (3,):
+            dims = names + ("i",)
+        elif per == (3, 3):
+            dims = names + ("i", "j")
+        else:
+            dims = names
+        data[key] = (lead + dims, arr, {"units": UNITS.get(key, "1"), "long_name": _MEANING.get(key, key)})
+    ds = xr.Dataset(data, coords=coords)
+    for nm in names:
+        ds[nm].attrs["units"] = "m"
+    if times is not None:
+        ds["time"].attrs["units"] = "s"
+    ds.attrs.update({"coordinates": opts.coordinates, "kernel": opts.kernel, "width": opts.width,
+                     "wedge_angle": opts.wedge_angle, "rotation_rate": opts.rotation_rate,
+                     "mean_diameter": opts.mean_diameter, "normal_stiffness": opts.normal_stiffness,
+                     "particle_density": opts.particle_density})
+    ds.attrs.update(attrs or {})
+    return ds
+
+
+def coarse_grain(source, opts=None, *, time="average", window=None, time_width=None, quiet=False, setup=None, **kw):
+    """Continuum fields of a run, a snapshot or a live simulation, as an xarray Dataset.
+
+    Parameters
+    ----------
+    source : path, snapshot dict, bulk.Simulation, or a list of them
+        A run folder (its snapshots/*.bin and setup.json), snapshot files, read_snapshot() dicts,
+        or a live Simulation (its current state).
+    opts : Options, optional
+        Built by `options` from ``setup`` (default: the run folder's setup.json) and ``**kw``
+        (``kernel``, ``width``, ``r``, ``z``, ...) when not given.
+    time : {"average", "resolved", "smoothed"}
+        Average the sums over the snapshots in ``window``; keep one field per snapshot; or
+        average with a Gaussian of standard deviation ``time_width`` [s] about each snapshot.
+    window : (t0, t1) or "steady", optional
+        Snapshot times [s] to use (default all). "steady": the window `steady_window` finds.
+    quiet : bool
+        No progress bar.
+
+    Returns
+    -------
+    xarray.Dataset
+        Fields on the grid (dims ``r, z`` or ``z`` or ``x, y, z``; ``i, j`` tensor components;
+        ``time`` unless averaged), each with ``units``; ``attrs["times"]`` the snapshot times used.
+    """
+    if time not in ("average", "resolved", "smoothed"):
+        raise ValueError(f"time must be 'average', 'resolved' or 'smoothed', got {time!r}")
+    if opts is None:
+        opts = options(setup if setup is not None else _setup_of(source), **kw)
+    elif kw:
+        raise ValueError(f"pass either opts or keyword options, not both ({sorted(kw)})")
+    core = opts.core()
+    items = snapshots_of(source)
+    if window == "steady":
+        window = steady_window(items, opts, quiet=quiet).window
+    prog = _Progress(len(items), "coarse-graining", quiet)
+    times, per = [], []
+    for it in items:
+        t, s = sums(it, core)
+        prog.step()
+        if window is not None and not (window[0] <= t <= window[1]):
+            continue
+        times.append(t)
+        per.append(s)
+    if not per:
+        raise ValueError(f"no snapshot lies in the window {window}")
+    attrs = {"times": np.asarray(times), "snapshots": len(times)}
+    if time == "average":
+        total = _cg.Sums(per[0].points)
+        for s in per:
+            total.add(s)
+        return _dataset(derive(total, core), opts, attrs=attrs)
+    if time == "resolved":
+        fs = [derive(s, core) for s in per]
+    else:
+        if not (time_width and time_width > 0):
+            raise ValueError(f"time='smoothed' needs time_width > 0 [s], got {time_width}")
+        tt = np.asarray(times)
+        fs = []
+        for t in tt:
+            w = np.exp(-0.5 * ((tt - t) / time_width) ** 2)
+            total = _cg.Sums(per[0].points)
+            for wk, s in zip(w, per):
+                if wk > 1e-12:
+                    total.add(s, float(wk))
+            fs.append(derive(total, core))
+    stacked = {k: np.stack([f[k] for f in fs]) for k in fs[0]}
+    return _dataset(stacked, opts, times=times, attrs=attrs)
+
+
+# ---- the shear band (sec. 2.1.1, 5.3.1) ----
+
+@dataclass
+class BandFit:
+    """omega(r) = A1 + A2 erf((r - R_c)/W) fitted at each height (eq. 2.1, 5.4).
+
+    Attributes (arrays over ``z`` [m]): ``centre`` R_c [m], ``width`` W [m], ``a1``, ``a2`` and
+    their one-sigma errors ``centre_err``, ``width_err``, ...; ``ok`` where the fit converged
+    with the centre inside the data's range. NaN where no fit was possible.
+    """
+    z: np.ndarray
+    centre: np.ndarray
+    width: np.ndarray
+    a1: np.ndarray
+    a2: np.ndarray
+    centre_err: np.ndarray
+    width_err: np.ndarray
+    a1_err: np.ndarray
+    a2_err: np.ndarray
+    ok: np.ndarray
+
+    def __repr__(self):
+        k = np.flatnonzero(self.ok)
+        top = f"top fitted height z = {self.z[k[-1]]:.4g} m: R_c = {self.centre[k[-1]]:.4g} m, W = {self.width[k[-1]]:.3g} m" if k.size else "no height fitted"
+        return f"BandFit({k.size} of {self.z.size} heights; {top})"
+
+
+def _erf_model(r, a1, a2, rc, w):
+    from scipy.special import erf
+    return a1 + a2 * erf((r - rc) / w)
+
+
+def fit_profile(r, omega, sigma=None, p0=None, fix_amplitudes=False):
+    """Least-squares erf fit of one profile omega(r) (eq. 2.1).
+
+    Parameters
+    ----------
+    r, omega : array_like
+        Radii [m] and scaled angular velocity [-]; NaN entries are ignored.
+    sigma : array_like, optional
+        Standard errors of omega (absolute); default: unweighted, errors scaled by the residuals.
+    fix_amplitudes : bool
+        Fit only R_c and W with A1 = A2 = 1/2 (the non-cohesive form).
+
+    Returns
+    -------
+    (params, errors) : tuple of arrays (A1, A2, R_c [m], W [m]) and their one-sigma errors.
+    """
+    import warnings
+    from scipy.optimize import OptimizeWarning, curve_fit
+
+    r, omega = np.asarray(r, float), np.asarray(omega, float)
+    ok = np.isfinite(omega) & np.isfinite(r)
+    if sigma is not None:
+        sigma = np.asarray(sigma, float)
+        ok &= np.isfinite(sigma) & (sigma > 0)
+    r, omega = r[ok], omega[ok]
+    sg = sigma[ok] if sigma is not None else None
+    if r.size < 5:
+        raise ValueError(f"an erf fit needs at least 5 finite points, got {r.size}")
+    if p0 is None:
+        # the centre where omega crosses its mid value; the width a tenth of the range
+        mid = 0.5 * (omega.min() + omega.max())
+        rc0 = r[np.argmin(np.abs(omega - mid))]
+        p0 = (0.5, 0.5, rc0, 0.1 * (r.max() - r.min()))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", OptimizeWarning)
+        if fix_amplitudes:
+            popt, pcov = curve_fit(lambda x, rc, w: _erf_model(x, 0.5, 0.5, rc, w), r, omega, p0=p0[2:], sigma=sg,
+                                   absolute_sigma=sg is not None, maxfev=20000)
+            popt = np.r_[0.5, 0.5, popt]
+            err = np.r_[0.0, 0.0, np.sqrt(np.diag(pcov))]
+        else:
+            popt, pcov = curve_fit(_erf_model, r, omega, p0=p0, sigma=sg, absolute_sigma=sg is not None, maxfev=20000)
+            err = np.sqrt(np.diag(pcov))
+    popt[3] = abs(popt[3])
+    return popt, err
+
+
+def fit_band(ds, fix_amplitudes=False, min_points=6):
+    """The band's centre R_c(z) and width W(z) from the omega field of an (r, z) Dataset.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From `coarse_grain` in "rz" coordinates, time-averaged.
+    fix_amplitudes : bool
+        A1 = A2 = 1/2 (eq. 2.1) instead of free amplitudes (eq. 5.4).
+
+    Returns
+    -------
+    BandFit
+    """
+    om = np.asarray(ds["omega"].values)
+    r, z = np.asarray(ds["r"].values), np.asarray(ds["z"].values)
+    if om.ndim != 2:
+        raise ValueError("fit_band needs a time-averaged (r, z) field")
+    n = z.size
+    out = {k: np.full(n, np.nan) for k in ("centre", "width", "a1", "a2", "centre_err", "width_err", "a1_err", "a2_err")}
+    okm = np.zeros(n, bool)
+    for k in range(n):
+        prof = om[:, k]
+        if np.isfinite(prof).sum() < min_points:
+            continue
+        try:
+            p, e = fit_profile(r, prof, fix_amplitudes=fix_amplitudes)
+        except (RuntimeError, ValueError):
+            continue
+        out["a1"][k], out["a2"][k], out["centre"][k], out["width"][k] = p
+        out["a1_err"][k], out["a2_err"][k], out["centre_err"][k], out["width_err"][k] = e
+        rr = r[np.isfinite(prof)]
+        okm[k] = bool(np.all(np.isfinite(e)) and rr.min() < p[2] < rr.max() and p[3] < rr.max() - rr.min())
+    return BandFit(z=z, ok=okm, **out)
+
+
+@dataclass
+class SteadyWindow:
+    """The snapshots over which the band no longer moves: ``window`` (t0, t1) [s], and the
+    band centre and width of each block of snapshots (``times``, ``centre``, ``width`` and
+    their errors) from which it was chosen."""
+    window: tuple
+    times: np.ndarray
+    centre: np.ndarray
+    width: np.ndarray
+    centre_err: np.ndarray
+    width_err: np.ndarray
+    steady: bool
+
+    def __repr__(self):
+        return (f"SteadyWindow(window=({self.window[0]:.4g}, {self.window[1]:.4g}) s, steady={self.steady}, "
+                f"{self.times.size} blocks)")
+
+
+def steady_window(source, opts=None, blocks=6, quiet=True, **kw):
+    """Choose the steady window from the data: the band's centre and width (fitted over all
+    heights) of consecutive blocks of snapshots; the window starts at the first block from
+    which on every later block agrees with the last one within their combined uncertainty
+    (2 sigma) in both centre and width. ``steady`` is False when only the last block qualifies.
+
+    Returns
+    -------
+    SteadyWindow
+    """
+    items = snapshots_of(source)
+    if len(items) < 2:
+        raise ValueError(f"a steady window needs at least 2 snapshots, got {len(items)}")
+    if opts is None:
+        opts = options(_setup_of(source), **kw)
+    # all heights in one z cell: the height-averaged profile (as the ring-shear driver's profile.csv)
+    (r0, r1, nr), (z0, z1, _) = opts.axes
+    one = Options(**{**opts.__dict__, "axes": ((r0, r1, nr), (z0, z1, 1)), "kernel": "heaviside", "width": 0.0})
+    core = one.core()
+    nb = max(2, min(blocks, len(items)))
+    edges = np.linspace(0, len(items), nb + 1).astype(int)
+    t, rc, w, rce, we = [], [], [], [], []
+    for b in range(nb):
+        total, tt = _cg.Sums(int(nr)), []
+        for it in items[edges[b]:edges[b + 1]]:
+            ti, s = sums(it, core)
+            total.add(s)
+            tt.append(ti)
+        f = derive(total, core)
+        try:
+            p, e = fit_profile(one.grid()["r"], f["omega"])
+        except (RuntimeError, ValueError):
+            p, e = [np.nan] * 4, [np.inf] * 4
+        t.append((tt[0], tt[-1]))
+        rc.append(p[2]), w.append(p[3]), rce.append(e[2]), we.append(e[3])
+    rc, w, rce, we = map(np.asarray, (rc, w, rce, we))
+    start = nb - 1
+    for b in range(nb - 1, -1, -1):
+        agree = all(abs(rc[k] - rc[-1]) <= 2 * math.hypot(rce[k], rce[-1]) and
+                    abs(w[k] - w[-1]) <= 2 * math.hypot(we[k], we[-1]) for k in range(b, nb))
+        if not agree:
+            break
+        start = b
+    return SteadyWindow(window=(t[start][0], t[-1][1]), times=np.asarray([0.5 * (a + b) for a, b in t]), centre=rc,
+                        width=w, centre_err=rce, width_err=we, steady=start < nb - 1)
+
+
+@dataclass
+class PowerLawFit:
+    """y = c x^exponent (log-log least squares with errors): ``c``, ``exponent``, their errors."""
+    c: float
+    exponent: float
+    c_err: float
+    exponent_err: float
+
+    def __call__(self, x):
+        return self.c * np.asarray(x, float) ** self.exponent
+
+
+def fit_surface_position(H, centre, split_radius, exponent=None):
+    """Fit of the surface band position R_s - R_c = c H^alpha against the filling height
+    (eq. 2.2: alpha = 5/2). With ``exponent`` given, only c is fitted.
+
+    Parameters
+    ----------
+    H, centre : array_like
+        Filling heights [m] and surface band centres R_c [m].
+    split_radius : float
+        R_s [m].
+
+    Returns
+    -------
+    PowerLawFit
+    """
+    from scipy.optimize import curve_fit
+
+    H, y = np.asarray(H, float), split_radius - np.asarray(centre, float)
+    if np.any(y <= 0) or np.any(H <= 0):
+        raise ValueError("R_s - R_c and H must be positive for a power-law fit")
+    if exponent is None:
+        p, c = curve_fit(lambda x, a, b: a + b * x, np.log(H), np.log(y))
+        e = np.sqrt(np.diag(c))
+        return PowerLawFit(c=math.exp(p[0]), exponent=p[1], c_err=math.exp(p[0]) * e[0], exponent_err=e[1])
+    p, c = curve_fit(lambda x, a: a * x ** exponent, H, y, p0=(y.mean() / np.mean(H ** exponent),))
+    return PowerLawFit(c=p[0], exponent=exponent, c_err=math.sqrt(c[0, 0]), exponent_err=0.0)
+
+
+@dataclass
+class WidthProfileFit:
+    """W(h) = W_top [1 - (1 - h/H)^2]^gamma (eq. 2.3: gamma = 1/2; eq. 5.6)."""
+    w_top: float
+    gamma: float
+    w_top_err: float
+    gamma_err: float
+    height: float
+
+    def __call__(self, h):
+        return self.w_top * (1 - (1 - np.asarray(h, float) / self.height) ** 2) ** self.gamma
+
+
+def fit_width_profile(h, width, height, width_err=None):
+    """Fit of W(h) = W_top [1 - (1 - h/H)^2]^gamma to band widths at heights h [m] for filling
+    height H [m] (eq. 2.3, 5.6). Returns `WidthProfileFit`."""
+    from scipy.optimize import curve_fit
+
+    h, W = np.asarray(h, float), np.asarray(width, float)
+    ok = np.isfinite(W) & (h > 0) & (h < height)
+    sg = np.asarray(width_err, float)[ok] if width_err is not None else None
+    if ok.sum() < 3:
+        raise ValueError(f"the width profile fit needs 3 heights inside (0, H), got {ok.sum()}")
+    f = lambda x, a, g: a * (1 - (1 - x / height) ** 2) ** g  # noqa: E731
+    p, c = curve_fit(f, h[ok], W[ok], p0=(np.nanmax(W), 0.5), sigma=sg, absolute_sigma=sg is not None)
+    e = np.sqrt(np.diag(c))
+    return WidthProfileFit(w_top=p[0], gamma=p[1], w_top_err=e[0], gamma_err=e[1], height=height)
+
+
+# ---- the contact network (ch. 4-5) ----
+
+@dataclass
+class ContactNetwork:
+    """Contact-force statistics of the contacts inside the shear band.
+
+    Attributes
+    ----------
+    mean_normal_force : float
+        <f_n> [N] over the selected contacts.
+    pdf_normal, pdf_tangential : (centres, density)
+        Probability densities of f_n/<f_n> and f_t/<f_t>.
+    pdf_by_direction : dict
+        {"compressive", "tensile", "neutral"}: (centres, density) of f_n/<f_n> for contacts whose
+        normal is within |n . e| > 0.9 of the strain rate's compressive (smallest eigenvalue) or
+        tensile (largest) eigen-direction, or of the neutral one.
+    strong_share_deviatoric, strong_share_fabric : float
+        Share of the deviatoric stress and of the deviatoric fabric carried by the strong
+        sub-network (f_n > <f_n>).
+    counts : dict
+        Number of contacts in each class.
+    tail_fit : StretchedExponentialFit or None
+        exp(-(f/f0)^alpha) fitted to the normal-force PDF tail f > <f> (eq. 5.8).
+    bond_number : float
+        Global Bond number Bo = f_max / <f> (eq. 5.3) when ``f_max`` was given, else NaN.
+    """
+    mean_normal_force: float
+    pdf_normal: tuple
+    pdf_tangential: tuple
+    pdf_by_direction: dict
+    strong_share_deviatoric: float
+    strong_share_fabric: float
+    counts: dict
+    tail_fit: object = None
+    bond_number: float = float("nan")
+
+    def __repr__(self):
+        return (f"ContactNetwork({self.counts.get('all', 0)} contacts, <f_n> = {self.mean_normal_force:.4g} N, strong share "
+                f"of the deviatoric stress {self.strong_share_deviatoric:.3f}, Bo = {self.bond_number:.3g})")
+
+
+@dataclass
+class StretchedExponentialFit:
+    """P(f*) proportional to exp(-(f*/f0)^alpha) on the tail f* = f/<f> > 1 (eq. 5.8)."""
+    f0: float
+    alpha: float
+    f0_err: float
+    alpha_err: float
+    amplitude: float
+
+    def __call__(self, f):
+        return self.amplitude * np.exp(-(np.asarray(f, float) / self.f0) ** self.alpha)
+
+
+def stretched_exponential_fit(centres, density, f_min=1.0):
+    """Fit of the PDF tail (f* > f_min) to A exp(-(f*/f0)^alpha), least squares on log P."""
+    from scipy.optimize import curve_fit
+
+    x, y = np.asarray(centres, float), np.asarray(density, float)
+    ok = (x > f_min) & (y > 0) & np.isfinite(y)
+    if ok.sum() < 4:
+        raise ValueError(f"the tail fit needs 4 non-empty bins above f* = {f_min}, got {ok.sum()}")
+    f = lambda u, la, f0, al: la - (u / f0) ** al  # noqa: E731
+    p, c = curve_fit(f, x[ok], np.log(y[ok]), p0=(0.0, 1.4, 1.5), bounds=([-50, 1e-3, 0.1], [50, 100, 10]))
+    e = np.sqrt(np.diag(c))
+    return StretchedExponentialFit(f0=p[1], alpha=p[2], f0_err=e[1], alpha_err=e[2], amplitude=math.exp(p[0]))
+
+
+def _deviatoric(t):
+    s = 0.5 * (t + t.T)
+    ev = np.linalg.eigvalsh(s)
+    return math.sqrt(((ev[0] - ev[1]) ** 2 + (ev[1] - ev[2]) ** 2 + (ev[2] - ev[0]) ** 2) / 6)
+
+
+def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=40, f_range=(0.0, 6.0)):
+    """Force statistics of the contacts inside the band of a time-averaged (r, z) Dataset.
+
+    Parameters
+    ----------
+    snapshots : list of snapshot dicts or paths
+        The contacts (between mobile particles) of these snapshots are pooled.
+    ds : xarray.Dataset
+        From `coarse_grain` ("rz", smooth kernel): supplies gamma_dot(r, z) and the strain-rate
+        eigen-directions at each contact's position.
+    shear_rate_threshold : float, optional
+        "Inside the band": gamma_dot above it [1/s] (eq. 6.4: 0.08 1/s at Omega/2pi = 0.01 1/s,
+        i.e. 0.08 / (2 pi 0.01) Omega); default that value scaled with the run's Omega.
+    f_max : float, optional
+        The law's largest attraction [N] (eq. 5.1, kc d_min) for the Bond number Bo = f_max/<f> (5.3).
+
+    Returns
+    -------
+    ContactNetwork
+    """
+    from .bulk import read_snapshot
+
+    om = float(ds.attrs.get("rotation_rate", 0.0))
+    thr = shear_rate_threshold if shear_rate_threshold is not None else 0.08 / (2 * math.pi * 0.01) * abs(om)
+    r, z = ds["r"].values, ds["z"].values
+    gd = ds["shear_rate"].values
+    evec = ds["strain_rate_eigenvectors"].values  # (r, z, i, k)
+    fn_all, ft_all, cls, branch, force = [], [], [], [], []
+    for snap in snapshots:
+        s = read_snapshot(snap) if isinstance(snap, (str, os.PathLike)) else snap
+        p, c = s["particles"], s["contacts"]
+        c = c[c["second"] >= 0]
+        c = c[(p["kind"][c["first"]] == 0) & (p["kind"][c["second"]] == 0)]
+        x = p["position"][c["first"]] + 0.5 * c["branch"]  # contact point
+        rr = np.hypot(x[:, 0], x[:, 1])
+        ir = np.clip(np.searchsorted(r, rr) - 1, 0, r.size - 1)
+        iz = np.clip(np.searchsorted(z, x[:, 2]) - 1, 0, z.size - 1)
+        g = gd[ir, iz]
+        inside = np.isfinite(g) & (g > thr)
+        if not inside.any():
+            continue
+        c, x, rr, ir, iz = c[inside], x[inside], rr[inside], ir[inside], iz[inside]
+        n = c["branch"] / np.linalg.norm(c["branch"], axis=1)[:, None]
+        cph, sph = x[:, 0] / rr, x[:, 1] / rr
+        nl = np.stack([cph * n[:, 0] + sph * n[:, 1], -sph * n[:, 0] + cph * n[:, 1], n[:, 2]], axis=1)
+        fl = np.stack([cph * c["force"][:, 0] + sph * c["force"][:, 1], -sph * c["force"][:, 0] + cph * c["force"][:, 1],
+                       c["force"][:, 2]], axis=1)
+        fn = -np.einsum("ij,ij->i", fl, nl)  # repulsive > 0 (force on first points away from second)
+        ft = np.linalg.norm(fl + fn[:, None] * nl, axis=1)
+        e = evec[ir, iz]  # (m, 3, 3): columns are eigenvectors
+        proj = np.abs(np.einsum("mi,mik->mk", nl, e))
+        k = np.full(len(c), 2)  # neutral by default
+        k[proj[:, 0] > 0.9] = 0  # compressive
+        k[proj[:, 2] > 0.9] = 1  # tensile
+        k[(proj[:, 0] <= 0.9) & (proj[:, 2] <= 0.9) & (proj[:, 1] <= 0.9)] = 3  # none of the three
+        fn_all.append(fn), ft_all.append(ft), cls.append(k), branch.append(nl * np.linalg.norm(c["branch"], axis=1)[:, None])
+        force.append(fl)
+    if not fn_all:
+        raise ValueError(f"no contact lies where gamma_dot > {thr:.3g} 1/s (the band)")
+    fn, ft, k = np.concatenate(fn_all), np.concatenate(ft_all), np.concatenate(cls)
+    b, f = np.concatenate(branch), np.concatenate(force)
+    mf, mt = fn.mean(), ft.mean()
+    edges = np.linspace(*f_range, bins + 1)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+
+    def pdf(v):
+        h, _ = np.histogram(v, edges, density=False)
+        return centres, h / (len(v) * np.diff(edges)) if len(v) else np.full(bins, np.nan)
+
+    strong = fn > mf
+    sig = lambda m: -np.einsum("mi,mj->ij", f[m], b[m])  # noqa: E731  stress sum (compression positive)
+    fab = lambda m: np.einsum("mi,mj->ij", b[m], b[m]) / np.einsum("mi,mi->m", b[m], b[m]).mean()  # noqa: E731
+    total_dev = _deviatoric(sig(np.ones_like(strong)))
+    total_fab = _deviatoric(fab(np.ones_like(strong)) * len(fn))
+    pn = pdf(fn / mf)
+    try:
+        tail = stretched_exponential_fit(*pn)
+    except (ValueError, RuntimeError):
+        tail = None
+    return ContactNetwork(
+        mean_normal_force=mf, pdf_normal=pn, pdf_tangential=pdf(ft / mt if mt > 0 else ft),
+        pdf_by_direction={nm: pdf(fn[k == i] / mf) for i, nm in enumerate(("compressive", "tensile", "neutral"))},
+        strong_share_deviatoric=_deviatoric(sig(strong)) / total_dev if total_dev > 0 else float("nan"),
+        strong_share_fabric=_deviatoric(fab(strong) * strong.sum()) / total_fab if total_fab > 0 else float("nan"),
+        counts={"all": int(len(fn)), "strong": int(strong.sum()), "compressive": int((k == 0).sum()),
+                "tensile": int((k == 1).sum()), "neutral": int((k == 2).sum())},
+        tail_fit=tail, bond_number=(f_max / mf) if f_max else float("nan"))
+
+
+# ---- output: plots, CSV, VTK ----
+
+def plot_field(ds, name, component=None, ax=None, band=None, **kw):
+    """A field of an (r, z) Dataset as a colour map, optionally with the band's centre and
+    centre +- width drawn on it.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+    name : str
+        A field, e.g. "friction", "volume_fraction", "stress".
+    component : tuple, optional
+        For vectors ("phi",) and tensors ("r", "phi"), by component name.
+    ax : matplotlib Axes, optional
+    band : BandFit, optional
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(5, 3.6))
+    v = ds[name]
+    if component is not None:
+        sel = dict(zip(("i", "j"), component))
+        v = v.sel(**sel)
+    if v.ndim != 2:
+        raise ValueError(f"{name} has dims {v.dims}: give component= to pick a scalar")
+    x, y = ds[ds.attrs.get("coordinates", "rz")[0]].values, ds["z"].values
+    m = ax.pcolormesh(x * 1e3, y * 1e3, np.asarray(v.values).T, shading="nearest", **kw)
+    plt.colorbar(m, ax=ax, label=f"{name}{'_' + ''.join(component) if component else ''} [{v.attrs.get('units', '')}]")
+    if band is not None:
+        ok = band.ok
+        ax.plot(band.centre[ok] * 1e3, band.z[ok] * 1e3, "w-", lw=1.2, label="R_c")
+        ax.plot((band.centre[ok] - band.width[ok]) * 1e3, band.z[ok] * 1e3, "w--", lw=0.8)
+        ax.plot((band.centre[ok] + band.width[ok]) * 1e3, band.z[ok] * 1e3, "w--", lw=0.8, label="R_c +- W")
+    ax.set_xlabel(f"{ds.attrs.get('coordinates', 'rz')[0]} [mm]")
+    ax.set_ylabel("z [mm]")
+    return ax
+
+
+def _scalar_columns(ds):
+    cols = {}
+    for k, v in ds.data_vars.items():
+        a = np.asarray(v.values)
+        grid_dims = [d for d in v.dims if d not in ("i", "j", "k")]
+        if len(grid_dims) != len(v.dims):
+            comps = [d for d in v.dims if d in ("i", "j", "k")]
+            labels = [ds[d].values for d in comps]
+            for idx in np.ndindex(*[len(lab) for lab in labels]):
+                cols[k + "_" + "".join(str(labels[m][i]) for m, i in enumerate(idx))] = a[(...,) + idx]
+        else:
+            cols[k] = a
+    return cols
+
+
+def write_csv(ds, path):
+    """Every field of a time-averaged Dataset as one CSV row per grid point (tensors by component)."""
+    names = [d for d in ("x", "y", "r", "z") if d in ds.dims]
+    grids = np.meshgrid(*[ds[d].values for d in names], indexing="ij")
+    cols = _scalar_columns(ds)
+    header = names + list(cols)
+    data = np.column_stack([g.ravel() for g in grids] + [np.asarray(c).ravel() for c in cols.values()])
+    np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
+    return path
+
+
+def write_vtk(ds, path):
+    """A time-averaged Dataset as a VTK structured grid (legacy ASCII .vtk) for ParaView: in (r, z)
+    the points lie in the x-z plane at phi = 0; scalars, vectors and tensors as point data."""
+    names = [d for d in ("x", "y", "r", "z") if d in ds.dims]
+    axes = [ds[d].values for d in names]
+    shape = [len(a) for a in axes]
+    g = np.meshgrid(*axes, indexing="ij")
+    pts = np.zeros((int(np.prod(shape)), 3))
+    if names == ["r", "z"]:
+        pts[:, 0], pts[:, 2] = g[0].ravel(order="F"), g[1].ravel(order="F")
+        dims = (shape[0], 1, shape[1])
+    elif names == ["z"]:
+        pts[:, 2] = g[0].ravel(order="F")
+        dims = (1, 1, shape[0])
+    else:
+        for k in range(3):
+            pts[:, k] = g[k].ravel(order="F")
+        dims = tuple(shape)
+    with open(path, "w") as f:
+        f.write("# vtk DataFile Version 3.0\nmesocontact coarse-grained fields\nASCII\nDATASET STRUCTURED_GRID\n")
+        f.write(f"DIMENSIONS {dims[0]} {dims[1]} {dims[2]}\nPOINTS {len(pts)} double\n")
+        np.savetxt(f, pts, fmt="%.9g")
+        f.write(f"POINT_DATA {len(pts)}\n")
+        for k, v in ds.data_vars.items():
+            a = np.asarray(v.values, float)
+            extra = a.shape[len(names):]
+            flat = a.reshape(tuple(shape) + extra)
+            flat = np.moveaxis(flat, range(len(names)), range(len(names))[::-1]).reshape((len(pts),) + extra)
+            if extra == ():
+                f.write(f"SCALARS {k} double 1\nLOOKUP_TABLE default\n")
+                np.savetxt(f, flat, fmt="%.9g")
+            elif extra == (3,) and not k.endswith("eigenvalues"):
+                f.write(f"VECTORS {k} double\n")
+                np.savetxt(f, flat, fmt="%.9g")
+            elif extra == (3, 3):
+                f.write(f"TENSORS {k} double\n")
+                np.savetxt(f, flat.reshape(len(pts), 9), fmt="%.9g")
+            else:
+                f.write(f"SCALARS {k} double {extra[0]}\nLOOKUP_TABLE default\n")
+                np.savetxt(f, flat, fmt="%.9g")
+    return path
+
+
+def main(argv=None):
+    """mesocontact cg RUN_DIR [--kernel gauss] [--width 1d] ...: fields, band fit, CSV, VTK, plots."""
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="mesocontact cg", description="Coarse-grain a ring-shear run into continuum "
+                                 "fields (r, z): CSV, VTK structured grid, netCDF, plots, the band's fit.")
+    ap.add_argument("run", help="a run folder (snapshots/*.bin, setup.json) or snapshot files", nargs="+")
+    ap.add_argument("--kernel", default="gauss", choices=("gauss", "lucy", "heaviside"))
+    ap.add_argument("--width", default="1d", help="kernel width [m] or a multiple of <d> like 2d (default 1d)")
+    ap.add_argument("--spacing", default=None, help="grid spacing [m] or like 0.5d (default width/2)")
+    ap.add_argument("--coordinates", default="rz", choices=("rz", "z"))
+    ap.add_argument("--window", default="steady", help="'steady' (chosen from the data), 'all', or T0,T1 [s]")
+    ap.add_argument("--setup", default=None, help="setup.json (default: the run folder's)")
+    ap.add_argument("--out", default=None, help="output folder (default RUN/cg)")
+    ap.add_argument("--netcdf", action="store_true", help="also write fields.nc")
+    ap.add_argument("--quiet", action="store_true")
+    a = ap.parse_args(argv)
+    src = a.run if len(a.run) > 1 else a.run[0]
+    setup = a.setup or _setup_of(src)
+    if setup is None:
+        ap.error("no setup.json found next to the snapshots: pass --setup")
+    opts = options(setup, coordinates=a.coordinates, kernel=a.kernel, width=a.width, spacing=a.spacing)
+    out = a.out or os.path.join(a.run[0] if os.path.isdir(a.run[0]) else os.path.dirname(a.run[0]), "cg")
+    os.makedirs(out, exist_ok=True)
+    window = None
+    if a.window == "steady":
+        sw = steady_window(src, opts)
+        window = sw.window
+        if not a.quiet:
+            print(f"steady window {window[0]:.4g}-{window[1]:.4g} s ({'band stopped moving' if sw.steady else 'NOT steady: the band still moves'})")
+    elif a.window != "all":
+        try:
+            window = tuple(float(v) for v in a.window.split(","))
+        except ValueError:
+            ap.error(f"--window must be 'steady', 'all' or T0,T1, got {a.window!r}")
+    ds = coarse_grain(src, opts, window=window, quiet=a.quiet)
+    write_csv(ds, os.path.join(out, "fields.csv"))
+    write_vtk(ds, os.path.join(out, "fields.vtk"))
+    if a.netcdf:
+        ds2 = ds.copy()
+        ds2.attrs["times"] = list(map(float, ds.attrs["times"]))
+        ds2.to_netcdf(os.path.join(out, "fields.nc"))
+    if a.coordinates == "rz":
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        band = fit_band(ds)
+        with open(os.path.join(out, "band.csv"), "w") as f:
+            f.write("z,R_c,R_c_err,W,W_err,A1,A2,ok\n")
+            for k in range(band.z.size):
+                f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
+                        f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(band.ok[k])}\n")
+        fig, axs = plt.subplots(2, 3, figsize=(15, 7))
+        for ax, (nm, comp) in zip(axs.ravel(), [("omega", None), ("volume_fraction", None), ("pressure", None),
+                                                ("friction", None), ("shear_rate", None), ("fabric_deviatoric", None)]):
+            plot_field(ds, nm, comp, ax=ax, band=band)
+            ax.set_title(nm, fontsize=9)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "fields.png"), dpi=100)
+        plt.close(fig)
+        if not a.quiet:
+            print(band)
+    if not a.quiet:
+        print(f"{len(ds.attrs['times'])} snapshots; {out}/fields.csv, fields.vtk" + (", band.csv, fields.png" if a.coordinates == "rz" else ""))
+    return 0

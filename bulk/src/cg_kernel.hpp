@@ -1,0 +1,110 @@
+#pragma once
+// The coarse-graining kernels of coarse_graining.hpp in d = 1, 2, 3 dimensions (weight,
+// gradient, 1-D CDF) and Gauss-Legendre rules on [0, 1].
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+#include "mesocontact/bulk/coarse_graining.hpp"
+
+namespace mesocontact::bulk::cg::detail {
+
+// n-point Gauss-Legendre nodes and weights on [0, 1] (Newton on P_n; n <= 64).
+struct Rule {
+  std::vector<double> x, w;
+};
+inline Rule gauss_legendre(int n) {
+  Rule r;
+  r.x.resize(static_cast<std::size_t>(n));
+  r.w.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    double t = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 1.0;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1.0, p1 = t;
+      for (int k = 2; k <= n; ++k) {
+        const double p2 = ((2 * k - 1) * t * p1 - (k - 1) * p0) / k;
+        p0 = p1, p1 = p2;
+      }
+      if (n == 1) p1 = t, p0 = 1.0;
+      dp = n * (t * p1 - p0) / (t * t - 1.0);
+      const double dt = p1 / dp;
+      t -= dt;
+      if (std::abs(dt) < 1e-16) break;
+    }
+    r.x[static_cast<std::size_t>(i)] = 0.5 * (1.0 - t);
+    r.w[static_cast<std::size_t>(i)] = 1.0 / ((1.0 - t * t) * dp * dp);
+  }
+  return r;
+}
+// Rules of order 1..kMaxOrder, built once.
+constexpr int kMaxOrder = 32;
+inline const Rule& rule(int n) {
+  static const std::vector<Rule> rules = [] {
+    std::vector<Rule> v(kMaxOrder + 1);
+    for (int k = 1; k <= kMaxOrder; ++k) v[static_cast<std::size_t>(k)] = gauss_legendre(k);
+    return v;
+  }();
+  if (n < 1 || n > kMaxOrder) throw std::logic_error("cg: quadrature order out of range");
+  return rules[static_cast<std::size_t>(n)];
+}
+
+// A kernel of width w in d dimensions. Gauss is separable (truncated per coordinate and
+// renormalised), Lucy radial; Heaviside is handled by the bin code, not here.
+struct Shape {
+  Kernel kind = Kernel::gauss;
+  int d = 2;
+  double w = 0.0;
+  double reach = 0.0;  // support half-width along each coordinate [m]
+  double g_norm = 0.0;  // gauss: 1 / (sqrt(2 pi) w erf(c / sqrt 2)), per coordinate
+  double erf_c = 1.0;   // gauss: erf(c / sqrt 2)
+  double lucy_a = 0.0;  // lucy: A_d / c^d
+
+  Shape(Kernel k, int dim, double width, double cutoff) : kind(k), d(dim), w(width) {
+    if (k == Kernel::gauss) {
+      reach = cutoff * w;
+      erf_c = std::erf(cutoff / std::numbers::sqrt2);
+      g_norm = 1.0 / (std::sqrt(2.0 * std::numbers::pi) * w * erf_c);
+    } else if (k == Kernel::lucy) {
+      // per-coordinate variance of the Lucy polynomial with support c: 2c^2/21, 5c^2/56, c^2/12
+      const double var = d == 1 ? 2.0 / 21.0 : d == 2 ? 5.0 / 56.0 : 1.0 / 12.0;
+      reach = w / std::sqrt(var);
+      const double c = reach;
+      lucy_a = d == 1 ? 5.0 / (4.0 * c) : d == 2 ? 5.0 / (std::numbers::pi * c * c)
+                                                 : 105.0 / (16.0 * std::numbers::pi * c * c * c);
+    }
+  }
+
+  // 1-D Gauss factor and its derivative d/du at displacement u (0 outside the cut-off).
+  [[nodiscard]] double gauss1(double u, double& du) const {
+    if (std::abs(u) >= reach) return du = 0.0, 0.0;
+    const double g = g_norm * std::exp(-0.5 * u * u / (w * w));
+    du = -u / (w * w) * g;
+    return g;
+  }
+  // Lucy weight and gradient at the displacement u (|u| the d-dimensional distance).
+  [[nodiscard]] double lucy(const double* u, double* grad) const {
+    double s2 = 0.0;
+    for (int k = 0; k < d; ++k) s2 += u[k] * u[k];
+    const double c = reach, s = std::sqrt(s2) / c;
+    if (s >= 1.0) {
+      for (int k = 0; k < d; ++k) grad[k] = 0.0;
+      return 0.0;
+    }
+    const double om = 1.0 - s;
+    const double g = -12.0 * lucy_a * om * om / (c * c);  // (dphi/ds) / (s c^2)
+    for (int k = 0; k < d; ++k) grad[k] = g * u[k];
+    return lucy_a * (1.0 + 3.0 * s) * om * om * om;
+  }
+  // 1-D cumulative distribution: integral of the 1-D kernel from -inf to u.
+  [[nodiscard]] double cdf1(double u) const {
+    if (u <= -reach) return 0.0;
+    if (u >= reach) return 1.0;
+    if (kind == Kernel::gauss) return 0.5 + 0.5 * std::erf(u / (std::numbers::sqrt2 * w)) / erf_c;
+    const double t = std::abs(u) / reach;
+    const double half = 1.25 * (t - 2.0 * t * t * t + 2.0 * t * t * t * t - 0.6 * t * t * t * t * t);
+    return u < 0 ? 0.5 - half : 0.5 + half;
+  }
+};
+
+}  // namespace mesocontact::bulk::cg::detail

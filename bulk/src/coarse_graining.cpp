@@ -1,0 +1,580 @@
+// Coarse-graining sums and derived fields (definitions in coarse_graining.hpp).
+#include "mesocontact/bulk/coarse_graining.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "cg_kernel.hpp"
+
+namespace mesocontact::bulk::cg {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+// A 3x3 tensor, row-major, as accumulated per point.
+using T9 = std::array<double, 9>;
+T9 outer(const Vec3& a, const Vec3& b) {
+  return {a.x * b.x, a.x * b.y, a.x * b.z, a.y * b.x, a.y * b.y, a.y * b.z, a.z * b.x, a.z * b.y, a.z * b.z};
+}
+// Components of a Cartesian vector in the cylindrical basis (e_r, e_phi, e_z) at the azimuth of x.
+Vec3 to_cylindrical(const Vec3& v, const Vec3& x) {
+  const double r = std::hypot(x.x, x.y);
+  if (r == 0.0) return v;
+  const double c = x.x / r, s = x.y / r;
+  return {c * v.x + s * v.y, -s * v.x + c * v.y, v.z};
+}
+
+class Grid {
+ public:
+  Grid(const Options& o) : o_(o), d_(o.dimension()), shape_(o.kernel, d_, o.width, o.cutoff) {
+    for (int k = 0; k < 3; ++k) n_[k] = 1, lo_[k] = 0.0, h_[k] = 1.0;
+    for (int k = 0; k < d_; ++k) {
+      n_[k] = o.axes[static_cast<std::size_t>(k)].n;
+      lo_[k] = o.axes[static_cast<std::size_t>(k)].min;
+      h_[k] = o.axes[static_cast<std::size_t>(k)].spacing();
+    }
+    // the basis direction of each coordinate
+    if (o.coordinates == Coordinates::rz) dir_[0] = 0, dir_[1] = 2;
+    else if (o.coordinates == Coordinates::z) dir_[0] = 2;
+    else dir_[0] = 0, dir_[1] = 1, dir_[2] = 2;
+  }
+
+  [[nodiscard]] bool cylindrical() const { return o_.coordinates == Coordinates::rz; }
+  [[nodiscard]] bool heaviside() const { return o_.kernel == Kernel::heaviside; }
+  [[nodiscard]] std::size_t index(int a, int b, int c) const {
+    return (static_cast<std::size_t>(a) * static_cast<std::size_t>(n_[1]) + static_cast<std::size_t>(b)) *
+               static_cast<std::size_t>(n_[2]) + static_cast<std::size_t>(c);
+  }
+  // Coordinates of a Cartesian position.
+  void coords(const Vec3& x, double u[3]) const {
+    u[0] = u[1] = u[2] = 0.0;
+    switch (o_.coordinates) {
+      case Coordinates::rz: u[0] = std::hypot(x.x, x.y), u[1] = x.z; break;
+      case Coordinates::z: u[0] = x.z; break;
+      case Coordinates::xyz: u[0] = x.x, u[1] = x.y, u[2] = x.z; break;
+    }
+  }
+  // A Cartesian vector in the basis of the coordinates at position x.
+  [[nodiscard]] Vec3 basis(const Vec3& v, const Vec3& x) const { return cylindrical() ? to_cylindrical(v, x) : v; }
+
+  [[nodiscard]] double point(int k, int i) const { return lo_[k] + (i + 0.5) * h_[k]; }
+  // 1/(Theta r) in rz, 1/A in z, 1 in xyz, at radial index a.
+  [[nodiscard]] double geometry(int a) const {
+    if (o_.coordinates == Coordinates::rz) return 1.0 / (o_.wedge_angle * point(0, a));
+    if (o_.coordinates == Coordinates::z) return 1.0 / o_.area;
+    return 1.0;
+  }
+  // The cell containing coordinates u, or false.
+  bool cell(const double u[3], int idx[3]) const {
+    for (int k = 0; k < 3; ++k) {
+      if (k >= d_) {
+        idx[k] = 0;
+        continue;
+      }
+      const double f = (u[k] - lo_[k]) / h_[k];
+      if (!(f >= 0.0 && f < n_[k])) return false;
+      idx[k] = std::min(static_cast<int>(f), n_[k] - 1);
+    }
+    return true;
+  }
+  [[nodiscard]] double cell_volume(int a, int b, int c) const {
+    (void)c;
+    switch (o_.coordinates) {
+      case Coordinates::rz: {
+        const double r1 = lo_[0] + a * h_[0], r2 = r1 + h_[0];
+        (void)b;
+        return 0.5 * o_.wedge_angle * (r2 * r2 - r1 * r1) * h_[1];
+      }
+      case Coordinates::z: return o_.area * h_[0];
+      case Coordinates::xyz: return h_[0] * h_[1] * h_[2];
+    }
+    return 1.0;
+  }
+  [[nodiscard]] double edge(int k, int i) const { return lo_[k] + i * h_[k]; }
+  [[nodiscard]] int n(int k) const { return n_[k]; }
+  [[nodiscard]] int dimension() const { return d_; }
+
+  // Calls f(point, weight, grad) for every grid point in the smooth kernel's support
+  // around coordinates u; grad (in basis directions) is the gradient of the weight with
+  // respect to the field point, the geometry factor included.
+  template <class F>
+  void smooth(const double u[3], F&& f) const {
+    int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    for (int k = 0; k < d_; ++k) {
+      lo[k] = std::max(0, static_cast<int>(std::ceil((u[k] - shape_.reach - lo_[k]) / h_[k] - 0.5)));
+      hi[k] = std::min(n_[k] - 1, static_cast<int>(std::floor((u[k] + shape_.reach - lo_[k]) / h_[k] - 0.5)));
+      if (hi[k] < lo[k]) return;
+    }
+    thread_local std::vector<double> g[3], dg[3];
+    const bool gauss = shape_.kind == Kernel::gauss;
+    for (int k = 0; k < 3; ++k) {
+      const int m = hi[k] - lo[k] + 1;
+      g[k].assign(static_cast<std::size_t>(m), 1.0);
+      dg[k].assign(static_cast<std::size_t>(m), 0.0);
+      if (gauss && k < d_)
+        for (int i = 0; i < m; ++i) g[k][static_cast<std::size_t>(i)] = shape_.gauss1(point(k, lo[k] + i) - u[k], dg[k][static_cast<std::size_t>(i)]);
+    }
+    for (int a = lo[0]; a <= hi[0]; ++a) {
+      const double fac = geometry(a);
+      const double ra = point(0, a);
+      for (int b = lo[1]; b <= hi[1]; ++b)
+        for (int c = lo[2]; c <= hi[2]; ++c) {
+          const std::size_t ia = static_cast<std::size_t>(a - lo[0]), ib = static_cast<std::size_t>(b - lo[1]),
+                            ic = static_cast<std::size_t>(c - lo[2]);
+          double w, gr[3] = {0, 0, 0};
+          if (gauss) {
+            w = g[0][ia] * g[1][ib] * g[2][ic];
+            gr[0] = dg[0][ia] * g[1][ib] * g[2][ic];
+            gr[1] = g[0][ia] * dg[1][ib] * g[2][ic];
+            gr[2] = g[0][ia] * g[1][ib] * dg[2][ic];
+          } else {
+            const double du[3] = {ra - u[0], point(1, b) - u[1], point(2, c) - u[2]};
+            w = shape_.lucy(du, gr);
+          }
+          if (w == 0.0) continue;
+          double grad[3] = {0, 0, 0};
+          for (int k = 0; k < d_; ++k) grad[dir_[k]] = gr[k] * fac;
+          if (cylindrical()) grad[0] -= w * fac / ra;  // d/dr of 1/(Theta r)
+          f(index(a, b, c), w * fac, grad);
+        }
+    }
+  }
+
+  // The line integral int_0^1 phi(x - (A + s B)) ds at every grid point: calls
+  // f(point, weight, s_a, s_b) with the weight of the sub-interval [s_a, s_b] of the segment
+  // (Heaviside: the fraction inside the cell / V_cell), or of a quadrature node s_a = s_b.
+  template <class F>
+  void line(const Vec3& A, const Vec3& B, F&& f) const {
+    if (heaviside()) return line_bins(A, B, f);
+    const double len = norm(B);
+    if (o_.coordinates == Coordinates::z && std::abs(B.z) > 1e-4 * shape_.w) {
+      // exact: (CDF(x - z_A) - CDF(x - z_B)) / (z_B - z_A)
+      const double za = A.z, zb = A.z + B.z;
+      const int a0 = std::max(0, static_cast<int>(std::ceil((std::min(za, zb) - shape_.reach - lo_[0]) / h_[0] - 0.5)));
+      const int a1 = std::min(n_[0] - 1, static_cast<int>(std::floor((std::max(za, zb) + shape_.reach - lo_[0]) / h_[0] - 0.5)));
+      for (int a = a0; a <= a1; ++a) {
+        const double x = point(0, a);
+        const double w = (shape_.cdf1(x - za) - shape_.cdf1(x - zb)) / (zb - za);
+        if (w != 0.0) f(index(a, 0, 0), w * geometry(a), 0.0, 1.0);
+      }
+      return;
+    }
+    const int order = std::clamp(3 + static_cast<int>(std::ceil(3.0 * len / shape_.w)), 3, detail::kMaxOrder);
+    const auto& q = detail::rule(order);
+    for (std::size_t k = 0; k < q.x.size(); ++k) {
+      const double s = q.x[k], wq = q.w[k];
+      double u[3];
+      coords(A + s * B, u);
+      smooth(u, [&](std::size_t p, double w, const double*) { f(p, w * wq, s, s); });
+    }
+  }
+
+ private:
+  template <class F>
+  void line_bins(const Vec3& A, const Vec3& B, F& f) const {
+    std::vector<double> cuts{0.0, 1.0};
+    auto add_root = [&](double s) {
+      if (s > 0.0 && s < 1.0) cuts.push_back(s);
+    };
+    auto planes = [&](int k, double a0, double b0) {  // coordinate k along the segment: a0 + s b0
+      if (b0 == 0.0) return;
+      const double c0 = std::min(a0, a0 + b0), c1 = std::max(a0, a0 + b0);
+      const int i0 = std::max(0, static_cast<int>(std::floor((c0 - lo_[k]) / h_[k]))),
+                i1 = std::min(n_[k], static_cast<int>(std::ceil((c1 - lo_[k]) / h_[k])));
+      for (int i = i0; i <= i1; ++i) add_root((edge(k, i) - a0) / b0);
+    };
+    switch (o_.coordinates) {
+      case Coordinates::rz: {
+        // |A_perp + s B_perp|^2 = R^2
+        const double qa = B.x * B.x + B.y * B.y, qb = 2.0 * (A.x * B.x + A.y * B.y), qc0 = A.x * A.x + A.y * A.y;
+        if (qa > 0.0) {
+          const double smin = std::clamp(-qb / (2.0 * qa), 0.0, 1.0);
+          const double rmin = std::sqrt(std::max(0.0, qc0 + smin * (qb + smin * qa)));
+          const double rmax = std::max(std::sqrt(qc0), std::sqrt(qc0 + qb + qa));
+          const int i0 = std::max(0, static_cast<int>(std::floor((rmin - lo_[0]) / h_[0]))),
+                    i1 = std::min(n_[0], static_cast<int>(std::ceil((rmax - lo_[0]) / h_[0])));
+          for (int i = i0; i <= i1; ++i) {
+            const double R = edge(0, i), disc = qb * qb - 4.0 * qa * (qc0 - R * R);
+            if (disc < 0.0) continue;
+            const double sq = std::sqrt(disc);
+            add_root((-qb - sq) / (2.0 * qa));
+            add_root((-qb + sq) / (2.0 * qa));
+          }
+        }
+        planes(1, A.z, B.z);
+        break;
+      }
+      case Coordinates::z: planes(0, A.z, B.z); break;
+      case Coordinates::xyz: planes(0, A.x, B.x), planes(1, A.y, B.y), planes(2, A.z, B.z); break;
+    }
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      const double sa = cuts[k], sb = cuts[k + 1];
+      if (sb <= sa) continue;
+      double u[3];
+      int idx[3];
+      coords(A + 0.5 * (sa + sb) * B, u);
+      if (!cell(u, idx)) continue;
+      f(index(idx[0], idx[1], idx[2]), (sb - sa) / cell_volume(idx[0], idx[1], idx[2]), sa, sb);
+    }
+  }
+
+  const Options& o_;
+  int d_;
+  detail::Shape shape_;
+  int n_[3];
+  double lo_[3], h_[3];
+  int dir_[3] = {0, 1, 2};
+};
+
+void add3(std::vector<double>& v, std::size_t p, const Vec3& x, double w) {
+  v[3 * p] += w * x.x, v[3 * p + 1] += w * x.y, v[3 * p + 2] += w * x.z;
+}
+void add9(std::vector<double>& v, std::size_t p, const T9& t, double w) {
+  for (int k = 0; k < 9; ++k) v[9 * p + static_cast<std::size_t>(k)] += w * t[static_cast<std::size_t>(k)];
+}
+
+}  // namespace
+
+Kernel kernel_from_name(const std::string& s) {
+  if (s == "heaviside" || s == "bins") return Kernel::heaviside;
+  if (s == "gauss" || s == "gaussian") return Kernel::gauss;
+  if (s == "lucy") return Kernel::lucy;
+  throw std::invalid_argument("cg: kernel must be \"heaviside\", \"gauss\" or \"lucy\", got \"" + s + "\"");
+}
+Coordinates coordinates_from_name(const std::string& s) {
+  if (s == "rz") return Coordinates::rz;
+  if (s == "z") return Coordinates::z;
+  if (s == "xyz") return Coordinates::xyz;
+  throw std::invalid_argument("cg: coordinates must be \"rz\", \"z\" or \"xyz\", got \"" + s + "\"");
+}
+std::string name(Kernel k) { return k == Kernel::heaviside ? "heaviside" : k == Kernel::gauss ? "gauss" : "lucy"; }
+std::string name(Coordinates c) { return c == Coordinates::rz ? "rz" : c == Coordinates::z ? "z" : "xyz"; }
+
+void Options::validate() const {
+  const int d = dimension();
+  if (static_cast<int>(axes.size()) != d)
+    throw std::invalid_argument("cg: coordinates \"" + name(coordinates) + "\" need " + std::to_string(d) +
+                                " axes, got " + std::to_string(axes.size()));
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    const Axis& a = axes[k];
+    if (!(std::isfinite(a.min) && std::isfinite(a.max) && a.max > a.min))
+      throw std::invalid_argument("cg: axis " + std::to_string(k) + " needs finite min < max, got [" + num(a.min) + ", " +
+                                  num(a.max) + "]");
+    if (a.n < 1 || a.n > 100000)
+      throw std::invalid_argument("cg: axis " + std::to_string(k) + " needs 1 <= n <= 100000 points, got " + std::to_string(a.n));
+  }
+  if (coordinates == Coordinates::rz && axes[0].min < 0.0)
+    throw std::invalid_argument("cg: the r axis must start at r >= 0, got " + num(axes[0].min));
+  if (kernel != Kernel::heaviside && !(std::isfinite(width) && width > 0.0))
+    throw std::invalid_argument("cg: kernel \"" + name(kernel) + "\" needs a width > 0 [m], got " + num(width));
+  if (kernel == Kernel::gauss && !(std::isfinite(cutoff) && cutoff >= 1.0 && cutoff <= 10.0))
+    throw std::invalid_argument("cg: the Gaussian cut-off must be in [1, 10] widths, got " + num(cutoff));
+  if (coordinates == Coordinates::rz && !(wedge_angle > 0.0 && wedge_angle <= 2.0 * std::numbers::pi + 1e-12))
+    throw std::invalid_argument("cg: the wedge angle must be in (0, 2 pi] rad, got " + num(wedge_angle));
+  if (coordinates == Coordinates::z && !(std::isfinite(area) && area > 0.0))
+    throw std::invalid_argument("cg: coordinates \"z\" need the x-y area > 0 [m^2] the fields are averaged over, got " +
+                                num(area));
+  if (min_samples < 0) throw std::invalid_argument("cg: min_samples must be >= 0, got " + std::to_string(min_samples));
+  for (auto [v, what] : {std::pair{rotation_rate, "rotation_rate"}, {normal_stiffness, "normal_stiffness"},
+                         {mean_diameter, "mean_diameter"}, {particle_density, "particle_density"}})
+    if (!std::isfinite(v) || (v < 0.0 && std::string(what) != "rotation_rate"))
+      throw std::invalid_argument(std::string("cg: ") + what + " must be finite" +
+                                  (std::string(what) != "rotation_rate" ? " and >= 0" : "") + ", got " + num(v));
+}
+
+std::size_t Options::points() const {
+  std::size_t n = 1;
+  for (const Axis& a : axes) n *= static_cast<std::size_t>(a.n);
+  return n;
+}
+
+Sums::Sums(std::size_t n)
+    : points(n), samples(n), density(n), number_density(n), volume_fraction(n), momentum(3 * n), momentum_flux(9 * n),
+      contact_stress(9 * n), fabric(9 * n), contact_count(n), wall_force(3 * n), density_gradient(3 * n),
+      momentum_gradient(9 * n) {}
+
+namespace {
+template <class F>
+void each_field(Sums& s, F&& f) {
+  for (auto* v : {&s.samples, &s.density, &s.number_density, &s.volume_fraction, &s.momentum, &s.momentum_flux,
+                  &s.contact_stress, &s.fabric, &s.contact_count, &s.wall_force, &s.density_gradient,
+                  &s.momentum_gradient})
+    f(*v);
+}
+}  // namespace
+
+void Sums::add(const Sums& o, double w) {
+  if (o.points != points)
+    throw std::invalid_argument("cg: cannot add sums of " + std::to_string(o.points) + " points to " +
+                                std::to_string(points));
+  const std::vector<double>* src[] = {&o.samples, &o.density, &o.number_density, &o.volume_fraction, &o.momentum,
+                                      &o.momentum_flux, &o.contact_stress, &o.fabric, &o.contact_count, &o.wall_force,
+                                      &o.density_gradient, &o.momentum_gradient};
+  int k = 0;
+  each_field(*this, [&](std::vector<double>& v) {
+    const auto& u = *src[k++];
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] += w * u[i];
+  });
+  weight += w * o.weight;
+}
+void Sums::scale(double s) {
+  each_field(*this, [&](std::vector<double>& v) {
+    for (double& x : v) x *= s;
+  });
+  weight *= s;
+}
+
+Sums coarse_grain(const Snapshot& snap, const Options& o) {
+  o.validate();
+  const Particles& p = snap.particles;
+  const std::size_t n = p.size();
+  if (p.velocity.size() != n || p.radius.size() != n || p.density.size() != n || p.kind.size() != n)
+    throw std::invalid_argument("cg: particle arrays of different lengths");
+  const Grid grid(o);
+  Sums s(o.points());
+  s.weight = 1.0;
+  auto mobile = [&](std::int64_t i) { return i >= 0 && static_cast<std::size_t>(i) < n && p.kind[static_cast<std::size_t>(i)] == Kind::mobile; };
+
+  // Per particle: the sum of n n over its contacts (in the basis at its centre) and their count.
+  std::vector<T9> fab(n, T9{});
+  std::vector<double> count(n, 0.0);
+  for (const ContactRecord& c : snap.contacts) {
+    if (c.first < 0 || static_cast<std::size_t>(c.first) >= n || c.second >= static_cast<std::int64_t>(n))
+      throw std::invalid_argument("cg: a contact refers to particle " + std::to_string(c.first) + "/" +
+                                  std::to_string(c.second) + " of " + std::to_string(n));
+    const double len = norm(c.branch);
+    if (!(len > 0.0)) continue;
+    const Vec3 nc = (1.0 / len) * c.branch;
+    const std::size_t i = static_cast<std::size_t>(c.first);
+    if (mobile(c.first)) {
+      const Vec3 nl = grid.basis(nc, p.position[i]);
+      const T9 t = outer(nl, nl);
+      for (int k = 0; k < 9; ++k) fab[i][static_cast<std::size_t>(k)] += t[static_cast<std::size_t>(k)];
+      count[i] += 1.0;
+    }
+    if (mobile(c.second)) {
+      const std::size_t j = static_cast<std::size_t>(c.second);
+      const Vec3 nl = grid.basis(nc, p.position[i] + c.branch);  // at j's image
+      const T9 t = outer(nl, nl);
+      for (int k = 0; k < 9; ++k) fab[j][static_cast<std::size_t>(k)] += t[static_cast<std::size_t>(k)];
+      count[j] += 1.0;
+    }
+  }
+
+  // Particles.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.kind[i] != Kind::mobile) continue;
+    const double a = p.radius[i], vol = 4.0 / 3.0 * std::numbers::pi * a * a * a, m = vol * p.density[i];
+    const Vec3 v = grid.basis(p.velocity[i], p.position[i]);
+    const Vec3 mv = m * v;
+    const T9 mvv = outer(mv, v);
+    double u[3];
+    grid.coords(p.position[i], u);
+    if (!grid.heaviside()) {
+      grid.smooth(u, [&](std::size_t q, double w, const double* g) {
+        s.samples[q] += 1.0;
+        s.density[q] += m * w;
+        s.number_density[q] += w;
+        s.volume_fraction[q] += vol * w;
+        s.contact_count[q] += count[i] * w;
+        add3(s.momentum, q, mv, w);
+        add9(s.momentum_flux, q, mvv, w);
+        add9(s.fabric, q, fab[i], vol * w);
+        for (int k = 0; k < 3; ++k) {
+          s.density_gradient[3 * q + static_cast<std::size_t>(k)] += m * g[k];
+          s.momentum_gradient[9 * q + static_cast<std::size_t>(k)] += mv.x * g[k];
+          s.momentum_gradient[9 * q + 3 + static_cast<std::size_t>(k)] += mv.y * g[k];
+          s.momentum_gradient[9 * q + 6 + static_cast<std::size_t>(k)] += mv.z * g[k];
+        }
+      });
+      continue;
+    }
+    int idx[3];
+    if (grid.cell(u, idx)) {
+      const std::size_t q = grid.index(idx[0], idx[1], idx[2]);
+      const double w = 1.0 / grid.cell_volume(idx[0], idx[1], idx[2]);
+      s.samples[q] += 1.0;
+      s.density[q] += m * w;
+      s.number_density[q] += w;
+      s.contact_count[q] += count[i] * w;
+      add3(s.momentum, q, mv, w);
+      add9(s.momentum_flux, q, mvv, w);
+      if (o.coordinates == Coordinates::xyz) {
+        s.volume_fraction[q] += vol * w;
+        add9(s.fabric, q, fab[i], vol * w);
+      }
+    }
+    if (o.coordinates == Coordinates::xyz) continue;
+    // the volume of the sphere in each cell it cuts (exact)
+    const bool rz = o.coordinates == Coordinates::rz;
+    const int zk = rz ? 1 : 0;
+    const int z0 = std::max(0, static_cast<int>(std::floor((u[zk] - a - grid.edge(zk, 0)) / o.axes[static_cast<std::size_t>(zk)].spacing())));
+    const int z1 = std::min(grid.n(zk) - 1, static_cast<int>(std::floor((u[zk] + a - grid.edge(zk, 0)) / o.axes[static_cast<std::size_t>(zk)].spacing())));
+    int r0 = 0, r1 = 0;
+    if (rz) {
+      r0 = std::max(0, static_cast<int>(std::floor((u[0] - a - grid.edge(0, 0)) / o.axes[0].spacing())));
+      r1 = std::min(grid.n(0) - 1, static_cast<int>(std::floor((u[0] + a - grid.edge(0, 0)) / o.axes[0].spacing())));
+    }
+    for (int ra = r0; ra <= r1; ++ra)
+      for (int zb = z0; zb <= z1; ++zb) {
+        const double vin = rz ? sphere_volume_in_ring_cell(u[0], u[1], a, grid.edge(0, ra), grid.edge(0, ra + 1),
+                                                           grid.edge(1, zb), grid.edge(1, zb + 1))
+                              : sphere_volume_in_slab(u[0], a, grid.edge(0, zb), grid.edge(0, zb + 1));
+        if (vin <= 0.0) continue;
+        const std::size_t q = rz ? grid.index(ra, zb, 0) : grid.index(zb, 0, 0);
+        const double w = vin / grid.cell_volume(rz ? ra : zb, rz ? zb : 0, 0);
+        s.volume_fraction[q] += w;
+        add9(s.fabric, q, fab[i], w);
+      }
+  }
+
+  // Contacts: the stress along the branch of each mobile particle (the whole branch between
+  // two mobile ones), and the force walls and glued particles exert at the contact point.
+  auto branch_stress = [&](const Vec3& A, const Vec3& B, const Vec3& F) {
+    // -F (x) B, in the basis at each point of the line
+    grid.line(A, B, [&](std::size_t q, double w, double sa, double sb) {
+      if (!grid.cylindrical()) return add9(s.contact_stress, q, outer(-1.0 * F, B), w);
+      if (sa == sb) {
+        const Vec3 x = A + sa * B;
+        return add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w);
+      }
+      const auto& r = detail::rule(3);  // the basis turns along a sub-segment
+      for (std::size_t k = 0; k < r.x.size(); ++k) {
+        const Vec3 x = A + (sa + (sb - sa) * r.x[k]) * B;
+        add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w * r.w[k]);
+      }
+    });
+  };
+  auto wall_force = [&](const Vec3& x, const Vec3& F) {
+    double u[3];
+    grid.coords(x, u);
+    const Vec3 Fl = grid.basis(F, x);
+    if (!grid.heaviside()) return grid.smooth(u, [&](std::size_t q, double w, const double*) { add3(s.wall_force, q, Fl, w); });
+    int idx[3];
+    if (grid.cell(u, idx)) add3(s.wall_force, grid.index(idx[0], idx[1], idx[2]), Fl, 1.0 / grid.cell_volume(idx[0], idx[1], idx[2]));
+  };
+  for (const ContactRecord& c : snap.contacts) {
+    const double len = norm(c.branch);
+    if (!(len > 0.0)) continue;
+    const std::size_t i = static_cast<std::size_t>(c.first);
+    const Vec3& xi = p.position[i];
+    const bool mi = mobile(c.first), mj = mobile(c.second);
+    if (mi && mj) {
+      branch_stress(xi, c.branch, c.force);
+    } else if (mi) {
+      // to the contact point: the wall surface (walls), or a_i - d/2 along the branch (glued)
+      const Vec3 b = c.second < 0 ? c.branch : ((p.radius[i] - 0.5 * c.overlap) / len) * c.branch;
+      branch_stress(xi, b, c.force);
+      wall_force(xi + b, c.force);
+    } else if (mj) {
+      const std::size_t j = static_cast<std::size_t>(c.second);
+      const Vec3 xj = xi + c.branch;  // j's image
+      const Vec3 b = (-(p.radius[j] - 0.5 * c.overlap) / len) * c.branch;
+      branch_stress(xj, b, -1.0 * c.force);
+      wall_force(xj + b, -1.0 * c.force);
+    }
+  }
+  return s;
+}
+
+Fields derive(const Sums& sums, const Options& o) {
+  o.validate();
+  if (sums.points != o.points())
+    throw std::invalid_argument("cg: sums of " + std::to_string(sums.points) + " points for a grid of " +
+                                std::to_string(o.points()));
+  if (!(sums.weight > 0.0)) throw std::invalid_argument("cg: sums with weight " + num(sums.weight) + " (nothing added)");
+  const std::size_t n = sums.points;
+  const double iw = 1.0 / sums.weight;
+  Fields f;
+  f.points = n;
+  for (auto* v : {&f.density, &f.volume_fraction, &f.number_density, &f.omega, &f.coordination, &f.pressure,
+                  &f.shear_stress, &f.friction, &f.fabric_volumetric, &f.fabric_deviatoric, &f.shear_rate,
+                  &f.inertial_number, &f.p_star})
+    v->assign(n, kNaN);
+  for (auto* v : {&f.velocity, &f.wall_force, &f.stress_eigenvalues, &f.fabric_eigenvalues, &f.strain_rate_eigenvalues})
+    v->assign(3 * n, kNaN);
+  for (auto* v : {&f.kinetic_stress, &f.contact_stress, &f.stress, &f.fabric, &f.velocity_gradient, &f.strain_rate,
+                  &f.stress_eigenvectors, &f.fabric_eigenvectors, &f.strain_rate_eigenvectors})
+    v->assign(9 * n, kNaN);
+  const Grid grid(o);
+  const bool smooth = o.kernel != Kernel::heaviside;
+  using M3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  auto invariants = [](const Eigen::Vector3d& e) {
+    return std::sqrt(((e(0) - e(1)) * (e(0) - e(1)) + (e(1) - e(2)) * (e(1) - e(2)) + (e(2) - e(0)) * (e(2) - e(0))) / 6.0);
+  };
+  auto eig = [](const M3& m, double* values, double* vectors) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (m + m.transpose()));
+    for (int k = 0; k < 3; ++k) values[k] = es.eigenvalues()(k);
+    Eigen::Map<M3> out(vectors);
+    out = es.eigenvectors();
+    return Eigen::Vector3d(es.eigenvalues());
+  };
+  for (int a = 0; a < (o.dimension() >= 1 ? o.axes[0].n : 1); ++a)
+    for (std::size_t rest = 0; rest < n / static_cast<std::size_t>(o.axes[0].n); ++rest) {
+      const std::size_t q = static_cast<std::size_t>(a) * (n / static_cast<std::size_t>(o.axes[0].n)) + rest;
+      const double rho = sums.density[q] * iw;
+      if (sums.samples[q] * iw < o.min_samples || !(rho > 0.0)) continue;
+      f.density[q] = rho;
+      f.volume_fraction[q] = sums.volume_fraction[q] * iw;
+      f.number_density[q] = sums.number_density[q] * iw;
+      const Eigen::Vector3d P(sums.momentum[3 * q] * iw, sums.momentum[3 * q + 1] * iw, sums.momentum[3 * q + 2] * iw);
+      const Eigen::Vector3d V = P / rho;
+      for (int k = 0; k < 3; ++k) {
+        f.velocity[3 * q + static_cast<std::size_t>(k)] = V(k);
+        f.wall_force[3 * q + static_cast<std::size_t>(k)] = sums.wall_force[3 * q + static_cast<std::size_t>(k)] * iw;
+      }
+      const double r = grid.point(0, a);
+      if (grid.cylindrical() && o.rotation_rate != 0.0) f.omega[q] = V(1) / (r * o.rotation_rate);
+      const M3 flux = Eigen::Map<const M3>(&sums.momentum_flux[9 * q]) * iw;
+      const M3 sk = flux - rho * V * V.transpose();
+      const M3 sc = Eigen::Map<const M3>(&sums.contact_stress[9 * q]) * iw;
+      const M3 sigma = sk + sc;
+      const M3 F = Eigen::Map<const M3>(&sums.fabric[9 * q]) * iw;
+      Eigen::Map<M3>(&f.kinetic_stress[9 * q]).noalias() = sk;
+      Eigen::Map<M3>(&f.contact_stress[9 * q]).noalias() = sc;
+      Eigen::Map<M3>(&f.stress[9 * q]).noalias() = sigma;
+      Eigen::Map<M3>(&f.fabric[9 * q]).noalias() = F;
+      if (f.volume_fraction[q] > 0.0) f.coordination[q] = F.trace() / f.volume_fraction[q];
+      const Eigen::Vector3d se = eig(sigma, &f.stress_eigenvalues[3 * q], &f.stress_eigenvectors[9 * q]);
+      f.pressure[q] = sigma.trace() / 3.0;
+      f.shear_stress[q] = invariants(se);
+      if (f.pressure[q] != 0.0) f.friction[q] = f.shear_stress[q] / f.pressure[q];
+      const Eigen::Vector3d fe = eig(F, &f.fabric_eigenvalues[3 * q], &f.fabric_eigenvectors[9 * q]);
+      f.fabric_volumetric[q] = F.trace() / 3.0;
+      f.fabric_deviatoric[q] = invariants(fe);
+      if (o.normal_stiffness > 0.0 && o.mean_diameter > 0.0) f.p_star[q] = f.pressure[q] * o.mean_diameter / o.normal_stiffness;
+      if (!smooth) continue;
+      // grad V = (grad P - V grad rho) / rho, plus the connection terms of the cylindrical basis
+      const Eigen::Vector3d grho(sums.density_gradient[3 * q] * iw, sums.density_gradient[3 * q + 1] * iw,
+                                 sums.density_gradient[3 * q + 2] * iw);
+      const M3 gP = Eigen::Map<const M3>(&sums.momentum_gradient[9 * q]) * iw;
+      M3 L = (gP - V * grho.transpose()) / rho;
+      if (grid.cylindrical()) L(0, 1) -= V(1) / r, L(1, 1) += V(0) / r;
+      const M3 D = 0.5 * (L + L.transpose());
+      Eigen::Map<M3>(&f.velocity_gradient[9 * q]).noalias() = L;
+      Eigen::Map<M3>(&f.strain_rate[9 * q]).noalias() = D;
+      eig(D, &f.strain_rate_eigenvalues[3 * q], &f.strain_rate_eigenvectors[9 * q]);
+      const M3 Dd = D - D.trace() / 3.0 * M3::Identity();
+      f.shear_rate[q] = std::sqrt(2.0 * (Dd.array() * Dd.array()).sum());
+      if (o.mean_diameter > 0.0 && o.particle_density > 0.0 && f.pressure[q] > 0.0)
+        f.inertial_number[q] = f.shear_rate[q] * o.mean_diameter * std::sqrt(o.particle_density / f.pressure[q]);
+    }
+  return f;
+}
+
+Snapshot snapshot_of(const Simulation& sim) { return {sim.time(), sim.particles(), sim.contacts()}; }
+
+}  // namespace mesocontact::bulk::cg

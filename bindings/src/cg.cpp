@@ -121,7 +121,7 @@ void bind_cg(py::module_& root) {
       MESOCONTACT_SUM(samples) MESOCONTACT_SUM(density) MESOCONTACT_SUM(number_density) MESOCONTACT_SUM(volume_fraction)
       MESOCONTACT_SUM(momentum) MESOCONTACT_SUM(momentum_flux) MESOCONTACT_SUM(contact_stress) MESOCONTACT_SUM(fabric)
       MESOCONTACT_SUM(contact_count) MESOCONTACT_SUM(wall_force) MESOCONTACT_SUM(density_gradient)
-      MESOCONTACT_SUM(momentum_gradient)
+      MESOCONTACT_SUM(momentum_gradient) MESOCONTACT_SUM(angular_momentum) MESOCONTACT_SUM(angular_momentum_gradient)
 #undef MESOCONTACT_SUM
       ;
 

@@ -304,14 +304,14 @@ std::size_t Options::points() const {
 Sums::Sums(std::size_t n)
     : points(n), samples(n), density(n), number_density(n), volume_fraction(n), momentum(3 * n), momentum_flux(9 * n),
       contact_stress(9 * n), fabric(9 * n), contact_count(n), wall_force(3 * n), density_gradient(3 * n),
-      momentum_gradient(9 * n) {}
+      momentum_gradient(9 * n), angular_momentum(n), angular_momentum_gradient(3 * n) {}
 
 namespace {
 template <class F>
 void each_field(Sums& s, F&& f) {
   for (auto* v : {&s.samples, &s.density, &s.number_density, &s.volume_fraction, &s.momentum, &s.momentum_flux,
                   &s.contact_stress, &s.fabric, &s.contact_count, &s.wall_force, &s.density_gradient,
-                  &s.momentum_gradient})
+                  &s.momentum_gradient, &s.angular_momentum, &s.angular_momentum_gradient})
     f(*v);
 }
 }  // namespace
@@ -322,7 +322,8 @@ void Sums::add(const Sums& o, double w) {
                                 std::to_string(points));
   const std::vector<double>* src[] = {&o.samples, &o.density, &o.number_density, &o.volume_fraction, &o.momentum,
                                       &o.momentum_flux, &o.contact_stress, &o.fabric, &o.contact_count, &o.wall_force,
-                                      &o.density_gradient, &o.momentum_gradient};
+                                      &o.density_gradient, &o.momentum_gradient, &o.angular_momentum,
+                                      &o.angular_momentum_gradient};
   int k = 0;
   each_field(*this, [&](std::vector<double>& v) {
     const auto& u = *src[k++];
@@ -383,6 +384,7 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
     const T9 mvv = outer(mv, v);
     double u[3];
     grid.coords(p.position[i], u);
+    const double mw = grid.cylindrical() && u[0] > 0.0 ? m * v.y / u[0] : 0.0;  // m v_phi / r
     if (!grid.heaviside()) {
       grid.smooth(u, [&](std::size_t q, double w, const double* g) {
         s.samples[q] += 1.0;
@@ -393,7 +395,9 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
         add3(s.momentum, q, mv, w);
         add9(s.momentum_flux, q, mvv, w);
         add9(s.fabric, q, fab[i], vol * w);
+        s.angular_momentum[q] += mw * w;
         for (int k = 0; k < 3; ++k) {
+          s.angular_momentum_gradient[3 * q + static_cast<std::size_t>(k)] += mw * g[k];
           s.density_gradient[3 * q + static_cast<std::size_t>(k)] += m * g[k];
           s.momentum_gradient[9 * q + static_cast<std::size_t>(k)] += mv.x * g[k];
           s.momentum_gradient[9 * q + 3 + static_cast<std::size_t>(k)] += mv.y * g[k];
@@ -410,6 +414,7 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
       s.density[q] += m * w;
       s.number_density[q] += w;
       s.contact_count[q] += count[i] * w;
+      s.angular_momentum[q] += mw * w;
       add3(s.momentum, q, mv, w);
       add9(s.momentum_flux, q, mvv, w);
       if (o.coordinates == Coordinates::xyz) {
@@ -537,7 +542,8 @@ Fields derive(const Sums& sums, const Options& o) {
         f.wall_force[3 * q + static_cast<std::size_t>(k)] = sums.wall_force[3 * q + static_cast<std::size_t>(k)] * iw;
       }
       const double r = grid.point(0, a);
-      if (grid.cylindrical() && o.rotation_rate != 0.0) f.omega[q] = V(1) / (r * o.rotation_rate);
+      const double w_ang = sums.angular_momentum[q] * iw / rho;  // rz: the angular velocity field
+      if (grid.cylindrical() && o.rotation_rate != 0.0) f.omega[q] = w_ang / o.rotation_rate;
       const M3 flux = Eigen::Map<const M3>(&sums.momentum_flux[9 * q]) * iw;
       const M3 sk = flux - rho * V * V.transpose();
       const M3 sc = Eigen::Map<const M3>(&sums.contact_stress[9 * q]) * iw;
@@ -562,7 +568,13 @@ Fields derive(const Sums& sums, const Options& o) {
                                  sums.density_gradient[3 * q + 2] * iw);
       const M3 gP = Eigen::Map<const M3>(&sums.momentum_gradient[9 * q]) * iw;
       M3 L = (gP - V * grho.transpose()) / rho;
-      if (grid.cylindrical()) L(0, 1) -= V(1) / r, L(1, 1) += V(0) / r;
+      if (grid.cylindrical()) {
+        // V_phi = r w: dV_phi/dr = w + r dw/dr, dV_phi/dz = r dw/dz; connection terms -V_phi/r, V_r/r
+        const Eigen::Vector3d gm(sums.angular_momentum_gradient[3 * q] * iw, 0.0, sums.angular_momentum_gradient[3 * q + 2] * iw);
+        const Eigen::Vector3d gw = (gm - w_ang * grho) / rho;
+        L(1, 0) = w_ang + r * gw(0), L(1, 2) = r * gw(2);
+        L(0, 1) -= w_ang, L(1, 1) += V(0) / r;
+      }
       const M3 D = 0.5 * (L + L.transpose());
       Eigen::Map<M3>(&f.velocity_gradient[9 * q]).noalias() = L;
       Eigen::Map<M3>(&f.strain_rate[9 * q]).noalias() = D;

@@ -31,9 +31,10 @@
 //              exact for a sphere cut by planes and cylinders (in xyz: the whole particle
 //              in the bin of its centre); a contact counts with the fraction of its branch
 //              inside the bin (exact segment-bin intersections).
-//   gauss:     phi prop. to exp(-|dx|^2 / (2 w^2)), w the standard deviation along each
-//              coordinate, cut off at |dx_k| = cutoff * w along each coordinate and
-//              renormalised so that it integrates to one.
+//   gauss:     phi = prod_k g(dx_k), g(u) prop. to exp(-u^2 / (2 w^2)) - exp(-c^2 / 2) for
+//              |u| < c w (c = cutoff, default 3), normalised: the Gaussian of width w shifted
+//              to vanish continuously at its cut-off, so that analytic gradients are exact
+//              (its standard deviation is 0.96 w at c = 3).
 //   lucy:      phi = A_d (1 + 3 s)(1 - s)^3, s = |dx| / c < 1 (C2, compact), in the
 //              dimension d of the coordinates, with c chosen so that its standard
 //              deviation along each coordinate is w (c = 3.24 w, 3.35 w, 3.46 w in
@@ -52,7 +53,11 @@
 // Grid points lie at the centres of n cells between min and max of each axis.
 //
 // Gradients (velocity gradient, strain rate) come from the kernel's analytic derivative:
-// grad V = (grad P - V grad rho) / rho, with the cylindrical connection terms in rz.
+// grad V = (grad P - V grad rho) / rho, with the cylindrical connection terms in rz. In rz
+// the azimuthal part uses the mass-weighted angular velocity w(r, z) = sum m_i (v_phi,i / r_i)
+// phi / rho (thesis sec. 2.3.2: omega = v_phi / r): V_phi = r w in the velocity gradient, so
+// D_rphi = (r/2) dw/dr and D_zphi = (r/2) dw/dz vanish exactly for a rigid rotation (V = P/rho
+// would leave the kernel-weighted spread of r_i as a spurious shear); omega = w / Omega.
 // The Heaviside kernel has no derivative: its gradient fields are NaN.
 //
 // Units: SI. Stress [Pa], densities [kg/m^3], fabric [1], strain rate [1/s].
@@ -132,6 +137,10 @@ struct Sums {
   std::vector<double> wall_force;        // t, 3 per point [N/m^3]
   std::vector<double> density_gradient;  // grad rho, 3 per point [kg/m^4]
   std::vector<double> momentum_gradient; // grad P, 9 per point
+  // rz: sum m omega_i phi with omega_i = v_phi,i / r_i, and its gradient (3 per point): the
+  // angular velocity field from which omega and the shear rate come (exact for rigid rotation).
+  std::vector<double> angular_momentum;  // [kg/(m^3 s)]
+  std::vector<double> angular_momentum_gradient;
   double weight = 0.0;                   // number of snapshots (or total time weight) summed
 
   explicit Sums(std::size_t n = 0);

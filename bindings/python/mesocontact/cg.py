@@ -181,6 +181,8 @@ def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=
     s = _setup_dict(setup)
     d = mean_diameter if mean_diameter is not None else (_mean_diameter(s) if s else None)
     w = _length(width, d)
+    if kernel != "heaviside" and not (w > 0):
+        raise ValueError(f"the kernel width must be > 0 [m], got {w}")
     h = _length(spacing, d) if spacing is not None else (w if kernel == "heaviside" else w / 2)
     if not (h > 0):
         raise ValueError(f"the grid spacing must be > 0 [m], got {h}")
@@ -951,6 +953,7 @@ def main(argv=None):
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args(argv)
     src = a.run if len(a.run) > 1 else a.run[0]
+    snapshots_of(src)  # FileNotFoundError (exit 1) before anything else
     setup = a.setup or _setup_of(src)
     if setup is None:
         ap.error("no setup.json found next to the snapshots: pass --setup")

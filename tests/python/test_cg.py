@@ -1,0 +1,175 @@
+"""mesocontact.cg: fields of a ring-shear run (Dataset, units, masks, time modes, live vs file),
+the erf fit against synthetic profiles, the band's fit forms, the contact network, the CLI."""
+import json
+import math
+import os
+import warnings
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+from mesocontact import bulk, cg
+from mesocontact.cli import main
+
+
+@pytest.fixture(scope="module")
+def ci_run(tmp_path_factory):
+    out = str(tmp_path_factory.mktemp("ci"))
+    bulk.run(bulk.preset("ci"), out, run_time=1.0, vtk=False, quiet=True)
+    return out
+
+
+def test_run_folder_records_its_setup(ci_run):
+    s = json.load(open(os.path.join(ci_run, "setup.json")))
+    assert s["name"] == "ci" and s["run_time"] == 1.0
+    assert s["geometry"]["wedge_angle"] == pytest.approx(bulk.preset("ci").geometry.wedge_angle)
+
+
+def test_fields_of_a_run(ci_run):
+    ds = cg.coarse_grain(ci_run, kernel="gauss", width="0.5d", z=(0.0, 0.05, 20), quiet=True)  # to 2.5 H
+    assert ds["stress"].dims == ("r", "z", "i", "j") and list(ds["i"].values) == ["r", "phi", "z"]
+    assert ds["pressure"].attrs["units"] == "Pa" and ds["shear_rate"].attrs["units"] == "1/s"
+    p = ds["pressure"].values
+    inside = np.isfinite(p)
+    assert inside.any() and (~inside).any()  # the empty space above the packing is masked, not zero
+    assert np.all(p[inside] != 0)
+    # compression positive in the bulk; friction and nu in their physical ranges
+    nu = ds["volume_fraction"].values[inside]
+    assert np.nanmax(nu) < 0.74 and np.nanmedian(p[inside]) > 0
+    mu = ds["friction"].values[inside & (np.nan_to_num(ds["pressure"].values) > 0.2 * np.nanmax(p))]
+    assert 0.0 < np.min(mu) and np.max(mu) < 1.0  # in the bulk (near the free surface p -> 0 and mu is noise)
+    # omega goes from ~0 inside to ~1 outside the split, at mid height
+    om = ds["omega"].sel(z=0.006, method="nearest").values
+    assert np.nanmin(om) < 0.2 and np.nanmax(om) > 0.8
+
+
+def test_live_simulation_equals_its_snapshot_file(tmp_path):
+    sim = bulk.Simulation.from_preset(bulk.preset("ci"), 1)
+    sim.run_until(0.1)
+    path = str(tmp_path / "s.bin")
+    sim.write_snapshot(path)
+    o = cg.options(bulk.preset("ci"), kernel="lucy", width="1d")
+    a = cg.coarse_grain(sim, o, quiet=True)
+    b = cg.coarse_grain(path, o, quiet=True)
+    c = cg.coarse_grain(bulk.read_snapshot(path), o, quiet=True)
+    for k in ("density", "stress", "fabric", "strain_rate"):
+        np.testing.assert_array_equal(a[k].values, b[k].values)
+        np.testing.assert_array_equal(a[k].values, c[k].values)
+
+
+def test_time_modes(ci_run):
+    o = cg.options(os.path.join(ci_run, "setup.json"), kernel="gauss", width="1.5d")
+    av = cg.coarse_grain(ci_run, o, quiet=True)
+    res = cg.coarse_grain(ci_run, o, time="resolved", quiet=True)
+    sm = cg.coarse_grain(ci_run, o, time="smoothed", time_width=0.2, quiet=True)
+    assert res["density"].dims[0] == "time" and res.sizes["time"] == av.attrs["snapshots"]
+    assert sm.sizes["time"] == res.sizes["time"]
+    # the average of the resolved densities is the averaged density (a linear field)
+    np.testing.assert_allclose(np.nanmean(res["density"].values, axis=0)[np.isfinite(av["density"].values)],
+                               av["density"].values[np.isfinite(av["density"].values)], rtol=1e-10)
+    t = res["time"].values
+    win = cg.coarse_grain(ci_run, o, window=(t[2], t[5]), quiet=True)
+    assert win.attrs["snapshots"] == 4
+    with pytest.raises(ValueError, match="time_width"):
+        cg.coarse_grain(ci_run, o, time="smoothed", quiet=True)
+
+
+def test_kernels_agree_on_a_smooth_field(ci_run):
+    # the mean pressure and volume fraction of the packing's interior (away from the floor, the
+    # walls and the surface by more than the kernels' reach): gauss and lucy of the same width
+    # (measured: 6e-4 apart) and one bin over the whole region (2%: a bin averages over its
+    # volume, the smooth kernels are sampled at points, and p varies with depth)
+    vals = {}
+    for k in ("gauss", "lucy", "heaviside"):
+        ds = cg.coarse_grain(ci_run, kernel=k, width="0.5d", z=(0.006, 0.014, 1 if k == "heaviside" else 8),
+                             r=(0.06, 0.10, 1 if k == "heaviside" else 8), quiet=True)
+        vals[k] = (np.nanmean(ds["pressure"].values), np.nanmean(ds["volume_fraction"].values))
+    assert vals["lucy"] == pytest.approx(vals["gauss"], rel=5e-3)
+    assert vals["heaviside"] == pytest.approx(vals["gauss"], rel=0.05)
+
+
+def test_heaviside_volume_against_an_independent_integration():
+    # a sphere cut by two cylinders and a plane: SciPy integrates the column heights in polar
+    # coordinates about the axis (r, then the azimuths inside the sphere's shadow)
+    a, rc, zc, r1, r2, z1, z2 = 1.0, 1.3, 0.2, 0.9, 1.8, 0.0, 2.0
+
+    def height(p, r):
+        hh = math.sqrt(max(a * a - (r * r + rc * rc - 2 * r * rc * math.cos(p)), 0.0))
+        return r * max(0.0, min(zc + hh, z2) - max(zc - hh, z1))
+
+    def shadow(r):
+        return math.acos(max(-1.0, min(1.0, (r * r + rc * rc - a * a) / (2 * r * rc))))
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", integrate.IntegrationWarning)
+        ref, err = integrate.dblquad(height, max(r1, rc - a), min(r2, rc + a), lambda r: -shadow(r), shadow,
+                                     epsabs=1e-12, epsrel=1e-12)
+    assert cg.sphere_volume_in_ring_cell(rc, zc, a, r1, r2, z1, z2) == pytest.approx(ref, rel=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_erf_fit_recovers_a_known_band(seed):
+    rng = np.random.default_rng(seed)
+    r = np.linspace(0.05, 0.11, 40)
+    rc, w, noise = 0.0823, 0.0071, 0.02
+    om = 0.5 + 0.5 * np.vectorize(math.erf)((r - rc) / w) + noise * rng.standard_normal(r.size)
+    p, e = cg.fit_profile(r, om, sigma=np.full(r.size, noise))
+    assert abs(p[2] - rc) < 4 * e[2] and abs(p[3] - w) < 4 * e[3]
+    assert e[2] < 1e-3 and e[3] < 1e-3
+
+
+def test_band_shape_fits():
+    H = np.array([0.02, 0.03, 0.04, 0.05])
+    Rs = 0.085
+    fit = cg.fit_surface_position(H, Rs - 30.0 * H ** 2.5, Rs)
+    assert fit.exponent == pytest.approx(2.5, abs=1e-9) and fit.c == pytest.approx(30.0, rel=1e-9)
+    h = np.linspace(0.002, 0.034, 12)
+    W = 0.012 * (1 - (1 - h / 0.036) ** 2) ** 0.5
+    wf = cg.fit_width_profile(h, W, 0.036)
+    assert wf.w_top == pytest.approx(0.012, rel=1e-6) and wf.gamma == pytest.approx(0.5, rel=1e-6)
+
+
+def test_stretched_exponential_fit_recovers_its_parameters():
+    f = np.linspace(0.05, 5, 60)
+    p = 0.8 * np.exp(-(f / 1.44) ** 1.6)
+    fit = cg.stretched_exponential_fit(f, p)
+    assert fit.f0 == pytest.approx(1.44, rel=1e-6) and fit.alpha == pytest.approx(1.6, rel=1e-6)
+
+
+def test_contact_network(ci_run):
+    ds = cg.coarse_grain(ci_run, kernel="gauss", width="1d", quiet=True)
+    snaps = cg.snapshots_of(ci_run)[-5:]
+    net = cg.contact_network(snaps, ds, shear_rate_threshold=0.5)
+    assert net.counts["all"] > 50 and net.mean_normal_force > 0
+    c, d = net.pdf_normal
+    assert np.sum(d * np.diff(np.linspace(0, 6, 41))) == pytest.approx(1.0, abs=0.05)  # a density (tail beyond 6 cut)
+    assert 0.5 < net.strong_share_deviatoric <= 1.5
+    assert "ContactNetwork(" in repr(net)
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="width"):
+        cg.options(bulk.preset("ci"), width=-1.0)
+    with pytest.raises(ValueError, match="kernel"):
+        cg.options(bulk.preset("ci"), kernel="box")
+    with pytest.raises(ValueError, match="axis r"):
+        cg.options(None, r=(0, 1), z=(0, 1, 3), width=1e-3)
+    with pytest.raises(ValueError, match="area"):
+        cg.options(bulk.preset("ci"), coordinates="z")
+    with pytest.raises(FileNotFoundError):
+        cg.coarse_grain("/nonexistent/run", cg.options(bulk.preset("ci")), quiet=True)
+    with pytest.raises(ValueError, match="mean diameter"):
+        cg.options(None, r=(0, 1, 3), z=(0, 1, 3), width="2d")
+
+
+def test_cli(ci_run, tmp_path, capsys):
+    out = str(tmp_path / "cg")
+    assert main(["cg", ci_run, "--out", out, "--quiet", "--window", "all"]) == 0
+    for f in ("fields.csv", "fields.vtk", "band.csv", "fields.png"):
+        assert os.path.getsize(os.path.join(out, f)) > 0
+    head = open(os.path.join(out, "fields.csv")).readline().strip().split(",")
+    assert head[:2] == ["r", "z"] and "stress_rphi" in head and "friction" in head
+    assert main(["cg", "--help"]) == 0
+    assert main(["cg", str(tmp_path / "missing")]) == 1
+    assert main(["cg", ci_run, "--kernel", "box"]) == 2

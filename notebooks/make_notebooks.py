@@ -281,19 +281,105 @@ plt.xlabel("r [mm]"); plt.ylabel("omega"); plt.legend(); plt.show()"""),
     ("md", """## Contacts and stress
 
 Each snapshot carries the contacts (both particles, force, branch vector, overlap), the input of the
-micro-macro averaging (eq. 2.7). Here the contact part of the mean stress of the whole packing:
-$\\sigma_{ij} = -\\frac{1}{V}\\sum_c f_i^c l_j^c$ (compression positive)."""),
-    ("code", """s = late[-1]
+micro-macro averaging (eq. 2.7), which `mesocontact.cg` turns into continuum fields (see the notebook
+*from particles to continuum fields*). Here the mean pressure and friction of the packing from one bin
+over the whole cell (the Heaviside kernel), compression positive:"""),
+    ("code", """from mesocontact import cg
+s = late[-1]
+g = setup.geometry
+one = cg.options(setup, kernel="heaviside", r=(g.inner_radius, g.outer_radius, 1), z=(0.0, 2 * setup.fill_height, 1))
+whole = cg.coarse_grain(s, one, quiet=True)
 c = s["contacts"]
 between = c[c["second"] >= 0]
-sigma = -np.einsum("ci,cj->ij", between["force"], between["branch"])
 print(f"{len(c)} contacts ({len(c) - len(between)} with walls); "
       f"mean overlap {between['overlap'].mean()*1e6:.2f} um = {between['overlap'].mean()/(2*setup.mean_radius):.1e} d")
-print("sum of -f l over particle contacts (N m), symmetric part:")
-print(np.round(0.5 * (sigma + sigma.T), 6))
+print(f"whole cell: p = {float(whole.pressure):.3g} Pa, mu = {float(whole.friction):.3f}, nu = {float(whole.volume_fraction):.3f}, "
+      f"C = {float(whole.coordination):.2f}")
 bulk.plot_snapshot(s, os.path.join(out, "snapshot.png"))
 from IPython.display import Image
 Image(os.path.join(out, "snapshot.png"))"""),
+]
+
+CONTINUUM = [
+    ("md", """# From particles to continuum fields
+
+The micro-macro transition of the thesis (sec. 2.3.2): the particles and contacts of a ring-shear run
+become fields in $(r, z)$, averaged over the azimuth and over the snapshots of the steady state
+(`mesocontact.cg`, C++ underneath). Every field is a kernel sum: density $\\rho = \\sum_i m_i\\phi$,
+momentum, volume fraction, the stress $\\sigma = \\sigma^k + \\sigma^c$ with the contact part along each
+branch vector (eq. 2.7, compression positive), the fabric (eq. 2.8), and the strain rate from the kernel's
+analytic derivative. This notebook runs the `ci` preset (a few seconds) and shows each field with the
+band's centre $R_c(z)$ and $R_c \\pm W$ (erf fit, eq. 2.1) drawn on it."""),
+    ("code", """import os, tempfile
+import numpy as np
+import matplotlib.pyplot as plt
+from mesocontact import bulk, cg
+
+setup = bulk.preset("ci")
+out = os.path.join(tempfile.mkdtemp(), "ci")
+bulk.run(setup, out, vtk=False, quiet=True)
+window = cg.steady_window(out)          # where the band has stopped moving (chosen from the data)
+print(window)
+ds = cg.coarse_grain(out, kernel="gauss", width="0.5d", window=window.window, quiet=True)
+ds"""),
+    ("md", """## The shear band: $\\omega(r, z)$ and the erf fit at each height"""),
+    ("code", """band = cg.fit_band(ds)
+print(band)
+fig, axs = plt.subplots(1, 2, figsize=(11, 3.8))
+cg.plot_field(ds, "omega", ax=axs[0], band=band, vmin=0, vmax=1)
+ok = band.ok
+axs[1].errorbar(band.centre[ok] * 1e3, band.z[ok] * 1e3, xerr=band.centre_err[ok] * 1e3, fmt="o", label="R_c")
+axs[1].errorbar(band.width[ok] * 1e3, band.z[ok] * 1e3, xerr=band.width_err[ok] * 1e3, fmt="s", label="W")
+axs[1].axvline(setup.geometry.split_radius * 1e3, color="r", lw=0.8, label="R_s")
+axs[1].set_xlabel("[mm]"); axs[1].set_ylabel("z [mm]"); axs[1].legend(fontsize=8)
+plt.tight_layout(); plt.show()"""),
+    ("md", """## Every field in $(r, z)$"""),
+    ("code", """names = [("volume_fraction", None), ("density", None), ("pressure", None), ("shear_stress", None),
+         ("friction", None), ("stress", ("r", "phi")), ("fabric_volumetric", None), ("fabric_deviatoric", None),
+         ("coordination", None), ("shear_rate", None), ("strain_rate", ("r", "phi")), ("inertial_number", None),
+         ("p_star", None), ("kinetic_stress", ("phi", "phi")), ("velocity", ("phi",)), ("wall_force", ("z",))]
+fig, axs = plt.subplots(4, 4, figsize=(17, 12))
+for ax, (nm, comp) in zip(axs.ravel(), names):
+    cg.plot_field(ds, nm, comp, ax=ax, band=band)
+    ax.set_title(nm + (" " + "".join(comp) if comp else ""), fontsize=9)
+plt.tight_layout(); plt.show()"""),
+    ("md", """## A check against the weight
+In a packing at rest the momentum balance gives $\\partial_z \\sigma_{zz} = -\\rho g$ plus the walls' force
+density, so $\\sigma_{zz}(z)$ is the weight above $z$ per area (the test suite checks this to 2e-3 on a settled
+box). The sheared `ci` cell is not at rest and its walls carry part of the weight, so here the radial mean of
+$\\sigma_{zz}$ away from the cylinders and $g\\int_z^\\infty \\rho\\,dz'$ agree only roughly; below a kernel
+width from the floor the floor's contacts are outside the material and $\\sigma_{zz}$ drops."""),
+    ("code", """rr = ds.r.values
+mid = (rr > setup.geometry.inner_radius + 0.01) & (rr < setup.geometry.outer_radius - 0.01)
+szz = np.nanmean(ds.stress.sel(i="z", j="z").values[mid], axis=0)
+rho = np.nan_to_num(np.nanmean(ds.density.values[mid], axis=0))
+dz = ds.z.values[1] - ds.z.values[0]
+weight = setup.gravity * np.cumsum(rho[::-1])[::-1] * dz
+plt.figure(figsize=(5, 3.5))
+plt.plot(szz, ds.z * 1e3, "o", label="sigma_zz (coarse-grained)")
+plt.plot(weight, ds.z * 1e3, "-", label="g * integral of rho above")
+plt.xlabel("[Pa]"); plt.ylabel("z [mm]"); plt.legend(); plt.show()"""),
+    ("md", """## Rheology inside the band: $\\mu$ against $I$ and the contact network
+"Inside the band" is where $\\dot\\gamma$ exceeds the threshold of eq. 6.4 (0.08 1/s at
+$\\Omega/2\\pi$ = 0.01 1/s, scaled with $\\Omega$). The contact-force PDF is normalised by the mean force
+and split by the strain rate's eigen-directions."""),
+    ("code", """inside = ds.shear_rate.values > 0.08 / (2 * np.pi * 0.01) * setup.geometry.rotation_rate
+print(f"{inside.sum()} of {inside.size} points inside the band; "
+      f"mu = {np.nanmedian(ds.friction.values[inside]):.3f}, I = {np.nanmedian(ds.inertial_number.values[inside]):.2e}, "
+      f"p* = {np.nanmedian(ds.p_star.values[inside]):.2e}")
+net = cg.contact_network(cg.snapshots_of(out)[-10:], ds)
+print(net)
+fig, ax = plt.subplots(figsize=(5, 3.5))
+x, p = net.pdf_normal
+ax.semilogy(x, p, "ko", ms=3, label="all")
+for k, (xx, pp) in net.pdf_by_direction.items():
+    ax.semilogy(xx, pp, "-", label=k)
+if net.tail_fit is not None:
+    ax.semilogy(x, net.tail_fit(x), "r--", label=f"exp(-(f/{net.tail_fit.f0:.2f})^{net.tail_fit.alpha:.2f})")
+ax.set_xlabel("f_n / <f_n>"); ax.set_ylabel("PDF"); ax.legend(fontsize=7); plt.show()"""),
+    ("md", """**Reading.** The `ci` preset is a seconds-long test cell (306 particles of 5 mm, 2 s of shearing):
+the fields are noisy and the band is only a few particles wide, so its numbers are not the thesis's. The
+same calls on the `demo` preset (`build/mesocontact cg RUN_DIR`) give the thesis-scale fields."""),
 ]
 
 
@@ -309,6 +395,7 @@ NOTEBOOKS = {
     "tuning_and_calibration.ipynb": TUNING,
     "dem_time_step_vs_event_location.ipynb": TIMESTEP,
     "ring_shear_cell.ipynb": RINGSHEAR,
+    "from_particles_to_continuum_fields.ipynb": CONTINUUM,
 }
 
 

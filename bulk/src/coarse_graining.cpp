@@ -174,10 +174,11 @@ class Grid {
     const int order = std::clamp(3 + static_cast<int>(std::ceil(3.0 * len / shape_.w)), 3, detail::kMaxOrder);
     const auto& q = detail::rule(order);
     for (std::size_t k = 0; k < q.x.size(); ++k) {
-      const double s = q.x[k], wq = q.w[k];
+      const double sq = q.x[k], wq = q.w[k];
       double u[3];
-      coords(A + s * B, u);
-      smooth(u, [&](std::size_t p, double w, const double*) { f(p, w * wq, s, s); });
+      coords(A + sq * B, u);
+      f.node(sq);  // the payload at this node (the basis turns along the branch in rz)
+      smooth(u, [&](std::size_t p, double w, const double*) { f(p, w * wq, sq, sq); });
     }
   }
 
@@ -448,20 +449,29 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
 
   // Contacts: the stress along the branch of each mobile particle (the whole branch between
   // two mobile ones), and the force walls and glued particles exert at the contact point.
+  // -F (x) B along the line from A to A + B, in the basis at each point of the line
   auto branch_stress = [&](const Vec3& A, const Vec3& B, const Vec3& F) {
-    // -F (x) B, in the basis at each point of the line
-    grid.line(A, B, [&](std::size_t q, double w, double sa, double sb) {
-      if (!grid.cylindrical()) return add9(s.contact_stress, q, outer(-1.0 * F, B), w);
-      if (sa == sb) {
-        const Vec3 x = A + sa * B;
-        return add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w);
+    struct Deposit {
+      const Grid& grid;
+      Sums& s;
+      Vec3 A, B, F;
+      T9 t{};
+      void node(double sq) {
+        const Vec3 x = A + sq * B;
+        t = outer(-1.0 * grid.basis(F, x), grid.basis(B, x));
       }
-      const auto& r = detail::rule(3);  // the basis turns along a sub-segment
-      for (std::size_t k = 0; k < r.x.size(); ++k) {
-        const Vec3 x = A + (sa + (sb - sa) * r.x[k]) * B;
-        add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w * r.w[k]);
+      void operator()(std::size_t q, double w, double sa, double sb) {
+        if (sa == sb) return add9(s.contact_stress, q, t, w);  // a quadrature node, payload set by node()
+        if (!grid.cylindrical()) return add9(s.contact_stress, q, outer(-1.0 * F, B), w);
+        const auto& r = detail::rule(3);  // a bin's sub-segment: the basis turns along it
+        for (std::size_t k = 0; k < r.x.size(); ++k) {
+          const Vec3 x = A + (sa + (sb - sa) * r.x[k]) * B;
+          add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w * r.w[k]);
+        }
       }
-    });
+    } deposit{grid, s, A, B, F};
+    if (!grid.cylindrical()) deposit.t = outer(-1.0 * F, B);
+    grid.line(A, B, deposit);
   };
   auto wall_force = [&](const Vec3& x, const Vec3& F) {
     double u[3];

@@ -522,7 +522,9 @@ def fit_band(ds, fix_amplitudes=False, min_points=6):
         out["a1"][k], out["a2"][k], out["centre"][k], out["width"][k] = p
         out["a1_err"][k], out["a2_err"][k], out["centre_err"][k], out["width_err"][k] = e
         rr = r[np.isfinite(prof)]
-        okm[k] = bool(np.all(np.isfinite(e)) and rr.min() < p[2] < rr.max() and p[3] < rr.max() - rr.min())
+        # a band: converged, centre inside the data, resolved width, a step of at least 0.2 in omega
+        okm[k] = bool(np.all(np.isfinite(e)) and rr.min() < p[2] < rr.max() and p[3] < rr.max() - rr.min()
+                      and e[2] < p[3] and e[3] < p[3] and abs(p[1]) > 0.1)
     return BandFit(z=z, ok=okm, **out)
 
 

@@ -1,0 +1,59 @@
+// Coarse-graining benchmark (issue target: one snapshot of 40000 particles and 100000
+// contacts on a 100 x 100 (r, z) grid, Gaussian of width 2 <d>, under 0.2 s on one core).
+// A random packing of the thesis's quarter ring (R_i = 0.0147, R_o = 0.11 m, H = 0.04 m,
+// a in [a/sqrt 2, sqrt 2 a], a = 1.1 mm) with random contacts between near neighbours.
+//   build/tests/bench_cg [particles] [contacts] [kernel] [width/<d>] [repeats]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mesocontact/bulk/coarse_graining.hpp"
+
+using namespace mesocontact::bulk;
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 40000;
+  const int m = argc > 2 ? std::atoi(argv[2]) : 100000;
+  const std::string kernel = argc > 3 ? argv[3] : "gauss";
+  const double wd = argc > 4 ? std::atof(argv[4]) : 2.0;
+  const int repeats = argc > 5 ? std::atoi(argv[5]) : 5;
+  std::mt19937_64 g(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double a = 1.1e-3, ri = 0.0147, ro = 0.11, H = 0.04, theta = std::numbers::pi / 2;
+  cg::Snapshot s;
+  for (int i = 0; i < n; ++i) {
+    const double r = std::sqrt(ri * ri + (ro * ro - ri * ri) * u(g)), ph = theta * u(g), z = H * u(g);
+    const double rad = a * (1 / std::numbers::sqrt2 + (std::numbers::sqrt2 - 1 / std::numbers::sqrt2) * u(g));
+    s.particles.add({r * std::cos(ph), r * std::sin(ph), z}, rad, 2000.0, Kind::mobile,
+                    {0.01 * (u(g) - 0.5), 0.05 * u(g), 0.01 * (u(g) - 0.5)});
+  }
+  for (int c = 0; c < m; ++c) {
+    const auto i = static_cast<std::int64_t>(g() % static_cast<std::uint64_t>(n));
+    const double t = 2 * std::numbers::pi * u(g), cz = 2 * u(g) - 1, sz = std::sqrt(1 - cz * cz);
+    const Vec3 nvec{sz * std::cos(t), sz * std::sin(t), cz};
+    const auto j = static_cast<std::int64_t>(g() % static_cast<std::uint64_t>(n));
+    s.contacts.push_back({i, j == i ? (j + 1) % n : j, (-1e-3 * (1 + u(g))) * nvec, 2.2 * a * nvec, 1e-5, 1e-3});
+  }
+  cg::Options o;
+  o.kernel = cg::kernel_from_name(kernel);
+  o.width = wd * 2.33e-3;
+  o.axes = {{ri, ro, 100}, {0.0, H, 100}};
+  o.wedge_angle = theta;
+  std::vector<double> t;
+  for (int k = 0; k < repeats; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto sums = cg::coarse_grain(s, o);
+    const auto f = cg::derive(sums, o);
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (!std::isfinite(f.pressure[5050])) std::printf("(mid point masked)\n");
+  }
+  std::sort(t.begin(), t.end());
+  std::printf("%d particles, %d contacts, 100 x 100 (r, z), %s width %.2g <d>: median %.3f s (min %.3f) of %d\n", n, m,
+              kernel.c_str(), wd, t[t.size() / 2], t.front(), repeats);
+}

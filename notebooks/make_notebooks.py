@@ -244,7 +244,7 @@ RINGSHEAR = [
 
 The bulk engine (`mesocontact.bulk`) runs the thesis's split-bottom ring shear cell on the same contact
 laws as the collision integrators: the outer cylinder and the bottom beyond the split $R_s$ rotate at
-$\\Omega$, the rest stands still, and a wide shear band starts at the split (spec ring-shear.md §1, §4).
+$\\Omega$, the rest stands still, and a wide shear band starts at the split (thesis sec. 2.1.1, 4.2.2).
 This notebook runs the seconds-long `ci` preset; `demo` (minutes) and `thesis` (about an hour on 2 cores)
 take the same calls."""),
     ("code", """import os, glob, tempfile

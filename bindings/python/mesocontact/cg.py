@@ -32,7 +32,8 @@ import numpy as np
 
 from ._core import cg as _cg
 
-__all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band",
+__all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile",
+           "SteadyWindow", "StretchedExponentialFit",
            "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
            "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
            "sphere_volume_in_ring_cell", "sphere_volume_in_slab", "UNITS", "main"]

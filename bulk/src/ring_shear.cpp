@@ -20,7 +20,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-// The thesis's non-cohesive contacts (spec §2): kn, gamma_n, kt = 2/7 kn, gamma_t = gamma_n/4, mu_p.
+// The thesis's non-cohesive contacts (sec. 4.2.1, 6.2.1): kn, gamma_n, kt = 2/7 kn, gamma_t = gamma_n/4, mu_p.
 ContactLaw thesis_law(double kn) {
   ContactLaw l;
   l.normal = ContactLaw::Normal::spring_dashpot;
@@ -44,7 +44,7 @@ RingShear preset(const std::string& name) {
   s.geometry.split_radius = 0.085;
   if (name == "thesis" || name == "quarter") {
     s.why =
-        "the thesis group's set-up (MercuryDPM Drivers/USER/ShearCell, spec ring-shear.md §1-2): radii a = 1.1 mm "
+        "the thesis group's set-up (MercuryDPM Drivers/USER/ShearCell, thesis sec. 2.1.1, 4.2): radii a = 1.1 mm "
         "uniform in [a/sqrt2, sqrt2 a], rho = 2000 kg/m^3, kn = 100 N/m, gamma_n = 0.002 kg/s, kt = 2/7 kn, "
         "gamma_t = gamma_n/4, mu_p = 0.01, Omega/2pi = 0.01 1/s (quasi-static), dt = 1.485e-5 s (t_c/50 of the mean "
         "pair), 50 s of shearing after 1 s of settling; snapshots every 0.5 s (the thesis group wrote every 500 steps)";

@@ -11,7 +11,7 @@ using namespace mesocontact;
 
 inline contact::Pair thesis_pair() { return contact::Pair::equal_spheres(1.1e-3, 2000.0); }
 
-// k1 = 100 N/m, kp = k1 (1 + eta), kc = beta k1, phi_f = 0.05 (spec §7).
+// k1 = 100 N/m, kp = k1 (1 + eta), kc = beta k1, phi_f = 0.05 (fig. 3.7).
 inline contact::Luding luding_law(double eta, double beta,
                                   contact::Luding::Interpolation interpolation = contact::Luding::Interpolation::linear,
                                   double phi_f = 0.05) {

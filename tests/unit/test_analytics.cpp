@@ -23,7 +23,7 @@ BOOST_AUTO_TEST_CASE(thesis_figure_values) {
     const double thesis = (1 + std::sqrt(1 + 4 * beta * (1 + beta))) / (2 * beta * 4);
     BOOST_TEST(an::chi_c1(4, beta) == thesis, tt::tolerance(1e-14));
   }
-  // The reference pair: reduced mass 5.6e-6 kg (spec §7) and v_p.
+  // The reference pair: reduced mass 5.6e-6 kg (radius 1.1 mm, 2000 kg/m^3) and v_p.
   const auto pair = thesis_pair();
   BOOST_TEST(pair.reduced_mass == 5.575e-6, tt::tolerance(1e-3));
   const auto law = luding_law(4, 1);

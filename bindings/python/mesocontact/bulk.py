@@ -1,4 +1,4 @@
-"""The bulk DEM and the split-bottom ring shear cell (spec ring-shear.md).
+"""The bulk DEM and the split-bottom ring shear cell (thesis ch. 2, 4-6; bulk/README.md).
 
     >>> from mesocontact import bulk
     >>> setup = bulk.preset("ci")             # or "demo", "thesis", "quarter"; print(setup.why)

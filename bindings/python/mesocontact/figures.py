@@ -1,4 +1,4 @@
-"""The chapter-3 figures of the thesis, numerics and closed forms overlaid (spec §7).
+"""The chapter-3 figures of the thesis, numerics and closed forms overlaid (figs. 3.5-3.15).
 
 make_all(out) writes one PNG and one CSV per figure and returns, for each figure,
 where the numerics and the closed form differ most. Numerics: the exact
@@ -7,7 +7,7 @@ fourth point (open circles), so both integrators are on every plot. Closed forms
 eq. 3.28-3.30 (restitution), 3.33 generalised (sticking overlap), 3.41-3.45
 (asymptotics), 3.48 (re-tuning), 3.18-3.21 (non-contact adhesion).
 
-Parameters (spec §7): fig. 3.7 law k1 = 1e2, kp = 5e2, kc = 1e2 N/m, phi_f = 0.05
+Parameters (the thesis's figure captions): fig. 3.7 law k1 = 1e2, kp = 5e2, kc = 1e2 N/m, phi_f = 0.05
 (eta = 4, beta = 1), equal spheres a = 1.1 mm, rho = 2000 kg/m^3 (m_r = 5.6e-6 kg).
 """
 import csv

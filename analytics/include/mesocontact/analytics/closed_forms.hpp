@@ -1,5 +1,5 @@
 #pragma once
-// Closed forms of chapter 3 (spec §1, 2, 5, 6). Each states its validity domain:
+// Closed forms of chapter 3 (eq. 3.3-3.7, 3.17-3.45). Each states its validity domain:
 // the law and the regime in which it is exact. Those domains are checked in
 // tests/ against the CVODE and exact collision integrators over
 // eta in [0.1, 1000], beta in [0, 100], chi in [1e-4, 1e2].
@@ -88,7 +88,7 @@ double restitution_asymptotic(double eta, double chi, Interpolation interpolatio
 double retune_limit_stiffness(double k1, double kp, double phi_f, double phi_f_new);
 
 // ---- non-contact adhesion, eq. 3.18-3.21 ------------------------------------
-// Exact for the reversible law of spec §4 (any contact law inside).
+// Exact for the reversible law of eq. 3.15-3.16 (any contact law inside).
 double pull_in_restitution(double f_a, double kc_a, double reduced_mass, double v_inf);       // e_i (3.18b)
 double pull_off_restitution(double f_a, double kc_a, double reduced_mass, double v_separation);  // e_o (3.20b); 0 if it cannot leave
 double separation_speed_limit(double f_a, double kc_a, double reduced_mass);                  // sqrt(f_a^2/(m_r kc_a)) (3.21)

@@ -1,5 +1,5 @@
 #pragma once
-// The split-bottom ring shear cell (spec ring-shear.md §1-2): presets, filling,
+// The split-bottom ring shear cell (thesis sec. 2.1.1, 4.2): presets, filling,
 // the run driver (snapshots, VTK, checkpoints, progress, clean stop on signals)
 // and the azimuthal-velocity averaging that locates the shear band.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Head-on binary collisions on a contact law (spec §5; appendix 3.B).
+// Head-on binary collisions on a contact law (eq. 3.17-3.21; appendix 3.B).
 //
 // Two spheres approach from infinite separation with relative speed v [m/s].
 // The collision starts where the first force acts (d = d_a for reversible

@@ -1,5 +1,5 @@
 #pragma once
-// The common shape of every normal law in mesocontact (spec §9).
+// The common shape of every normal law in mesocontact (README, "The physics, briefly").
 //
 // Every law is piecewise linear in the overlap d [m]: on its active branch the
 // normal force is

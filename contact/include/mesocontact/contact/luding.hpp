@@ -1,5 +1,5 @@
 #pragma once
-// Adhesive elasto-plastic contact law (Luding), thesis eq. 3.6-3.14, spec §3.
+// Adhesive elasto-plastic contact law (Luding), thesis eq. 3.6-3.14 and 3.44.
 //
 // Parameters (units):
 //   k1  loading_stiffness   [N/m]  plastic (virgin) loading slope
@@ -13,7 +13,7 @@
 //     and k2 = kp for d_max >= d_max^p (the limit branch).
 // History per contact: d_max, the largest overlap of the current loading cycle.
 //
-// Branches of the elastic force (spec §3), with d0 = (1 - k1/k2) d_max (3.8) and
+// Branches of the elastic force (eq. 3.6-3.10), with d0 = (1 - k1/k2) d_max (3.8) and
 // d_min = (k2-k1)/(k2+kc) d_max (3.9):
 //   loading   f = k1 d,              d_max follows d;   leaves at a turning point
 //             (v: + -> -) onto `unloading`, or at d = d_max^p onto `limit`.
@@ -114,7 +114,7 @@ class Luding {
     const double k2 = unloading_stiffness(max_overlap);
     return (k2 - k1_) / (k2 + kc_) * loading_limit(max_overlap);
   }
-  // The re-loading history d_max* with d_min(d_max*) = d (spec §3, re-loading rule).
+  // The re-loading history d_max* with d_min(d_max*) = d (sec. 3.2.2, the re-loading rule).
   [[nodiscard]] double reloading_max_overlap(double d) const {
     if (!(d > 0.0)) return 0.0;
     const double a = kp_ - k1_;

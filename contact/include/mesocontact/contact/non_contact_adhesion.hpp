@@ -1,5 +1,5 @@
 #pragma once
-// Non-contact adhesion, eq. 3.15-3.16 (spec §4). Adds to the contact force.
+// Non-contact adhesion, eq. 3.15-3.16. Adds to the contact force.
 //
 //   reversible:  f_adh = -f_a                 for d > 0
 //                f_adh = -kc_a d - f_a        for d_a < d < 0   (attractive range)

@@ -1,5 +1,5 @@
 #pragma once
-// A normal interaction composed of parts (spec §3, §4, appendix 3.A.1):
+// A normal interaction composed of parts (eq. 3.6-3.16, appendix 3.A.1):
 //   elastic law (LinearSpringDashpot or Luding/WaltonBraun) in contact (d > 0)
 // + non-contact adhesion (-f_a in contact, the attractive range outside)
 // + viscous damping gamma0 v on every contact branch.

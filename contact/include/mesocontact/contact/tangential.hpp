@@ -1,5 +1,5 @@
 #pragma once
-// Tangential spring with Coulomb sliding (spec §8; the bulk runs of chapters 4-6).
+// Tangential spring with Coulomb sliding (sec. 4.2.1; the bulk runs of chapters 4-6).
 //
 //   f_t = -kt xi - gamma_t v_t,     |f_t| <= mu_p |f_n|
 // xi [m] is the accumulated tangential displacement of the contact point (the

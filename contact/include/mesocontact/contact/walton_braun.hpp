@@ -1,5 +1,5 @@
 #pragma once
-// Walton-Braun hysteretic spring, eq. 3.7 (spec §2): loading with k1, unloading
+// Walton-Braun hysteretic spring, eq. 3.7: loading with k1, unloading
 // and re-loading with a constant k2 > k1, no adhesion, no plastic limit.
 // e_n = sqrt(k1/k2) for every impact velocity.
 //

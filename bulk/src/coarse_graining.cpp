@@ -89,12 +89,11 @@ class Grid {
     }
     return true;
   }
-  [[nodiscard]] double cell_volume(int a, int b, int c) const {
-    (void)c;
+  // Volume of a cell; it depends on the first axis's index a only (r in rz).
+  [[nodiscard]] double cell_volume(int a) const {
     switch (o_.coordinates) {
       case Coordinates::rz: {
-        const double r1 = lo_[0] + a * h_[0], r2 = r1 + h_[0];
-        (void)b;
+        const double r1 = edge(0, a), r2 = r1 + h_[0];
         return 0.5 * o_.wedge_angle * (r2 * r2 - r1 * r1) * h_[1];
       }
       case Coordinates::z: return o_.area * h_[0];
@@ -103,6 +102,11 @@ class Grid {
     return 1.0;
   }
   [[nodiscard]] double edge(int k, int i) const { return lo_[k] + i * h_[k]; }
+  // The cells [i0, i1] of axis k that the interval [lo, hi] reaches (i0 > i1: none).
+  void cell_range(int k, double lo, double hi, int& i0, int& i1) const {
+    i0 = std::max(0, static_cast<int>(std::floor((lo - lo_[k]) / h_[k])));
+    i1 = std::min(n_[k] - 1, static_cast<int>(std::floor((hi - lo_[k]) / h_[k])));
+  }
   [[nodiscard]] int n(int k) const { return n_[k]; }
   [[nodiscard]] int dimension() const { return d_; }
 
@@ -228,7 +232,7 @@ class Grid {
       int idx[3];
       coords(A + 0.5 * (sa + sb) * B, u);
       if (!cell(u, idx)) continue;
-      f(index(idx[0], idx[1], idx[2]), (sb - sa) / cell_volume(idx[0], idx[1], idx[2]), sa, sb);
+      f(index(idx[0], idx[1], idx[2]), (sb - sa) / cell_volume(idx[0]), sa, sb);
     }
   }
 
@@ -302,40 +306,38 @@ std::size_t Options::points() const {
   return n;
 }
 
-Sums::Sums(std::size_t n)
-    : points(n), samples(n), density(n), number_density(n), volume_fraction(n), momentum(3 * n), momentum_flux(9 * n),
-      contact_stress(9 * n), fabric(9 * n), contact_count(n), wall_force(3 * n), density_gradient(3 * n),
-      momentum_gradient(9 * n), angular_momentum(n), angular_momentum_gradient(3 * n) {}
-
 namespace {
-template <class F>
-void each_field(Sums& s, F&& f) {
-  for (auto* v : {&s.samples, &s.density, &s.number_density, &s.volume_fraction, &s.momentum, &s.momentum_flux,
-                  &s.contact_stress, &s.fabric, &s.contact_count, &s.wall_force, &s.density_gradient,
-                  &s.momentum_gradient, &s.angular_momentum, &s.angular_momentum_gradient})
-    f(*v);
-}
+// Every sum with its components per point: the one list that sizes, adds and scales them.
+struct SumField {
+  std::vector<double> Sums::*field;
+  std::size_t components;
+};
+constexpr SumField kSumFields[] = {
+    {&Sums::samples, 1},          {&Sums::density, 1},          {&Sums::number_density, 1},
+    {&Sums::volume_fraction, 1},  {&Sums::momentum, 3},         {&Sums::momentum_flux, 9},
+    {&Sums::contact_stress, 9},   {&Sums::fabric, 9},           {&Sums::contact_count, 1},
+    {&Sums::wall_force, 3},       {&Sums::density_gradient, 3}, {&Sums::momentum_gradient, 9},
+    {&Sums::angular_momentum, 1}, {&Sums::angular_momentum_gradient, 3}};
 }  // namespace
+
+Sums::Sums(std::size_t n) : points(n) {
+  for (const auto& f : kSumFields) (this->*f.field).assign(f.components * n, 0.0);
+}
 
 void Sums::add(const Sums& o, double w) {
   if (o.points != points)
     throw std::invalid_argument("cg: cannot add sums of " + std::to_string(o.points) + " points to " +
                                 std::to_string(points));
-  const std::vector<double>* src[] = {&o.samples, &o.density, &o.number_density, &o.volume_fraction, &o.momentum,
-                                      &o.momentum_flux, &o.contact_stress, &o.fabric, &o.contact_count, &o.wall_force,
-                                      &o.density_gradient, &o.momentum_gradient, &o.angular_momentum,
-                                      &o.angular_momentum_gradient};
-  int k = 0;
-  each_field(*this, [&](std::vector<double>& v) {
-    const auto& u = *src[k++];
+  for (const auto& f : kSumFields) {
+    auto& v = this->*f.field;
+    const auto& u = o.*f.field;
     for (std::size_t i = 0; i < v.size(); ++i) v[i] += w * u[i];
-  });
+  }
   weight += w * o.weight;
 }
 void Sums::scale(double s) {
-  each_field(*this, [&](std::vector<double>& v) {
-    for (double& x : v) x *= s;
-  });
+  for (const auto& f : kSumFields)
+    for (double& x : this->*f.field) x *= s;
   weight *= s;
 }
 
@@ -410,7 +412,7 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
     int idx[3];
     if (grid.cell(u, idx)) {
       const std::size_t q = grid.index(idx[0], idx[1], idx[2]);
-      const double w = 1.0 / grid.cell_volume(idx[0], idx[1], idx[2]);
+      const double w = 1.0 / grid.cell_volume(idx[0]);
       s.samples[q] += 1.0;
       s.density[q] += m * w;
       s.number_density[q] += w;
@@ -426,14 +428,9 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
     if (o.coordinates == Coordinates::xyz) continue;
     // the volume of the sphere in each cell it cuts (exact)
     const bool rz = o.coordinates == Coordinates::rz;
-    const int zk = rz ? 1 : 0;
-    const int z0 = std::max(0, static_cast<int>(std::floor((u[zk] - a - grid.edge(zk, 0)) / o.axes[static_cast<std::size_t>(zk)].spacing())));
-    const int z1 = std::min(grid.n(zk) - 1, static_cast<int>(std::floor((u[zk] + a - grid.edge(zk, 0)) / o.axes[static_cast<std::size_t>(zk)].spacing())));
-    int r0 = 0, r1 = 0;
-    if (rz) {
-      r0 = std::max(0, static_cast<int>(std::floor((u[0] - a - grid.edge(0, 0)) / o.axes[0].spacing())));
-      r1 = std::min(grid.n(0) - 1, static_cast<int>(std::floor((u[0] + a - grid.edge(0, 0)) / o.axes[0].spacing())));
-    }
+    int z0 = 0, z1 = 0, r0 = 0, r1 = 0;
+    grid.cell_range(rz ? 1 : 0, u[rz ? 1 : 0] - a, u[rz ? 1 : 0] + a, z0, z1);
+    if (rz) grid.cell_range(0, u[0] - a, u[0] + a, r0, r1);
     for (int ra = r0; ra <= r1; ++ra)
       for (int zb = z0; zb <= z1; ++zb) {
         const double vin = rz ? sphere_volume_in_ring_cell(u[0], u[1], a, grid.edge(0, ra), grid.edge(0, ra + 1),
@@ -441,7 +438,7 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
                               : sphere_volume_in_slab(u[0], a, grid.edge(0, zb), grid.edge(0, zb + 1));
         if (vin <= 0.0) continue;
         const std::size_t q = rz ? grid.index(ra, zb, 0) : grid.index(zb, 0, 0);
-        const double w = vin / grid.cell_volume(rz ? ra : zb, rz ? zb : 0, 0);
+        const double w = vin / grid.cell_volume(rz ? ra : zb);
         s.volume_fraction[q] += w;
         add9(s.fabric, q, fab[i], w);
       }
@@ -479,7 +476,7 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
     const Vec3 Fl = grid.basis(F, x);
     if (!grid.heaviside()) return grid.smooth(u, [&](std::size_t q, double w, const double*) { add3(s.wall_force, q, Fl, w); });
     int idx[3];
-    if (grid.cell(u, idx)) add3(s.wall_force, grid.index(idx[0], idx[1], idx[2]), Fl, 1.0 / grid.cell_volume(idx[0], idx[1], idx[2]));
+    if (grid.cell(u, idx)) add3(s.wall_force, grid.index(idx[0], idx[1], idx[2]), Fl, 1.0 / grid.cell_volume(idx[0]));
   };
   for (const ContactRecord& c : snap.contacts) {
     const double len = norm(c.branch);
@@ -537,63 +534,63 @@ Fields derive(const Sums& sums, const Options& o) {
     out = es.eigenvectors();
     return Eigen::Vector3d(es.eigenvalues());
   };
-  for (int a = 0; a < (o.dimension() >= 1 ? o.axes[0].n : 1); ++a)
-    for (std::size_t rest = 0; rest < n / static_cast<std::size_t>(o.axes[0].n); ++rest) {
-      const std::size_t q = static_cast<std::size_t>(a) * (n / static_cast<std::size_t>(o.axes[0].n)) + rest;
-      const double rho = sums.density[q] * iw;
-      if (sums.samples[q] * iw < o.min_samples || !(rho > 0.0)) continue;
-      f.density[q] = rho;
-      f.volume_fraction[q] = sums.volume_fraction[q] * iw;
-      f.number_density[q] = sums.number_density[q] * iw;
-      const Eigen::Vector3d P(sums.momentum[3 * q] * iw, sums.momentum[3 * q + 1] * iw, sums.momentum[3 * q + 2] * iw);
-      const Eigen::Vector3d V = P / rho;
-      for (int k = 0; k < 3; ++k) {
-        f.velocity[3 * q + static_cast<std::size_t>(k)] = V(k);
-        f.wall_force[3 * q + static_cast<std::size_t>(k)] = sums.wall_force[3 * q + static_cast<std::size_t>(k)] * iw;
-      }
-      const double r = grid.point(0, a);
-      const double w_ang = sums.angular_momentum[q] * iw / rho;  // rz: the angular velocity field
-      if (grid.cylindrical() && o.rotation_rate != 0.0) f.omega[q] = w_ang / o.rotation_rate;
-      const M3 flux = Eigen::Map<const M3>(&sums.momentum_flux[9 * q]) * iw;
-      const M3 sk = flux - rho * V * V.transpose();
-      const M3 sc = Eigen::Map<const M3>(&sums.contact_stress[9 * q]) * iw;
-      const M3 sigma = sk + sc;
-      const M3 F = Eigen::Map<const M3>(&sums.fabric[9 * q]) * iw;
-      Eigen::Map<M3>(&f.kinetic_stress[9 * q]).noalias() = sk;
-      Eigen::Map<M3>(&f.contact_stress[9 * q]).noalias() = sc;
-      Eigen::Map<M3>(&f.stress[9 * q]).noalias() = sigma;
-      Eigen::Map<M3>(&f.fabric[9 * q]).noalias() = F;
-      if (f.volume_fraction[q] > 0.0) f.coordination[q] = F.trace() / f.volume_fraction[q];
-      const Eigen::Vector3d se = eig(sigma, &f.stress_eigenvalues[3 * q], &f.stress_eigenvectors[9 * q]);
-      f.pressure[q] = sigma.trace() / 3.0;
-      f.shear_stress[q] = invariants(se);
-      if (f.pressure[q] != 0.0) f.friction[q] = f.shear_stress[q] / f.pressure[q];
-      const Eigen::Vector3d fe = eig(F, &f.fabric_eigenvalues[3 * q], &f.fabric_eigenvectors[9 * q]);
-      f.fabric_volumetric[q] = F.trace() / 3.0;
-      f.fabric_deviatoric[q] = invariants(fe);
-      if (o.normal_stiffness > 0.0 && o.mean_diameter > 0.0) f.p_star[q] = f.pressure[q] * o.mean_diameter / o.normal_stiffness;
-      if (!smooth) continue;
-      // grad V = (grad P - V grad rho) / rho, plus the connection terms of the cylindrical basis
-      const Eigen::Vector3d grho(sums.density_gradient[3 * q] * iw, sums.density_gradient[3 * q + 1] * iw,
-                                 sums.density_gradient[3 * q + 2] * iw);
-      const M3 gP = Eigen::Map<const M3>(&sums.momentum_gradient[9 * q]) * iw;
-      M3 L = (gP - V * grho.transpose()) / rho;
-      if (grid.cylindrical()) {
-        // V_phi = r w: dV_phi/dr = w + r dw/dr, dV_phi/dz = r dw/dz; connection terms -V_phi/r, V_r/r
-        const Eigen::Vector3d gm(sums.angular_momentum_gradient[3 * q] * iw, 0.0, sums.angular_momentum_gradient[3 * q + 2] * iw);
-        const Eigen::Vector3d gw = (gm - w_ang * grho) / rho;
-        L(1, 0) = w_ang + r * gw(0), L(1, 2) = r * gw(2);
-        L(0, 1) -= w_ang, L(1, 1) += V(0) / r;
-      }
-      const M3 D = 0.5 * (L + L.transpose());
-      Eigen::Map<M3>(&f.velocity_gradient[9 * q]).noalias() = L;
-      Eigen::Map<M3>(&f.strain_rate[9 * q]).noalias() = D;
-      eig(D, &f.strain_rate_eigenvalues[3 * q], &f.strain_rate_eigenvectors[9 * q]);
-      const M3 Dd = D - D.trace() / 3.0 * M3::Identity();
-      f.shear_rate[q] = std::sqrt(2.0 * (Dd.array() * Dd.array()).sum());
-      if (o.mean_diameter > 0.0 && o.particle_density > 0.0 && f.pressure[q] > 0.0)
-        f.inertial_number[q] = f.shear_rate[q] * o.mean_diameter * std::sqrt(o.particle_density / f.pressure[q]);
+  const std::size_t per_r = n / static_cast<std::size_t>(o.axes[0].n);  // points sharing the first axis's index
+  for (std::size_t q = 0; q < n; ++q) {
+    const int a = static_cast<int>(q / per_r);
+    const double rho = sums.density[q] * iw;
+    if (sums.samples[q] * iw < o.min_samples || !(rho > 0.0)) continue;
+    f.density[q] = rho;
+    f.volume_fraction[q] = sums.volume_fraction[q] * iw;
+    f.number_density[q] = sums.number_density[q] * iw;
+    const Eigen::Vector3d P(sums.momentum[3 * q] * iw, sums.momentum[3 * q + 1] * iw, sums.momentum[3 * q + 2] * iw);
+    const Eigen::Vector3d V = P / rho;
+    for (int k = 0; k < 3; ++k) {
+      f.velocity[3 * q + static_cast<std::size_t>(k)] = V(k);
+      f.wall_force[3 * q + static_cast<std::size_t>(k)] = sums.wall_force[3 * q + static_cast<std::size_t>(k)] * iw;
     }
+    const double r = grid.point(0, a);
+    const double w_ang = sums.angular_momentum[q] * iw / rho;  // rz: the angular velocity field
+    if (grid.cylindrical() && o.rotation_rate != 0.0) f.omega[q] = w_ang / o.rotation_rate;
+    const M3 flux = Eigen::Map<const M3>(&sums.momentum_flux[9 * q]) * iw;
+    const M3 sk = flux - rho * V * V.transpose();
+    const M3 sc = Eigen::Map<const M3>(&sums.contact_stress[9 * q]) * iw;
+    const M3 sigma = sk + sc;
+    const M3 F = Eigen::Map<const M3>(&sums.fabric[9 * q]) * iw;
+    Eigen::Map<M3>(&f.kinetic_stress[9 * q]).noalias() = sk;
+    Eigen::Map<M3>(&f.contact_stress[9 * q]).noalias() = sc;
+    Eigen::Map<M3>(&f.stress[9 * q]).noalias() = sigma;
+    Eigen::Map<M3>(&f.fabric[9 * q]).noalias() = F;
+    if (f.volume_fraction[q] > 0.0) f.coordination[q] = F.trace() / f.volume_fraction[q];
+    const Eigen::Vector3d se = eig(sigma, &f.stress_eigenvalues[3 * q], &f.stress_eigenvectors[9 * q]);
+    f.pressure[q] = sigma.trace() / 3.0;
+    f.shear_stress[q] = invariants(se);
+    if (f.pressure[q] != 0.0) f.friction[q] = f.shear_stress[q] / f.pressure[q];
+    const Eigen::Vector3d fe = eig(F, &f.fabric_eigenvalues[3 * q], &f.fabric_eigenvectors[9 * q]);
+    f.fabric_volumetric[q] = F.trace() / 3.0;
+    f.fabric_deviatoric[q] = invariants(fe);
+    if (o.normal_stiffness > 0.0 && o.mean_diameter > 0.0) f.p_star[q] = f.pressure[q] * o.mean_diameter / o.normal_stiffness;
+    if (!smooth) continue;
+    // grad V = (grad P - V grad rho) / rho, plus the connection terms of the cylindrical basis
+    const Eigen::Vector3d grho(sums.density_gradient[3 * q] * iw, sums.density_gradient[3 * q + 1] * iw,
+                               sums.density_gradient[3 * q + 2] * iw);
+    const M3 gP = Eigen::Map<const M3>(&sums.momentum_gradient[9 * q]) * iw;
+    M3 L = (gP - V * grho.transpose()) / rho;
+    if (grid.cylindrical()) {
+      // V_phi = r w: dV_phi/dr = w + r dw/dr, dV_phi/dz = r dw/dz; connection terms -V_phi/r, V_r/r
+      const Eigen::Vector3d gm(sums.angular_momentum_gradient[3 * q] * iw, 0.0, sums.angular_momentum_gradient[3 * q + 2] * iw);
+      const Eigen::Vector3d gw = (gm - w_ang * grho) / rho;
+      L(1, 0) = w_ang + r * gw(0), L(1, 2) = r * gw(2);
+      L(0, 1) -= w_ang, L(1, 1) += V(0) / r;
+    }
+    const M3 D = 0.5 * (L + L.transpose());
+    Eigen::Map<M3>(&f.velocity_gradient[9 * q]).noalias() = L;
+    Eigen::Map<M3>(&f.strain_rate[9 * q]).noalias() = D;
+    eig(D, &f.strain_rate_eigenvalues[3 * q], &f.strain_rate_eigenvectors[9 * q]);
+    const M3 Dd = D - D.trace() / 3.0 * M3::Identity();
+    f.shear_rate[q] = std::sqrt(2.0 * (Dd.array() * Dd.array()).sum());
+    if (o.mean_diameter > 0.0 && o.particle_density > 0.0 && f.pressure[q] > 0.0)
+      f.inertial_number[q] = f.shear_rate[q] * o.mean_diameter * std::sqrt(o.particle_density / f.pressure[q]);
+  }
   return f;
 }
 

@@ -165,9 +165,12 @@ def test_bad_input():
 
 def test_cli(ci_run, tmp_path, capsys):
     out = str(tmp_path / "cg")
-    assert main(["cg", ci_run, "--out", out, "--quiet", "--window", "all"]) == 0
-    for f in ("fields.csv", "fields.vtk", "band.csv", "fields.png"):
+    assert main(["cg", ci_run, "--out", out, "--quiet", "--window", "all", "--netcdf"]) == 0
+    for f in ("fields.csv", "fields.vtk", "band.csv", "fields.png", "fields.nc"):
         assert os.path.getsize(os.path.join(out, f)) > 0
+    import xarray as xr
+    with xr.open_dataset(os.path.join(out, "fields.nc")) as nc:
+        assert nc["pressure"].attrs["units"] == "Pa" and nc.dims["r"] > 1
     head = open(os.path.join(out, "fields.csv")).readline().strip().split(",")
     assert head[:2] == ["r", "z"] and "stress_rphi" in head and "friction" in head
     assert main(["cg", "--help"]) == 0

@@ -32,7 +32,7 @@ import numpy as np
 
 from ._core import cg as _cg
 
-__all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile",
+__all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile", "erf_profile",
            "SteadyWindow", "StretchedExponentialFit",
            "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
            "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
@@ -439,9 +439,10 @@ class BandFit:
         return f"BandFit({k.size} of {self.z.size} heights; {top})"
 
 
-def _erf_model(r, a1, a2, rc, w):
+def erf_profile(r, a1, a2, rc, w):
+    """omega(r) = A1 + A2 erf((r - R_c)/W) (eq. 2.1, 5.4); r, R_c, W [m], element-wise."""
     from scipy.special import erf
-    return a1 + a2 * erf((r - rc) / w)
+    return a1 + a2 * erf((np.asarray(r, float) - rc) / w)
 
 
 def fit_profile(r, omega, sigma=None, p0=None, fix_amplitudes=False):
@@ -480,12 +481,12 @@ def fit_profile(r, omega, sigma=None, p0=None, fix_amplitudes=False):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", OptimizeWarning)
         if fix_amplitudes:
-            popt, pcov = curve_fit(lambda x, rc, w: _erf_model(x, 0.5, 0.5, rc, w), r, omega, p0=p0[2:], sigma=sg,
+            popt, pcov = curve_fit(lambda x, rc, w: erf_profile(x, 0.5, 0.5, rc, w), r, omega, p0=p0[2:], sigma=sg,
                                    absolute_sigma=sg is not None, maxfev=20000)
             popt = np.r_[0.5, 0.5, popt]
             err = np.r_[0.0, 0.0, np.sqrt(np.diag(pcov))]
         else:
-            popt, pcov = curve_fit(_erf_model, r, omega, p0=p0, sigma=sg, absolute_sigma=sg is not None, maxfev=20000)
+            popt, pcov = curve_fit(erf_profile, r, omega, p0=p0, sigma=sg, absolute_sigma=sg is not None, maxfev=20000)
             err = np.sqrt(np.diag(pcov))
     popt[3] = abs(popt[3])
     return popt, err
@@ -764,7 +765,7 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
     r, z = ds["r"].values, ds["z"].values
     gd = ds["shear_rate"].values
     evec = ds["strain_rate_eigenvectors"].values  # (r, z, i, k)
-    fn_all, ft_all, cls, branch, force = [], [], [], [], []
+    fn_all, ft_all, cls, branch, normal, force = [], [], [], [], [], []
     for snap in snapshots:
         s = read_snapshot(snap) if isinstance(snap, (str, os.PathLike)) else snap
         p, c = s["particles"], s["contacts"]
@@ -792,12 +793,12 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
         k[proj[:, 0] > 0.9] = 0  # compressive
         k[proj[:, 2] > 0.9] = 1  # tensile
         k[(proj[:, 0] <= 0.9) & (proj[:, 2] <= 0.9) & (proj[:, 1] <= 0.9)] = 3  # none of the three
-        fn_all.append(fn), ft_all.append(ft), cls.append(k), branch.append(nl * np.linalg.norm(c["branch"], axis=1)[:, None])
-        force.append(fl)
+        fn_all.append(fn), ft_all.append(ft), cls.append(k), force.append(fl)
+        normal.append(nl), branch.append(nl * np.linalg.norm(c["branch"], axis=1)[:, None])
     if not fn_all:
         raise ValueError(f"no contact lies where gamma_dot > {thr:.3g} 1/s (the band)")
     fn, ft, k = np.concatenate(fn_all), np.concatenate(ft_all), np.concatenate(cls)
-    b, f = np.concatenate(branch), np.concatenate(force)
+    b, f, nn = np.concatenate(branch), np.concatenate(force), np.concatenate(normal)
     mf, mt = fn.mean(), ft.mean()
     edges = np.linspace(*f_range, bins + 1)
     centres = 0.5 * (edges[1:] + edges[:-1])
@@ -808,9 +809,9 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
 
     strong = fn > mf
     sig = lambda m: -np.einsum("mi,mj->ij", f[m], b[m])  # noqa: E731  stress sum (compression positive)
-    fab = lambda m: np.einsum("mi,mj->ij", b[m], b[m]) / np.einsum("mi,mi->m", b[m], b[m]).mean()  # noqa: E731
+    fab = lambda m: np.einsum("mi,mj->ij", nn[m], nn[m])  # noqa: E731  sum of n n (eq. 2.8 without the volumes)
     total_dev = _deviatoric(sig(np.ones_like(strong)))
-    total_fab = _deviatoric(fab(np.ones_like(strong)) * len(fn))
+    total_fab = _deviatoric(fab(np.ones_like(strong)))
     pn = pdf(fn / mf)
     try:
         tail = stretched_exponential_fit(*pn)
@@ -820,7 +821,7 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
         mean_normal_force=mf, pdf_normal=pn, pdf_tangential=pdf(ft / mt if mt > 0 else ft),
         pdf_by_direction={nm: pdf(fn[k == i] / mf) for i, nm in enumerate(("compressive", "tensile", "neutral"))},
         strong_share_deviatoric=_deviatoric(sig(strong)) / total_dev if total_dev > 0 else float("nan"),
-        strong_share_fabric=_deviatoric(fab(strong) * strong.sum()) / total_fab if total_fab > 0 else float("nan"),
+        strong_share_fabric=_deviatoric(fab(strong)) / total_fab if total_fab > 0 else float("nan"),
         counts={"all": int(len(fn)), "strong": int(strong.sum()), "compressive": int((k == 0).sum()),
                 "tensile": int((k == 1).sum()), "neutral": int((k == 2).sum())},
         tail_fit=tail, bond_number=(f_max / mf) if f_max else float("nan"))
@@ -978,9 +979,7 @@ def main(argv=None):
     write_csv(ds, os.path.join(out, "fields.csv"))
     write_vtk(ds, os.path.join(out, "fields.vtk"))
     if a.netcdf:
-        ds2 = ds.copy()
-        ds2.attrs["times"] = list(map(float, ds.attrs["times"]))
-        ds2.to_netcdf(os.path.join(out, "fields.nc"))
+        ds.to_netcdf(os.path.join(out, "fields.nc"))
     if a.coordinates == "rz":
         import matplotlib
         matplotlib.use("Agg")

@@ -262,20 +262,18 @@ print(f"{summary['steps']} steps, {summary['particle_steps_per_second']:.3g} par
 
 $\\omega(r) = \\langle v_\\phi \\rangle / (r\\Omega)$ over the second half of the shearing, with the erf fit of
 eq. 2.1, $\\omega = A_1 + A_2\\,\\mathrm{erf}((r - R_c)/W)$, from the snapshot files."""),
-    ("code", """from scipy.optimize import curve_fit
-from scipy.special import erf
+    ("code", """from mesocontact import cg
 
 snaps = [bulk.read_snapshot(f) for f in sorted(glob.glob(os.path.join(out, "snapshots", "*.bin")))]
 late = [s for s in snaps if s["time"] >= setup.settle_time + 0.5 * setup.run_time]
 r, om = bulk.angular_velocity_profile(late, np.linspace(setup.geometry.inner_radius, setup.geometry.outer_radius, 31))
 ok = np.isfinite(om)
-f = lambda x, a1, a2, rc, w: a1 + a2 * erf((x - rc) / w)
-p, cov = curve_fit(f, r[ok], om[ok], p0=(0.5, 0.5, setup.geometry.split_radius, 0.01))
-print(f"R_c = {p[2]*1e3:.1f} +- {np.sqrt(cov[2,2])*1e3:.1f} mm (split at {setup.geometry.split_radius*1e3:.0f} mm), "
-      f"W = {abs(p[3])*1e3:.1f} mm = {abs(p[3])/(2*setup.mean_radius):.1f} mean diameters")
+p, err = cg.fit_profile(r[ok], om[ok], p0=(0.5, 0.5, setup.geometry.split_radius, 0.01))
+print(f"R_c = {p[2]*1e3:.1f} +- {err[2]*1e3:.1f} mm (split at {setup.geometry.split_radius*1e3:.0f} mm), "
+      f"W = {p[3]*1e3:.1f} mm = {p[3]/(2*setup.mean_radius):.1f} mean diameters")
 plt.plot(r[ok] * 1e3, om[ok], "ko", label="DEM")
 xx = np.linspace(r[ok].min(), r[ok].max(), 200)
-plt.plot(xx * 1e3, f(xx, *p), "b-", label="erf fit (eq. 2.1)")
+plt.plot(xx * 1e3, cg.erf_profile(xx, *p), "b-", label="erf fit (eq. 2.1)")
 plt.axvline(setup.geometry.split_radius * 1e3, color="r", lw=0.8, label="split")
 plt.xlabel("r [mm]"); plt.ylabel("omega"); plt.legend(); plt.show()"""),
     ("md", """## Contacts and stress
@@ -284,8 +282,7 @@ Each snapshot carries the contacts (both particles, force, branch vector, overla
 micro-macro averaging (eq. 2.7), which `mesocontact.cg` turns into continuum fields (see the notebook
 *from particles to continuum fields*). Here the mean pressure and friction of the packing from one bin
 over the whole cell (the Heaviside kernel), compression positive:"""),
-    ("code", """from mesocontact import cg
-s = late[-1]
+    ("code", """s = late[-1]
 g = setup.geometry
 one = cg.options(setup, kernel="heaviside", r=(g.inner_radius, g.outer_radius, 1), z=(0.0, 2 * setup.fill_height, 1))
 whole = cg.coarse_grain(s, one, quiet=True)

@@ -84,17 +84,11 @@ def plot_profile(r, omega, split_radius, path, title=""):
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(r[ok] * 1e3, omega[ok], "ko", ms=4, label="DEM, all heights")
     try:
-        import warnings
+        from .cg import erf_profile, fit_profile
 
-        from scipy.optimize import OptimizeWarning, curve_fit
-        from scipy.special import erf
-
-        f = lambda x, a1, a2, rc, w: a1 + a2 * erf((x - rc) / w)  # noqa: E731
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", OptimizeWarning)
-            popt, _ = curve_fit(f, r[ok], omega[ok], p0=(0.5, 0.5, split_radius, 0.01))
+        popt, _ = fit_profile(r[ok], omega[ok], p0=(0.5, 0.5, split_radius, 0.01))
         xx = np.linspace(r[ok].min(), r[ok].max(), 300)
-        ax.plot(xx * 1e3, f(xx, *popt), "b-", label=f"erf fit: R_c = {popt[2]*1e3:.1f} mm, W = {abs(popt[3])*1e3:.1f} mm")
+        ax.plot(xx * 1e3, erf_profile(xx, *popt), "b-", label=f"erf fit: R_c = {popt[2]*1e3:.1f} mm, W = {popt[3]*1e3:.1f} mm")
     except Exception:  # noqa: BLE001 - the fit is decoration; the data are plotted regardless
         pass
     ax.axvline(split_radius * 1e3, color="r", lw=0.8, label="split R_s")

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <omp.h>
+
 #include "cg_kernel.hpp"
 
 namespace mesocontact::bulk::cg {
@@ -293,6 +295,7 @@ void Options::validate() const {
     throw std::invalid_argument("cg: coordinates \"z\" need the x-y area > 0 [m^2] the fields are averaged over, got " +
                                 num(area));
   if (min_samples < 0) throw std::invalid_argument("cg: min_samples must be >= 0, got " + std::to_string(min_samples));
+  if (threads < 0) throw std::invalid_argument("cg: threads must be >= 0 (0: all cores), got " + std::to_string(threads));
   for (auto [v, what] : {std::pair{rotation_rate, "rotation_rate"}, {normal_stiffness, "normal_stiffness"},
                          {mean_diameter, "mean_diameter"}, {particle_density, "particle_density"}})
     if (!std::isfinite(v) || (v < 0.0 && std::string(what) != "rotation_rate"))
@@ -348,8 +351,6 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
   if (p.velocity.size() != n || p.radius.size() != n || p.density.size() != n || p.kind.size() != n)
     throw std::invalid_argument("cg: particle arrays of different lengths");
   const Grid grid(o);
-  Sums s(o.points());
-  s.weight = 1.0;
   auto mobile = [&](std::int64_t i) { return i >= 0 && static_cast<std::size_t>(i) < n && p.kind[static_cast<std::size_t>(i)] == Kind::mobile; };
 
   // Per particle: the sum of n n over its contacts (in the basis at its centre) and their count.
@@ -378,127 +379,148 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
     }
   }
 
-  // Particles.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p.kind[i] != Kind::mobile) continue;
-    const double a = p.radius[i], vol = 4.0 / 3.0 * std::numbers::pi * a * a * a, m = vol * p.density[i];
-    const Vec3 v = grid.basis(p.velocity[i], p.position[i]);
-    const Vec3 mv = m * v;
-    const T9 mvv = outer(mv, v);
-    double u[3];
-    grid.coords(p.position[i], u);
-    const double mw = grid.cylindrical() && u[0] > 0.0 ? m * v.y / u[0] : 0.0;  // m v_phi / r
-    if (!grid.heaviside()) {
-      grid.smooth(u, [&](std::size_t q, double w, const double* g) {
+  // The particles [i0, i1) and contacts [c0, c1) into s.
+  auto work = [&](Sums& s, std::size_t i0, std::size_t i1, std::size_t c0, std::size_t c1) {
+    // Particles.
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (p.kind[i] != Kind::mobile) continue;
+      const double a = p.radius[i], vol = 4.0 / 3.0 * std::numbers::pi * a * a * a, m = vol * p.density[i];
+      const Vec3 v = grid.basis(p.velocity[i], p.position[i]);
+      const Vec3 mv = m * v;
+      const T9 mvv = outer(mv, v);
+      double u[3];
+      grid.coords(p.position[i], u);
+      const double mw = grid.cylindrical() && u[0] > 0.0 ? m * v.y / u[0] : 0.0;  // m v_phi / r
+      if (!grid.heaviside()) {
+        grid.smooth(u, [&](std::size_t q, double w, const double* g) {
+          s.samples[q] += 1.0;
+          s.density[q] += m * w;
+          s.number_density[q] += w;
+          s.volume_fraction[q] += vol * w;
+          s.contact_count[q] += count[i] * w;
+          add3(s.momentum, q, mv, w);
+          add9(s.momentum_flux, q, mvv, w);
+          add9(s.fabric, q, fab[i], vol * w);
+          s.angular_momentum[q] += mw * w;
+          for (int k = 0; k < 3; ++k) {
+            s.angular_momentum_gradient[3 * q + static_cast<std::size_t>(k)] += mw * g[k];
+            s.density_gradient[3 * q + static_cast<std::size_t>(k)] += m * g[k];
+            s.momentum_gradient[9 * q + static_cast<std::size_t>(k)] += mv.x * g[k];
+            s.momentum_gradient[9 * q + 3 + static_cast<std::size_t>(k)] += mv.y * g[k];
+            s.momentum_gradient[9 * q + 6 + static_cast<std::size_t>(k)] += mv.z * g[k];
+          }
+        });
+        continue;
+      }
+      int idx[3];
+      if (grid.cell(u, idx)) {
+        const std::size_t q = grid.index(idx[0], idx[1], idx[2]);
+        const double w = 1.0 / grid.cell_volume(idx[0]);
         s.samples[q] += 1.0;
         s.density[q] += m * w;
         s.number_density[q] += w;
-        s.volume_fraction[q] += vol * w;
         s.contact_count[q] += count[i] * w;
+        s.angular_momentum[q] += mw * w;
         add3(s.momentum, q, mv, w);
         add9(s.momentum_flux, q, mvv, w);
-        add9(s.fabric, q, fab[i], vol * w);
-        s.angular_momentum[q] += mw * w;
-        for (int k = 0; k < 3; ++k) {
-          s.angular_momentum_gradient[3 * q + static_cast<std::size_t>(k)] += mw * g[k];
-          s.density_gradient[3 * q + static_cast<std::size_t>(k)] += m * g[k];
-          s.momentum_gradient[9 * q + static_cast<std::size_t>(k)] += mv.x * g[k];
-          s.momentum_gradient[9 * q + 3 + static_cast<std::size_t>(k)] += mv.y * g[k];
-          s.momentum_gradient[9 * q + 6 + static_cast<std::size_t>(k)] += mv.z * g[k];
+        if (o.coordinates == Coordinates::xyz) {
+          s.volume_fraction[q] += vol * w;
+          add9(s.fabric, q, fab[i], vol * w);
         }
-      });
-      continue;
-    }
-    int idx[3];
-    if (grid.cell(u, idx)) {
-      const std::size_t q = grid.index(idx[0], idx[1], idx[2]);
-      const double w = 1.0 / grid.cell_volume(idx[0]);
-      s.samples[q] += 1.0;
-      s.density[q] += m * w;
-      s.number_density[q] += w;
-      s.contact_count[q] += count[i] * w;
-      s.angular_momentum[q] += mw * w;
-      add3(s.momentum, q, mv, w);
-      add9(s.momentum_flux, q, mvv, w);
-      if (o.coordinates == Coordinates::xyz) {
-        s.volume_fraction[q] += vol * w;
-        add9(s.fabric, q, fab[i], vol * w);
       }
+      if (o.coordinates == Coordinates::xyz) continue;
+      // the volume of the sphere in each cell it cuts (exact)
+      const bool rz = o.coordinates == Coordinates::rz;
+      int z0 = 0, z1 = 0, r0 = 0, r1 = 0;
+      grid.cell_range(rz ? 1 : 0, u[rz ? 1 : 0] - a, u[rz ? 1 : 0] + a, z0, z1);
+      if (rz) grid.cell_range(0, u[0] - a, u[0] + a, r0, r1);
+      for (int ra = r0; ra <= r1; ++ra)
+        for (int zb = z0; zb <= z1; ++zb) {
+          const double vin = rz ? sphere_volume_in_ring_cell(u[0], u[1], a, grid.edge(0, ra), grid.edge(0, ra + 1),
+                                                             grid.edge(1, zb), grid.edge(1, zb + 1))
+                                : sphere_volume_in_slab(u[0], a, grid.edge(0, zb), grid.edge(0, zb + 1));
+          if (vin <= 0.0) continue;
+          const std::size_t q = rz ? grid.index(ra, zb, 0) : grid.index(zb, 0, 0);
+          const double w = vin / grid.cell_volume(rz ? ra : zb);
+          s.volume_fraction[q] += w;
+          add9(s.fabric, q, fab[i], w);
+        }
     }
-    if (o.coordinates == Coordinates::xyz) continue;
-    // the volume of the sphere in each cell it cuts (exact)
-    const bool rz = o.coordinates == Coordinates::rz;
-    int z0 = 0, z1 = 0, r0 = 0, r1 = 0;
-    grid.cell_range(rz ? 1 : 0, u[rz ? 1 : 0] - a, u[rz ? 1 : 0] + a, z0, z1);
-    if (rz) grid.cell_range(0, u[0] - a, u[0] + a, r0, r1);
-    for (int ra = r0; ra <= r1; ++ra)
-      for (int zb = z0; zb <= z1; ++zb) {
-        const double vin = rz ? sphere_volume_in_ring_cell(u[0], u[1], a, grid.edge(0, ra), grid.edge(0, ra + 1),
-                                                           grid.edge(1, zb), grid.edge(1, zb + 1))
-                              : sphere_volume_in_slab(u[0], a, grid.edge(0, zb), grid.edge(0, zb + 1));
-        if (vin <= 0.0) continue;
-        const std::size_t q = rz ? grid.index(ra, zb, 0) : grid.index(zb, 0, 0);
-        const double w = vin / grid.cell_volume(rz ? ra : zb);
-        s.volume_fraction[q] += w;
-        add9(s.fabric, q, fab[i], w);
-      }
-  }
 
-  // Contacts: the stress along the branch of each mobile particle (the whole branch between
-  // two mobile ones), and the force walls and glued particles exert at the contact point.
-  // -F (x) B along the line from A to A + B, in the basis at each point of the line
-  auto branch_stress = [&](const Vec3& A, const Vec3& B, const Vec3& F) {
-    struct Deposit {
-      const Grid& grid;
-      Sums& s;
-      Vec3 A, B, F;
-      T9 t{};
-      void node(double sq) {
-        const Vec3 x = A + sq * B;
-        t = outer(-1.0 * grid.basis(F, x), grid.basis(B, x));
-      }
-      void operator()(std::size_t q, double w, double sa, double sb) {
-        if (sa == sb) return add9(s.contact_stress, q, t, w);  // a quadrature node, payload set by node()
-        if (!grid.cylindrical()) return add9(s.contact_stress, q, outer(-1.0 * F, B), w);
-        const auto& r = detail::rule(3);  // a bin's sub-segment: the basis turns along it
-        for (std::size_t k = 0; k < r.x.size(); ++k) {
-          const Vec3 x = A + (sa + (sb - sa) * r.x[k]) * B;
-          add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w * r.w[k]);
+    // Contacts: the stress along the branch of each mobile particle (the whole branch between
+    // two mobile ones), and the force walls and glued particles exert at the contact point.
+    // -F (x) B along the line from A to A + B, in the basis at each point of the line
+    auto branch_stress = [&](const Vec3& A, const Vec3& B, const Vec3& F) {
+      struct Deposit {
+        const Grid& grid;
+        Sums& s;
+        Vec3 A, B, F;
+        T9 t{};
+        void node(double sq) {
+          const Vec3 x = A + sq * B;
+          t = outer(-1.0 * grid.basis(F, x), grid.basis(B, x));
         }
+        void operator()(std::size_t q, double w, double sa, double sb) {
+          if (sa == sb) return add9(s.contact_stress, q, t, w);  // a quadrature node, payload set by node()
+          if (!grid.cylindrical()) return add9(s.contact_stress, q, outer(-1.0 * F, B), w);
+          const auto& r = detail::rule(3);  // a bin's sub-segment: the basis turns along it
+          for (std::size_t k = 0; k < r.x.size(); ++k) {
+            const Vec3 x = A + (sa + (sb - sa) * r.x[k]) * B;
+            add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w * r.w[k]);
+          }
+        }
+      } deposit{grid, s, A, B, F};
+      if (!grid.cylindrical()) deposit.t = outer(-1.0 * F, B);
+      grid.line(A, B, deposit);
+    };
+    auto wall_force = [&](const Vec3& x, const Vec3& F) {
+      double u[3];
+      grid.coords(x, u);
+      const Vec3 Fl = grid.basis(F, x);
+      if (!grid.heaviside()) return grid.smooth(u, [&](std::size_t q, double w, const double*) { add3(s.wall_force, q, Fl, w); });
+      int idx[3];
+      if (grid.cell(u, idx)) add3(s.wall_force, grid.index(idx[0], idx[1], idx[2]), Fl, 1.0 / grid.cell_volume(idx[0]));
+    };
+    for (std::size_t k = c0; k < c1; ++k) {
+      const ContactRecord& c = snap.contacts[k];
+      const double len = norm(c.branch);
+      if (!(len > 0.0)) continue;
+      const std::size_t i = static_cast<std::size_t>(c.first);
+      const Vec3& xi = p.position[i];
+      const bool mi = mobile(c.first), mj = mobile(c.second);
+      if (mi && mj) {
+        branch_stress(xi, c.branch, c.force);
+      } else if (mi) {
+        // to the contact point: the wall surface (walls), or a_i - d/2 along the branch (glued)
+        const Vec3 b = c.second < 0 ? c.branch : ((p.radius[i] - 0.5 * c.overlap) / len) * c.branch;
+        branch_stress(xi, b, c.force);
+        wall_force(xi + b, c.force);
+      } else if (mj) {
+        const std::size_t j = static_cast<std::size_t>(c.second);
+        const Vec3 xj = xi + c.branch;  // j's image
+        const Vec3 b = (-(p.radius[j] - 0.5 * c.overlap) / len) * c.branch;
+        branch_stress(xj, b, -1.0 * c.force);
+        wall_force(xj + b, -1.0 * c.force);
       }
-    } deposit{grid, s, A, B, F};
-    if (!grid.cylindrical()) deposit.t = outer(-1.0 * F, B);
-    grid.line(A, B, deposit);
-  };
-  auto wall_force = [&](const Vec3& x, const Vec3& F) {
-    double u[3];
-    grid.coords(x, u);
-    const Vec3 Fl = grid.basis(F, x);
-    if (!grid.heaviside()) return grid.smooth(u, [&](std::size_t q, double w, const double*) { add3(s.wall_force, q, Fl, w); });
-    int idx[3];
-    if (grid.cell(u, idx)) add3(s.wall_force, grid.index(idx[0], idx[1], idx[2]), Fl, 1.0 / grid.cell_volume(idx[0]));
-  };
-  for (const ContactRecord& c : snap.contacts) {
-    const double len = norm(c.branch);
-    if (!(len > 0.0)) continue;
-    const std::size_t i = static_cast<std::size_t>(c.first);
-    const Vec3& xi = p.position[i];
-    const bool mi = mobile(c.first), mj = mobile(c.second);
-    if (mi && mj) {
-      branch_stress(xi, c.branch, c.force);
-    } else if (mi) {
-      // to the contact point: the wall surface (walls), or a_i - d/2 along the branch (glued)
-      const Vec3 b = c.second < 0 ? c.branch : ((p.radius[i] - 0.5 * c.overlap) / len) * c.branch;
-      branch_stress(xi, b, c.force);
-      wall_force(xi + b, c.force);
-    } else if (mj) {
-      const std::size_t j = static_cast<std::size_t>(c.second);
-      const Vec3 xj = xi + c.branch;  // j's image
-      const Vec3 b = (-(p.radius[j] - 0.5 * c.overlap) / len) * c.branch;
-      branch_stress(xj, b, -1.0 * c.force);
-      wall_force(xj + b, -1.0 * c.force);
     }
+  };
+  // One thread per contiguous share of particles and contacts, each into its own sums, added in
+  // thread order: identical results for a given thread count.
+  const std::size_t m = snap.contacts.size();
+  const std::size_t per_thread_bytes = 60 * sizeof(double) * o.points();
+  int nt = o.threads > 0 ? o.threads : (n + m < 2000 ? 1 : omp_get_max_threads());
+  nt = std::max(1, std::min<int>(nt, static_cast<int>(std::max<std::size_t>(1, (std::size_t{1} << 30) / per_thread_bytes))));
+  std::vector<Sums> part(static_cast<std::size_t>(nt));
+  #pragma omp parallel for schedule(static, 1) num_threads(nt)
+  for (int t = 0; t < nt; ++t) {
+    const auto T = static_cast<std::size_t>(nt), k = static_cast<std::size_t>(t);
+    Sums local(o.points());
+    work(local, n * k / T, n * (k + 1) / T, m * k / T, m * (k + 1) / T);
+    part[k] = std::move(local);
   }
+  Sums s = std::move(part[0]);
+  for (std::size_t t = 1; t < part.size(); ++t) s.add(part[t]);
+  s.weight = 1.0;
   return s;
 }
 

@@ -2,7 +2,7 @@
 // contacts on a 100 x 100 (r, z) grid, Gaussian of width 2 <d>, under 0.2 s on one core).
 // A random packing of the thesis's quarter ring (R_i = 0.0147, R_o = 0.11 m, H = 0.04 m,
 // a in [a/sqrt 2, sqrt 2 a], a = 1.1 mm) with random contacts between near neighbours.
-//   build/tests/bench_cg [particles] [contacts] [kernel] [width/<d>] [repeats]
+//   build/tests/bench_cg [particles] [contacts] [kernel] [width/<d>] [repeats] [threads]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   const std::string kernel = argc > 3 ? argv[3] : "gauss";
   const double wd = argc > 4 ? std::atof(argv[4]) : 2.0;
   const int repeats = argc > 5 ? std::atoi(argv[5]) : 5;
+  const int threads = argc > 6 ? std::atoi(argv[6]) : 1;
   std::mt19937_64 g(1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double a = 1.1e-3, ri = 0.0147, ro = 0.11, H = 0.04, theta = std::numbers::pi / 2;
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   o.width = wd * 2.33e-3;
   o.axes = {{ri, ro, 100}, {0.0, H, 100}};
   o.wedge_angle = theta;
+  o.threads = threads;
   std::vector<double> t;
   for (int k = 0; k < repeats; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -54,6 +56,6 @@ int main(int argc, char** argv) {
     if (!std::isfinite(f.pressure[5050])) std::printf("(mid point masked)\n");
   }
   std::sort(t.begin(), t.end());
-  std::printf("%d particles, %d contacts, 100 x 100 (r, z), %s width %.2g <d>: median %.3f s (min %.3f) of %d\n", n, m,
-              kernel.c_str(), wd, t[t.size() / 2], t.front(), repeats);
+  std::printf("%d particles, %d contacts, 100 x 100 (r, z), %s width %.2g <d>, %d thread(s): median %.3f s (min %.3f) of %d\n",
+              n, m, kernel.c_str(), wd, threads, t[t.size() / 2], t.front(), repeats);
 }

@@ -287,3 +287,22 @@ BOOST_AUTO_TEST_CASE(packing_at_rest_carries_its_weight) {
     BOOST_TEST(checked >= 5);
   }
 }
+
+BOOST_AUTO_TEST_CASE(threads_share_the_work) {
+  // the same thread count gives identical sums; another count the same fields up to rounding
+  auto s = lattice(10, 1e-3, 1.98e-3, 0.5);
+  for (std::size_t i = 0; i < s.particles.size(); ++i) s.particles.velocity[i] = {1e-3 * static_cast<double>(i % 7), 0, 0};
+  auto o = xyz_options(cgn::Kernel::lucy, 3e-3, 0.005, 0.015, 4);
+  o.threads = 2;
+  const auto a = cgn::coarse_grain(s, o), b = cgn::coarse_grain(s, o);
+  o.threads = 1;
+  const auto c = cgn::coarse_grain(s, o);
+  BOOST_TEST(a.contact_stress == b.contact_stress);
+  BOOST_TEST(a.momentum_flux == b.momentum_flux);
+  for (std::size_t k = 0; k < a.contact_stress.size(); ++k)
+    BOOST_TEST(std::abs(a.contact_stress[k] - c.contact_stress[k]) <= 1e-12 * (1.0 + std::abs(c.contact_stress[k])));
+  for (std::size_t k = 0; k < a.density.size(); ++k) BOOST_TEST(std::abs(a.density[k] - c.density[k]) <= 1e-12 * c.density[k] + 1e-300);
+  BOOST_TEST(a.weight == 1.0);
+  o.threads = -1;
+  BOOST_CHECK_THROW(cgn::coarse_grain(s, o), std::invalid_argument);
+}

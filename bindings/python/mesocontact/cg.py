@@ -90,6 +90,8 @@ class Options:
         Points with fewer mobile particle centres in the kernel's support are masked (NaN).
     normal_stiffness, mean_diameter, particle_density : float
         kn [N/m], <d> [m], rho_p [kg/m^3] for p* and I (0: those fields are NaN).
+    threads : int
+        OpenMP threads (0: all cores; small snapshots use one). The same count gives the same result.
     """
     coordinates: str = "rz"
     kernel: str = "gauss"
@@ -103,13 +105,15 @@ class Options:
     normal_stiffness: float = 0.0
     mean_diameter: float = 0.0
     particle_density: float = 0.0
+    threads: int = 0
 
     def core(self):
         """The compiled options (validated: ValueError naming the value and the rule)."""
         return _cg.Options(self.coordinates, self.kernel, float(self.width), float(self.cutoff),
                            [_cg.Axis(float(a), float(b), int(n)) for a, b, n in self.axes], float(self.wedge_angle),
                            float(self.area), float(self.rotation_rate), int(self.min_samples),
-                           float(self.normal_stiffness), float(self.mean_diameter), float(self.particle_density))
+                           float(self.normal_stiffness), float(self.mean_diameter), float(self.particle_density),
+                           int(self.threads))
 
     @property
     def axis_names(self):
@@ -159,7 +163,7 @@ def _length(x, d):
 
 def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=3.0, r=None, z=None, x=None, y=None,
             spacing=None, wedge_angle=None, area=None, rotation_rate=None, min_samples=1, normal_stiffness=None,
-            mean_diameter=None, particle_density=None):
+            mean_diameter=None, particle_density=None, threads=0):
     """Options for a ring-shear set-up, defaults from the set-up.
 
     Parameters
@@ -215,7 +219,8 @@ def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=
                 min_samples=min_samples,
                 normal_stiffness=normal_stiffness if normal_stiffness is not None else (s["law"]["k"] if s else 0.0),
                 mean_diameter=d or 0.0,
-                particle_density=particle_density if particle_density is not None else (s["density"] if s else 0.0))
+                particle_density=particle_density if particle_density is not None else (s["density"] if s else 0.0),
+                threads=threads)
     o.core()  # validate now
     return o
 

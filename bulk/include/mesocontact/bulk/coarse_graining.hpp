@@ -102,6 +102,7 @@ struct Options {
   double normal_stiffness = 0.0;  // kn [N/m]
   double mean_diameter = 0.0;     // <d> [m]
   double particle_density = 0.0;  // rho_p [kg/m^3]
+  int threads = 0;  // OpenMP threads (0: all cores, one for small snapshots); same count, same result
 
   void validate() const;  // std::invalid_argument naming the value and the rule
   [[nodiscard]] std::size_t points() const;

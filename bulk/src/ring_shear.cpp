@@ -1,5 +1,7 @@
-// Split-bottom ring shear: presets, filling, the run driver and the velocity profile.
+// Split-bottom ring shear: presets, filling and the run driver.
 #include "mesocontact/bulk/ring_shear.hpp"
+
+#include "mesocontact/bulk/coarse_graining.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -227,50 +229,6 @@ Particles fill(const RingShear& s) {
 }
 
 // ---- velocity profile ----
-VelocityProfile::VelocityProfile(double r_min, double r_max, int nr, double z_max, int nz) {
-  if (!(r_max > r_min) || nr < 1 || nz < 1 || !(z_max > 0)) throw std::invalid_argument("bulk: bad profile bins");
-  for (int k = 0; k <= nr; ++k) r_edges.push_back(r_min + (r_max - r_min) * k / nr);
-  for (int k = 0; k <= nz; ++k) z_edges.push_back(z_max * k / nz);
-  sum_vphi.assign(static_cast<std::size_t>(nr * nz), 0.0);
-  count.assign(static_cast<std::size_t>(nr * nz), 0.0);
-}
-void VelocityProfile::add(const Particles& p) {
-  const std::size_t nr = r_edges.size() - 1, nz = z_edges.size() - 1;
-  const double r0 = r_edges.front(), dr = (r_edges.back() - r0) / static_cast<double>(nr);
-  const double dz = z_edges.back() / static_cast<double>(nz);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != Kind::mobile) continue;
-    const Vec3& x = p.position[i];
-    const Vec3& v = p.velocity[i];
-    const double r = std::hypot(x.x, x.y);
-    const long br = static_cast<long>(std::floor((r - r0) / dr)), bz = static_cast<long>(std::floor(x.z / dz));
-    if (br < 0 || br >= static_cast<long>(nr) || bz < 0 || bz >= static_cast<long>(nz)) continue;
-    const double vphi = (x.x * v.y - x.y * v.x) / r;
-    const std::size_t k = static_cast<std::size_t>(bz) * nr + static_cast<std::size_t>(br);
-    sum_vphi[k] += vphi;
-    count[k] += 1.0;
-  }
-}
-std::vector<double> VelocityProfile::r_centres() const {
-  std::vector<double> c;
-  for (std::size_t k = 0; k + 1 < r_edges.size(); ++k) c.push_back(0.5 * (r_edges[k] + r_edges[k + 1]));
-  return c;
-}
-std::vector<double> VelocityProfile::scaled_angular_velocity(double omega, int z_bin) const {
-  const std::size_t nr = r_edges.size() - 1, nz = z_edges.size() - 1;
-  const auto rc = r_centres();
-  std::vector<double> out(nr, NAN);
-  for (std::size_t b = 0; b < nr; ++b) {
-    double s = 0, c = 0;
-    for (std::size_t z = 0; z < nz; ++z) {
-      if (z_bin >= 0 && static_cast<std::size_t>(z_bin) != z) continue;
-      s += sum_vphi[z * nr + b];
-      c += count[z * nr + b];
-    }
-    if (c > 0) out[b] = s / c / (rc[b] * (omega != 0 ? omega : 1.0));
-  }
-  return out;
-}
 
 // ---- the run driver ----
 namespace {
@@ -339,7 +297,14 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   std::size_t mobile = 0;
   for (auto k : sim.particles().kind) mobile += k == Kind::mobile;
 
-  VelocityProfile profile(s.geometry.inner_radius, s.geometry.outer_radius, 40, 1.5 * s.fill_height, 6);
+  // omega(r) over all heights: one Heaviside cell in z, 40 in r (coarse_graining.hpp)
+  cg::Options band;
+  band.kernel = cg::Kernel::heaviside;
+  band.axes = {{s.geometry.inner_radius, s.geometry.outer_radius, 40}, {0.0, 1.5 * s.fill_height, 1}};
+  band.wedge_angle = s.geometry.wedge_angle;
+  band.rotation_rate = s.geometry.rotation_rate;
+  band.threads = 1;
+  cg::Sums profile(band.points());
   void (*old_int)(int) = SIG_DFL;
   void (*old_term)(int) = SIG_DFL;
   if (o.handle_signals) {
@@ -374,7 +339,8 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
         std::snprintf(name, sizeof name, "snap_%06d", snapshot);
         sim.write_snapshot((fs::path(o.output_dir) / "snapshots" / (std::string(name) + ".bin")).string());
         if (o.vtk) sim.write_vtu((fs::path(o.output_dir) / "vtk" / (std::string(name) + ".vtu")).string());
-        if (sim.time() >= t_shear + 0.5 * run_time) profile.add(sim.particles());  // steady state: second half
+        if (sim.time() >= t_shear + 0.5 * run_time)  // steady state: second half
+          profile.add(cg::coarse_grain(cg::Snapshot{sim.time(), sim.particles(), {}}, band));
         ++snapshot;
         next_output += s.output_interval;
         if (o.on_snapshot && !o.on_snapshot(sim)) {
@@ -407,11 +373,11 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   out.particle_steps_per_second =
       static_cast<double>(sim.steps() - steps0) * static_cast<double>(sim.particles().size()) / out.wall_seconds;
-  out.r = profile.r_centres();
-  out.omega = profile.scaled_angular_velocity(s.geometry.rotation_rate);
+  for (int k = 0; k < band.axes[0].n; ++k) out.r.push_back(band.axes[0].point(k));
+  out.omega = profile.weight > 0 ? cg::derive(profile, band).omega : std::vector<double>(out.r.size(), NAN);
   {
     std::ofstream csv(fs::path(o.output_dir) / "profile.csv");
-    csv << "# scaled angular velocity omega = <v_phi>/(r Omega), all heights, second half of the shearing\nr,omega\n";
+    csv << "# scaled angular velocity omega = w/Omega, w = sum m v_phi/r / sum m, all heights, second half of the shearing\nr,omega\n";
     for (std::size_t k = 0; k < out.r.size(); ++k) csv << out.r[k] << ',' << out.omega[k] << '\n';
   }
   if (!o.quiet)

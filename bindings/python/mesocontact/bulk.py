@@ -48,29 +48,39 @@ def read_snapshot(path):
 
 
 def angular_velocity_profile(snapshots, r_edges, z_range=None):
-    """omega(r) = <v_phi>/(r Omega) of the mobile particles over snapshot dicts (read_snapshot),
-    binned in r (edges [m]); z_range=(z0, z1) restricts the heights. Returns (r_centres, omega)."""
+    """omega(r) = w / Omega of the mobile particles over snapshots, w the mass-weighted angular
+    velocity sum m (v_phi / r) / sum m in bins of r (the Heaviside kernel of mesocontact.cg).
+
+    Parameters
+    ----------
+    snapshots : list of snapshot dicts (read_snapshot) or paths
+    r_edges : array_like
+        Equally spaced bin edges [m].
+    z_range : (z0, z1), optional
+        Heights [m] to include (default all).
+
+    Returns
+    -------
+    (r_centres, omega) : arrays; omega NaN in empty bins.
+    """
+    from . import cg
+
     r_edges = np.asarray(r_edges, float)
-    s = np.zeros(len(r_edges) - 1)
-    c = np.zeros(len(r_edges) - 1)
-    omega = None
-    for snap in snapshots:
-        p = snap["particles"]
-        p = p[p["kind"] == 0]
-        x, v = p["position"], p["velocity"]
-        if z_range is not None:
-            keep = (x[:, 2] >= z_range[0]) & (x[:, 2] < z_range[1])
-            x, v = x[keep], v[keep]
-        r = np.hypot(x[:, 0], x[:, 1])
-        vphi = (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0]) / r
-        b = np.digitize(r, r_edges) - 1
-        ok = (b >= 0) & (b < len(s))
-        np.add.at(s, b[ok], vphi[ok])
-        np.add.at(c, b[ok], 1)
-        omega = snap["rotation_rate"]
-    rc = 0.5 * (r_edges[1:] + r_edges[:-1])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return rc, s / c / (rc * (omega if omega else 1.0))
+    if r_edges.ndim != 1 or r_edges.size < 2 or not np.allclose(np.diff(r_edges), r_edges[1] - r_edges[0], rtol=1e-9):
+        raise ValueError("r_edges must be at least two equally spaced bin edges")
+    snaps = [read_snapshot(s) if isinstance(s, (str, os.PathLike)) else s for s in snapshots]
+    if not snaps:
+        raise ValueError("angular_velocity_profile needs at least one snapshot")
+    if z_range is None:
+        z = np.concatenate([s["particles"]["position"][:, 2] for s in snaps])
+        z_range = (z.min() - 1.0, z.max() + 1.0)
+    omega = snaps[-1]["rotation_rate"] or 1.0
+    opts = cg.Options(coordinates="rz", kernel="heaviside", rotation_rate=omega,
+                      axes=((r_edges[0], r_edges[-1], r_edges.size - 1), (z_range[0], z_range[1], 1)))
+    total = cg.sums(snaps[0], opts)[1]
+    for s in snaps[1:]:
+        total.add(cg.sums(s, opts)[1])
+    return opts.grid()["r"], cg.derive(total, opts)["omega"]
 
 
 def plot_profile(r, omega, split_radius, path, title=""):

@@ -1,7 +1,7 @@
 #pragma once
 // The split-bottom ring shear cell (thesis sec. 2.1.1, 4.2): presets, filling,
-// the run driver (snapshots, VTK, checkpoints, progress, clean stop on signals)
-// and the azimuthal-velocity averaging that locates the shear band.
+// the run driver (snapshots, VTK, checkpoints, progress, clean stop on signals,
+// the height-averaged omega(r) of the band from coarse_graining.hpp).
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -46,17 +46,6 @@ Particles fill(const RingShear& setup);
 // directory says what it ran with).
 std::string to_json(const RingShear& setup);
 
-// Mean azimuthal velocity in bins of (r, z), accumulated over snapshots.
-struct VelocityProfile {
-  std::vector<double> r_edges, z_edges;
-  std::vector<double> sum_vphi, count;  // per bin, row-major in (z, r)
-  VelocityProfile(double r_min, double r_max, int nr, double z_max, int nz);
-  void add(const Particles& p);  // mobile particles only
-  // omega(r) = <v_phi>/(r Omega) averaged over all heights (or one z bin), NaN where empty.
-  [[nodiscard]] std::vector<double> scaled_angular_velocity(double omega, int z_bin = -1) const;
-  [[nodiscard]] std::vector<double> r_centres() const;
-};
-
 struct RunOptions {
   std::string output_dir = "ringshear-out";
   std::string resume;           // a checkpoint to continue from
@@ -76,7 +65,9 @@ struct RunSummary {
   double particle_steps_per_second = 0;
   bool interrupted = false;
   std::string checkpoint;
-  std::vector<double> r, omega;  // scaled angular velocity profile over the shearing snapshots
+  // omega(r) = w / Omega, w the mass-weighted angular velocity sum m (v_phi/r) / sum m over all
+  // heights (Heaviside cells of cg), over the snapshots of the second half of the shearing
+  std::vector<double> r, omega;
 };
 
 // Settle (if not resuming), then shear for run_time, writing snapshots/VTK/checkpoints.

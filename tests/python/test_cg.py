@@ -146,6 +146,11 @@ def test_contact_network(ci_run):
     assert np.sum(d * np.diff(np.linspace(0, 6, 41))) == pytest.approx(1.0, abs=0.05)  # a density (tail beyond 6 cut)
     assert 0.5 < net.strong_share_deviatoric <= 1.5
     assert "ContactNetwork(" in repr(net)
+    # Shaebani's eq. 5.7 is an approximate relation (within 10-20% in the thesis's fig. 5.8 and on
+    # the demo preset); on the coarse ci cell it must still give the mean force's order of magnitude
+    assert 0.5 < net.mean_normal_force / net.mean_force_eq_5_7 < 2.0
+    p, measured, predicted = net.force_against_pressure
+    assert np.all(np.diff(p) > 0) and len(p) == len(measured) == len(predicted) >= 1
 
 
 def test_bad_input():

@@ -694,6 +694,12 @@ class ContactNetwork:
         exp(-(f/f0)^alpha) fitted to the normal-force PDF tail f > <f> (eq. 5.8).
     bond_number : float
         Global Bond number Bo = f_max / <f> (eq. 5.3) when ``f_max`` was given, else NaN.
+    mean_force_eq_5_7 : float
+        Shaebani's <f> = 4 pi <a^2> p / (C nu) (eq. 5.7) at the contacts' positions, averaged
+        over them [N]: compare with ``mean_normal_force``.
+    force_against_pressure : (p, measured, eq_5_7)
+        The contacts in pressure bins (equal counts): mean p [Pa], measured mean normal force [N]
+        and eq. 5.7 [N] per bin (fig. 5.8).
     """
     mean_normal_force: float
     pdf_normal: tuple
@@ -704,10 +710,13 @@ class ContactNetwork:
     counts: dict
     tail_fit: object = None
     bond_number: float = float("nan")
+    mean_force_eq_5_7: float = float("nan")
+    force_against_pressure: tuple = ()
 
     def __repr__(self):
-        return (f"ContactNetwork({self.counts.get('all', 0)} contacts, <f_n> = {self.mean_normal_force:.4g} N, strong share "
-                f"of the deviatoric stress {self.strong_share_deviatoric:.3f}, Bo = {self.bond_number:.3g})")
+        return (f"ContactNetwork({self.counts.get('all', 0)} contacts, <f_n> = {self.mean_normal_force:.4g} N "
+                f"(eq. 5.7: {self.mean_force_eq_5_7:.4g} N), strong share of the deviatoric stress "
+                f"{self.strong_share_deviatoric:.3f}, Bo = {self.bond_number:.3g})")
 
 
 @dataclass
@@ -770,7 +779,13 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
     r, z = ds["r"].values, ds["z"].values
     gd = ds["shear_rate"].values
     evec = ds["strain_rate_eigenvectors"].values  # (r, z, i, k)
-    fn_all, ft_all, cls, branch, normal, force = [], [], [], [], [], []
+    pressure, coordination, nu = ds["pressure"].values, ds["coordination"].values, ds["volume_fraction"].values
+
+    def nearest(axis, x):  # the grid point of each coordinate (the points are cell centres)
+        h = axis[1] - axis[0] if axis.size > 1 else 1.0
+        return np.clip(np.rint((x - axis[0]) / h).astype(int), 0, axis.size - 1)
+
+    fn_all, ft_all, cls, branch, normal, force, f57, pc, a2 = [], [], [], [], [], [], [], [], []
     for snap in snapshots:
         s = read_snapshot(snap) if isinstance(snap, (str, os.PathLike)) else snap
         p, c = s["particles"], s["contacts"]
@@ -778,8 +793,8 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
         c = c[(p["kind"][c["first"]] == 0) & (p["kind"][c["second"]] == 0)]
         x = p["position"][c["first"]] + 0.5 * c["branch"]  # contact point
         rr = np.hypot(x[:, 0], x[:, 1])
-        ir = np.clip(np.searchsorted(r, rr) - 1, 0, r.size - 1)
-        iz = np.clip(np.searchsorted(z, x[:, 2]) - 1, 0, z.size - 1)
+        ir, iz = nearest(r, rr), nearest(z, x[:, 2])
+        a2.append(p["radius"][p["kind"] == 0] ** 2)
         g = gd[ir, iz]
         inside = np.isfinite(g) & (g > thr)
         if not inside.any():
@@ -799,6 +814,7 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
         k[proj[:, 2] > 0.9] = 1  # tensile
         k[(proj[:, 0] <= 0.9) & (proj[:, 2] <= 0.9) & (proj[:, 1] <= 0.9)] = 3  # none of the three
         fn_all.append(fn), ft_all.append(ft), cls.append(k), force.append(fl)
+        pc.append(pressure[ir, iz]), f57.append(pressure[ir, iz] / (coordination[ir, iz] * nu[ir, iz]))
         normal.append(nl), branch.append(nl * np.linalg.norm(c["branch"], axis=1)[:, None])
     if not fn_all:
         raise ValueError(f"no contact lies where gamma_dot > {thr:.3g} 1/s (the band)")
@@ -811,6 +827,14 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
     def pdf(v):
         h, _ = np.histogram(v, edges, density=False)
         return centres, h / (len(v) * np.diff(edges)) if len(v) else np.full(bins, np.nan)
+
+    # eq. 5.7 with <a^2> of the mobile particles
+    f57 = 4 * math.pi * np.concatenate(a2).mean() * np.concatenate(f57)
+    pc = np.concatenate(pc)
+    ok57 = np.isfinite(f57) & np.isfinite(pc)
+    order = np.argsort(pc[ok57])
+    groups = np.array_split(order, min(8, max(1, ok57.sum() // 50)))
+    fvp = tuple(np.array([v[ok57][g].mean() for g in groups]) for v in (pc, fn, f57))
 
     strong = fn > mf
     sig = lambda m: -np.einsum("mi,mj->ij", f[m], b[m])  # noqa: E731  stress sum (compression positive)
@@ -829,7 +853,8 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
         strong_share_fabric=_deviatoric(fab(strong)) / total_fab if total_fab > 0 else float("nan"),
         counts={"all": int(len(fn)), "strong": int(strong.sum()), "compressive": int((k == 0).sum()),
                 "tensile": int((k == 1).sum()), "neutral": int((k == 2).sum())},
-        tail_fit=tail, bond_number=(f_max / mf) if f_max else float("nan"))
+        tail_fit=tail, bond_number=(f_max / mf) if f_max else float("nan"),
+        mean_force_eq_5_7=float(f57[ok57].mean()) if ok57.any() else float("nan"), force_against_pressure=fvp)
 
 
 # ---- output: plots, CSV, VTK ----

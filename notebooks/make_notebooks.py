@@ -359,21 +359,26 @@ plt.xlabel("[Pa]"); plt.ylabel("z [mm]"); plt.legend(); plt.show()"""),
     ("md", """## Rheology inside the band: $\\mu$ against $I$ and the contact network
 "Inside the band" is where $\\dot\\gamma$ exceeds the threshold of eq. 6.4 (0.08 1/s at
 $\\Omega/2\\pi$ = 0.01 1/s, scaled with $\\Omega$). The contact-force PDF is normalised by the mean force
-and split by the strain rate's eigen-directions."""),
+and split by the strain rate's eigen-directions; the mean force against pressure is compared with
+Shaebani's relation (eq. 5.7, fig. 5.8)."""),
     ("code", """inside = ds.shear_rate.values > 0.08 / (2 * np.pi * 0.01) * setup.geometry.rotation_rate
 print(f"{inside.sum()} of {inside.size} points inside the band; "
       f"mu = {np.nanmedian(ds.friction.values[inside]):.3f}, I = {np.nanmedian(ds.inertial_number.values[inside]):.2e}, "
       f"p* = {np.nanmedian(ds.p_star.values[inside]):.2e}")
 net = cg.contact_network(cg.snapshots_of(out)[-10:], ds)
 print(net)
-fig, ax = plt.subplots(figsize=(5, 3.5))
+fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.5))
 x, p = net.pdf_normal
 ax.semilogy(x, p, "ko", ms=3, label="all")
 for k, (xx, pp) in net.pdf_by_direction.items():
     ax.semilogy(xx, pp, "-", label=k)
 if net.tail_fit is not None:
     ax.semilogy(x, net.tail_fit(x), "r--", label=f"exp(-(f/{net.tail_fit.f0:.2f})^{net.tail_fit.alpha:.2f})")
-ax.set_xlabel("f_n / <f_n>"); ax.set_ylabel("PDF"); ax.legend(fontsize=7); plt.show()"""),
+ax.set_xlabel("f_n / <f_n>"); ax.set_ylabel("PDF"); ax.legend(fontsize=7)
+pp, measured, shaebani = net.force_against_pressure
+bx.plot(pp, measured * 1e3, "ko", label="mean normal force in the band")
+bx.plot(pp, shaebani * 1e3, "b-", label="4 pi <a^2> p / (C nu), eq. 5.7")
+bx.set_xlabel("p [Pa]"); bx.set_ylabel("<f> [mN]"); bx.legend(fontsize=7); plt.show()"""),
     ("md", """**Reading.** The `ci` preset is a seconds-long test cell (306 particles of 5 mm, 2 s of shearing):
 the fields are noisy and the band is only a few particles wide, so its numbers are not the thesis's. The
 same calls on the `demo` preset (`build/mesocontact cg RUN_DIR`) give the thesis-scale fields."""),

@@ -181,3 +181,26 @@ def test_cli(ci_run, tmp_path, capsys):
     assert main(["cg", "--help"]) == 0
     assert main(["cg", str(tmp_path / "missing")]) == 1
     assert main(["cg", ci_run, "--kernel", "box"]) == 2
+
+
+def test_steady_start_finds_where_the_band_stops_moving():
+    # 12 blocks, band centre and width with 0.1 mm noise, over 20 noise realisations
+    t = np.linspace(0.5, 12.0, 12)
+    err = np.full(t.size, 0.05e-3)
+    transient, constant, drifting = [], [], []
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        noise = lambda: 0.1e-3 * rng.standard_normal(t.size)  # noqa: E731
+        width = 7e-3 + noise()
+        # relaxing towards 80 mm on 1.5 s: the transient falls below the noise at t = 5.1 s
+        b = cg.steady_start(t, 80e-3 + 3e-3 * np.exp(-t / 1.5) + noise(), err, width, err)
+        transient.append(t[b] if b is not None else np.inf)
+        constant.append(cg.steady_start(t, 80e-3 + noise(), err, width, err))
+        # drifting all the time, 0.2 mm/s
+        b = cg.steady_start(t, 80e-3 - 0.2e-3 * t + noise(), err, width, err)
+        drifting.append(len(t) if b is None else b)
+    assert 3.5 <= np.median(transient) <= 7.0 and min(transient) > 2.5
+    assert sum(b == 0 for b in constant) >= 14  # fluctuations about a fixed place are steady from the start
+    assert min(drifting) >= len(t) - 3  # a drift is seen in every window longer than three blocks
+    # an unresolved band (errors above half the width) is never steady
+    assert cg.steady_start(t, 80e-3 + 0 * t, np.full(t.size, 5e-3), 7e-3 + 0 * t, err) is None

@@ -33,7 +33,7 @@ import numpy as np
 from ._core import cg as _cg
 
 __all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile", "erf_profile",
-           "SteadyWindow", "StretchedExponentialFit",
+           "SteadyWindow", "steady_start", "StretchedExponentialFit",
            "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
            "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
            "sphere_volume_in_ring_cell", "sphere_volume_in_slab", "UNITS", "main"]
@@ -553,11 +553,60 @@ class SteadyWindow:
                 f"{self.times.size} blocks)")
 
 
-def steady_window(source, opts=None, blocks=6, quiet=True, **kw):
+def _drifts(t, y, err):
+    """Whether y(t) has a linear trend: the least-squares slope beyond 2 sigma, sigma from the
+    scatter about the line (or the fit errors, when those are larger)."""
+    tc = t - t.mean()
+    slope = (tc @ (y - y.mean())) / (tc @ tc)
+    resid = y - y.mean() - slope * tc
+    var = max(resid @ resid / (len(t) - 2), float(np.mean(np.asarray(err) ** 2)))
+    return abs(slope) > 2.0 * math.sqrt(var / (tc @ tc))
+
+
+def _outlier(y, err, later):
+    """Whether y lies more than 2 sigma from the mean of the later blocks, sigma from the scatter
+    of y and the later blocks together and y's own error (a transient first block that a trend
+    test over many blocks misses)."""
+    spread = float(np.std(np.r_[y, later], ddof=1))
+    return abs(y - float(np.mean(later))) > 2.0 * math.hypot(spread, err)
+
+
+def steady_start(times, centre, centre_err, width, width_err, min_blocks=3):
+    """The earliest block from which on the band no longer drifts: neither its centre nor its
+    width has a linear trend (2 sigma) over that block and all later ones, at least ``min_blocks``
+    of them, the block itself lies within 2 sigma of the later blocks' mean (sigma: the scatter of the
+    window and its error), and each of those blocks has a resolved band (errors below half its width). None
+    when no such window exists.
+
+    Parameters
+    ----------
+    times : array_like
+        Block mid times [s].
+    centre, centre_err, width, width_err : array_like
+        Fitted band centre and width per block and their errors [m].
+    """
+    t, c, ce, w, we = (np.asarray(v, float) for v in (times, centre, centre_err, width, width_err))
+    for b in range(0, len(t) - min_blocks + 1):  # the earliest start whose window passes
+        k = slice(b, None)
+        # every block's band resolved: finite fit, errors below half the width
+        if not (np.all(np.isfinite(np.r_[c[k], w[k], ce[k], we[k]])) and np.all(ce[k] < 0.5 * w[k])
+                and np.all(we[k] < 0.5 * w[k])):
+            continue
+        if _drifts(t[k], c[k], ce[k]) or _drifts(t[k], w[k], we[k]):
+            continue
+        if _outlier(c[b], ce[b], c[b + 1:]) or _outlier(w[b], we[b], w[b + 1:]):
+            continue
+        return b
+    return None
+
+
+def steady_window(source, opts=None, blocks=8, quiet=True, **kw):
     """Choose the steady window from the data: the band's centre and width (fitted over all
-    heights) of consecutive blocks of snapshots; the window starts at the first block from
-    which on every later block agrees with the last one within their combined uncertainty
-    (2 sigma) in both centre and width. ``steady`` is False when only the last block qualifies.
+    heights) in consecutive blocks of snapshots; the window starts at the first block from which
+    on neither drifts (`steady_start`: no linear trend beyond 2 sigma over at least three blocks,
+    and no block of the window outside the scatter of the later ones). Fluctuations of the band
+    about a fixed place do not count as drift. ``steady`` is False, and
+    the window is the last block, when even the last three blocks drift.
 
     Returns
     -------
@@ -589,15 +638,12 @@ def steady_window(source, opts=None, blocks=6, quiet=True, **kw):
         t.append((tt[0], tt[-1]))
         rc.append(p[2]), w.append(p[3]), rce.append(e[2]), we.append(e[3])
     rc, w, rce, we = map(np.asarray, (rc, w, rce, we))
-    start = nb - 1
-    for b in range(nb - 1, -1, -1):
-        agree = all(abs(rc[k] - rc[-1]) <= 2 * math.hypot(rce[k], rce[-1]) and
-                    abs(w[k] - w[-1]) <= 2 * math.hypot(we[k], we[-1]) for k in range(b, nb))
-        if not agree:
-            break
-        start = b
-    return SteadyWindow(window=(t[start][0], t[-1][1]), times=np.asarray([0.5 * (a + b) for a, b in t]), centre=rc,
-                        width=w, centre_err=rce, width_err=we, steady=start < nb - 1)
+    mid = np.asarray([0.5 * (a + b) for a, b in t])
+    start = steady_start(mid, rc, rce, w, we, min_blocks=min(3, nb))
+    steady = start is not None
+    start = start if steady else nb - 1
+    return SteadyWindow(window=(t[start][0], t[-1][1]), times=mid, centre=rc, width=w, centre_err=rce, width_err=we,
+                        steady=steady)
 
 
 @dataclass

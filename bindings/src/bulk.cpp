@@ -164,7 +164,8 @@ engine's (spatially sorted) order; `ids` maps them to the input order.)doc")
              const auto w = spins.is_none() ? std::vector<Vec3>(n) : to_vectors(spins.cast<py::array_t<double>>(), "spins", n);
              std::vector<double> rho(n, 2000.0);
              if (!density.is_none()) {
-               auto d = py::array_t<double, py::array::forcecast>(density);
+               // c_style: a strided view (a column of a 2-d array) is copied, not read as contiguous memory
+               auto d = py::array_t<double, py::array::c_style | py::array::forcecast>(density);
                if (d.size() == 1) std::fill(rho.begin(), rho.end(), *d.data());
                else if (static_cast<std::size_t>(d.size()) == n) std::memcpy(rho.data(), d.data(), n * sizeof(double));
                else throw std::invalid_argument("density must be a number or one per particle");

@@ -103,3 +103,33 @@ def test_cli_runs_and_resumes(tmp_path):
     assert bulk.Simulation.load(os.path.join(out, "checkpoint.bin")).time == pytest.approx(0.5, abs=1e-9)
     assert len(os.listdir(os.path.join(out, "snapshots"))) == 4
     assert main(["ringshear", "--preset", "nope"]) == 2
+
+
+def test_any_array_layout_gives_the_same_particles():
+    # a column of a 2-d table (strided), Fortran order, integers and read-only arrays are read as
+    # their values, like a contiguous float64 copy (issue: density=A[:, 1] read the wrong memory)
+    rng = np.random.default_rng(2)
+    n = 12
+    table = np.column_stack([rng.uniform(1.0e-3, 1.2e-3, n), rng.uniform(1500, 2500, n), rng.uniform(-0.1, 0.1, n)])
+    x = np.asfortranarray(np.column_stack([np.arange(n) * 3e-3, np.zeros(n), np.zeros(n)]))
+    v = np.column_stack([table[:, 2], table[:, 2], np.zeros(n)])
+    law = bulk.ContactLaw("spring_dashpot", k=100.0, gamma_n=0.0, kt=0.0, mu=0.0)
+    geo = bulk.Geometry("open")
+
+    def make(pos, radii, dens, vel):
+        return bulk.Simulation(law, geo, 1e-5, pos, radii, density=dens, velocities=vel, gravity=(0, 0, 0))
+
+    ref = make(np.ascontiguousarray(x), table[:, 0].copy(), table[:, 1].copy(), np.ascontiguousarray(v))
+    ro = table[:, 1].copy()
+    ro.setflags(write=False)
+    for pos, radii, dens, vel in [(x, table[:, 0], table[:, 1], v),             # strided columns, Fortran positions
+                                  (x, table[:, 0], ro, v[::1]),                 # read-only
+                                  ((x * 1e3).astype(np.int64) * 1e-3, table[:, 0], np.rint(table[:, 1]).astype(int), v)]:
+        s = make(pos, radii, dens, vel)
+        if dens.dtype.kind == "i":  # integer densities: compare with their float values
+            ref_i = make(np.ascontiguousarray(pos, dtype=float), table[:, 0].copy(), dens.astype(float), np.ascontiguousarray(v))
+            assert s.energies()["kinetic"] == ref_i.energies()["kinetic"]
+            continue
+        assert s.energies()["kinetic"] == ref.energies()["kinetic"]
+        assert s.shortest_contact_time == ref.shortest_contact_time
+        np.testing.assert_array_equal(s.radii, ref.radii)

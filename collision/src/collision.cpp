@@ -30,9 +30,22 @@ std::string num(double x) {
   return os.str();
 }
 
+// The smallest impact velocity the driver takes: its energies v^2 m_r / 2 must stay far
+// above the smallest normal double (2.2e-308); at v ~ 1e-154 m/s they underflow to zero and
+// the scaled units below divide by zero.
+constexpr double kSlowestImpact = 1e-150;  // [m/s]
+// The smallest overlap, relative to the plastic limit d_max^p, that a law with a plastic
+// range resolves: its un-loading stiffness k2 = k1 + (kp - k1) d_max/d_max^p (eq. 3.10) loses
+// the plastic part to rounding near d_max/d_max^p ~ 1e-16 (the integrators then report a
+// stuck pair, e = 0, near chi = 1e-17, where e_n -> 1 by eq. 3.28).
+constexpr double kSmallestPlasticFraction = 1e-14;
+
 void check_velocity(double v) {
   if (!std::isfinite(v) || !(v > 0.0))
     throw std::invalid_argument("collide: impact velocity v = " + num(v) + " m/s must be finite and > 0");
+  if (v < kSlowestImpact)
+    throw std::invalid_argument("collide: impact velocity v = " + num(v) + " m/s is below " + num(kSlowestImpact) +
+                                " m/s, where the collision's energies underflow the double range");
 }
 
 // Units of the driver: T = sqrt(m_r/k1), v_ref, L = v_ref T, where v_ref^2 m_r/2
@@ -129,11 +142,26 @@ typename Model::State initial_state(const Model& model, double& d) {
   return model.transition(far, entry, d);
 }
 
+// A law with a plastic range refuses a collision whose largest overlap (the length scale of
+// the driver, which includes the adhesion's work) is below kSmallestPlasticFraction d_max^p.
+template <class Model>
+void check_resolution(const Model& model, double v_inf, const Scales& sc) {
+  if constexpr (requires { model.elastic().plastic_limit_overlap(); }) {
+    const double dp = model.elastic().plastic_limit_overlap();
+    if (std::isfinite(dp) && dp > 0.0 && sc.length < kSmallestPlasticFraction * dp)
+      throw std::invalid_argument("collide: impact velocity v = " + num(v_inf) + " m/s reaches an overlap of about " +
+                                  num(sc.length / dp) + " d_max^p, below " + num(kSmallestPlasticFraction) +
+                                  ", where k2 - k1 (eq. 3.10) is lost to rounding; there e_n -> 1 (eq. 3.28, "
+                                  "analytics.restitution)");
+  }
+}
+
 template <class Model, class Advance>
 Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Advance&& advance) {
   using Phase = typename Model::Phase;
   check_velocity(v_inf);
   const Scales sc = scales_of(model, pair, v_inf);
+  check_resolution(model, v_inf, sc);
   Result r;
   Tally tally{v_inf};
   double d = 0, v = v_inf, t = 0;
@@ -233,6 +261,7 @@ Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double
   };
   push();
   const Scales sc = scales_of(model, pair, v_inf);
+  check_resolution(model, v_inf, sc);
   const long max_steps = static_cast<long>(std::ceil(2e4 * 2 * std::numbers::pi * sc.time / dt)) + 1000000;
   for (long step = 0; step < max_steps; ++step) {
     const double d_old = d, v_old = v;

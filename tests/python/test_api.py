@@ -157,3 +157,23 @@ def test_retune_law_keeps_slow_collisions(law37, pair):
         assert slow_collisions_unchanged(mc.replace(law37, kc=0.0), pair, phi) < 1e-12
     with pytest.raises(ValueError, match="linear"):
         retune_law(mc.replace(law37, interpolation="sqrt"), 0.5)
+
+
+def test_slowest_impacts_are_refused_or_right():
+    # v = 1e-300 m/s used to hang (exact) or fail to converge (CVODE); chi ~ 1e-17 reported a stuck
+    # pair with e = 0 where e_n -> 1. Now: refused with the limit in the message, or the closed form.
+    pair = mc.Pair(radius=1.1e-3, density=2000.0)
+    luding = mc.Luding(k1=1e2, kp=5e2, kc=1e2, phi_f=0.05)
+    vp = luding.v_p(pair)
+    for law in (luding, mc.LinearSpringDashpot(k=100.0, gamma=1e-3)):
+        for method in ("exact", "cvode"):
+            with pytest.raises(ValueError, match="1e-150 m/s"):
+                mc.collide(law, pair, 1e-300, method=method)
+    for method in ("exact", "cvode"):
+        with pytest.raises(ValueError, match="d_max\\^p"):
+            mc.collide(luding, pair, 1e-17 * vp, method=method)
+        r = mc.collide(luding, pair, 2e-14 * vp, method=method)  # just above the limit: still right
+        assert r.e_n == pytest.approx(float(an.restitution(luding.eta, luding.beta, 2e-14)), abs=1e-11)
+    # the spring-dashpot has no plastic range: right down to the energy limit
+    lsd = mc.LinearSpringDashpot(k=100.0, gamma=1e-3)
+    assert mc.collide(lsd, pair, 1e-149, method="exact").e == pytest.approx(mc.collide(lsd, pair, 1.0, method="exact").e, rel=1e-12)

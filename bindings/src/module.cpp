@@ -8,7 +8,9 @@
 
 #include <cmath>
 #include <sstream>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -195,10 +197,39 @@ py::dict parameters_of(const Law& l) {
   return {};
 }
 
-// Element-wise closed forms over numpy arrays (scalars stay scalars).
+// Element-wise closed forms over numpy arrays (scalars stay scalars). As in scipy.special, an
+// element outside a form's domain (the form throws std::domain_error: no sticking, eta <= 1,
+// over-damped, ...) gives NaN instead of failing the whole array; invalid parameters (a
+// negative stiffness, a bad interpolation name) still raise ValueError.
+template <class R, class... A>
+auto vec_of(R (*f)(A...)) {
+  if constexpr (std::is_floating_point_v<R>) {
+    return py::vectorize([f](A... a) -> R {
+      try {
+        return f(a...);
+      } catch (const std::domain_error&) {
+        return std::numeric_limits<R>::quiet_NaN();
+      }
+    });
+  } else {
+    return py::vectorize(f);
+  }
+}
 template <class F>
 auto vec(F f) {
-  return py::vectorize(f);
+  return vec_of(+f);  // a function pointer (captureless lambdas convert)
+}
+// Whether f is inside its domain at the element: the predicate that goes with a closed form
+// (the form's own rule, not a second copy of it).
+template <class R, class... A>
+auto domain_of(R (*f)(A...)) {
+  return py::vectorize([f](A... a) -> bool {
+    try {
+      return std::isfinite(static_cast<double>(f(a...)));
+    } catch (const std::domain_error&) {
+      return false;
+    }
+  });
 }
 
 }  // namespace
@@ -444,8 +475,11 @@ for any thread count.)doc");
   auto a = m.def_submodule("analytics", R"doc(
 Closed forms of chapter 3 (exact for gamma0 = 0, fa = 0 unless stated). Each accepts
 numpy arrays element-wise. eta = (kp-k1)/k1, beta = kc/k1, chi = v_i/v_p (eq. 3.26).
-interpolation: "linear" (eq. 3.10) or "sqrt" (eq. 3.44). Outside a form's domain
-(no sticking, eta <= 1 for beta*, ...) a ValueError says why.)doc");
+interpolation: "linear" (eq. 3.10) or "sqrt" (eq. 3.44). As in scipy.special, an element
+outside a form's domain gives NaN (no sticking for chi_c1, chi_c2 and stick_overlap; eta <= 1
+for beta_star; an over-damped spring-dashpot); the predicates sticks, has_chi_c,
+has_beta_star and spring_dashpot_underdamped say where each form is defined. Invalid
+parameters (negative stiffnesses, a bad interpolation name) raise ValueError.)doc");
   using I = std::string;
   a.def("unloading_ratio", vec([](double eta, double chi, I i) { return analytics::unloading_ratio(eta, chi, interpolation_of(i)); }),
         "eta"_a, "chi"_a, "interpolation"_a = "linear", "k2/k1 = 1 + eta chi (chi < 1), 1 + eta beyond (eq. 3.27)");
@@ -460,21 +494,20 @@ interpolation: "linear" (eq. 3.10) or "sqrt" (eq. 3.44). Outside a form's domain
           return analytics::sticks(eta, beta, chi, interpolation_of(i));
         }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear", "whether e_n^2 < 0");
   a.def("beta_star", vec([](double eta) { return analytics::beta_star(eta); }), "eta"_a,
-        "critical adhesivity beta* = 1/(eta-1), eq. 3.40 (eta > 1)");
+        "critical adhesivity beta* = 1/(eta-1), eq. 3.40; NaN for eta <= 1 (has_beta_star)");
   a.def("chi_c1", vec([](double eta, double beta, I i) { return analytics::chi_c1(eta, beta, interpolation_of(i)); }),
-        "eta"_a, "beta"_a, "interpolation"_a = "linear", "first sticking velocity, eq. 3.31-3.32 (beta >= beta*)");
+        "eta"_a, "beta"_a, "interpolation"_a = "linear", "first sticking velocity, eq. 3.31-3.32; NaN where no sticking exists (has_chi_c)");
   a.def("chi_c2", vec([](double eta, double beta, I i) { return analytics::chi_c2(eta, beta, interpolation_of(i)); }),
-        "eta"_a, "beta"_a, "interpolation"_a = "linear", "second sticking limit, eq. 3.35-3.36 (beta >= beta*)");
+        "eta"_a, "beta"_a, "interpolation"_a = "linear", "second sticking limit, eq. 3.35-3.36; NaN where no sticking exists (has_chi_c)");
   a.def("stick_overlap", vec([](double eta, double beta, double chi, I i) {
           return analytics::stick_overlap(eta, beta, chi, interpolation_of(i));
         }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear", R"doc(
 Sticking overlap d_c/d_max^p (eq. 3.33 generalised): (a) on the tensile branch
 chi sqrt(-e_n^2/beta) (thesis); (b) on the k2 line at d0 - u when that lies above
-d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). ValueError where the pair does not stick
-(mask with sticks()).)doc");
+d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). NaN where the pair does not stick (sticks()).)doc");
   a.def("stick_overlap_thesis", vec([](double eta, double beta, double chi, I i) {
           return analytics::stick_overlap_thesis(eta, beta, chi, interpolation_of(i));
-        }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear", "eq. 3.33 alone (case (a) of stick_overlap)");
+        }), "eta"_a, "beta"_a, "chi"_a, "interpolation"_a = "linear", "eq. 3.33 alone (case (a) of stick_overlap); NaN where the pair does not stick");
   a.def("restitution_asymptotic", vec([](double eta, double chi, I i) {
           return analytics::restitution_asymptotic(eta, chi, interpolation_of(i));
         }), "eta"_a, "chi"_a, "interpolation"_a = "linear",
@@ -483,6 +516,13 @@ d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). ValueError where the pair does not st
           return analytics::retune_limit_stiffness(k1, kp, phi_f, phi_f_new);
         }), "k1"_a, "kp"_a, "phi_f"_a, "phi_f_new"_a,
         "kp' for phi_f' keeping every collision with d_max < d_max^p unchanged, eq. 3.48 [N/m]");
+  a.def("has_chi_c", domain_of(+[](double eta, double beta, I i) { return analytics::chi_c1(eta, beta, interpolation_of(i)); }),
+        "eta"_a, "beta"_a, "interpolation"_a = "linear",
+        "whether sticking exists, so that chi_c1 and chi_c2 are defined (beta >= beta*, eta > 1; eq. 3.40)");
+  a.def("has_beta_star", domain_of(+[](double eta) { return analytics::beta_star(eta); }), "eta"_a,
+        "whether some adhesivity makes the pair stick, so that beta_star is defined (eta > 1)");
+  a.def("spring_dashpot_underdamped", domain_of(&analytics::spring_dashpot_restitution), "k"_a, "gamma"_a,
+        "reduced_mass"_a, "whether gamma0 < 2 sqrt(k m_r), where the spring-dashpot's t_c and e_n are defined");
   a.def("spring_dashpot_contact_time", vec(&analytics::spring_dashpot_contact_time), "k"_a, "gamma"_a, "reduced_mass"_a,
         "t_c = pi/omega [s], eq. 3.4");
   a.def("spring_dashpot_restitution", vec(&analytics::spring_dashpot_restitution), "k"_a, "gamma"_a, "reduced_mass"_a,

@@ -138,8 +138,6 @@ def test_analytics_vectorised_and_thesis_values():
     (lambda l, p: mc.WaltonBraun(2.0, 1.0), "k2"),
     (lambda l, p: mc.Pair(radius=0.0, density=1.0), "radius"),
     (lambda l, p: mc.Pair(radius=(1.0, 2.0, 3.0), density=1.0), "radius"),
-    (lambda l, p: an.chi_c1(0.5, 1.0), "never sticks"),
-    (lambda l, p: an.stick_overlap(4.0, 1.0, 0.3), ""),
     (lambda l, p: an.restitution(-1.0, 1.0, 0.3), ""),
     (lambda l, p: mc.replace(l, k9=1.0), "no parameter"),
 ])
@@ -177,3 +175,24 @@ def test_slowest_impacts_are_refused_or_right():
     # the spring-dashpot has no plastic range: right down to the energy limit
     lsd = mc.LinearSpringDashpot(k=100.0, gamma=1e-3)
     assert mc.collide(lsd, pair, 1e-149, method="exact").e == pytest.approx(mc.collide(lsd, pair, 1.0, method="exact").e, rel=1e-12)
+
+
+def test_closed_forms_give_nan_outside_their_domain_element_wise():
+    # scipy.special style: one out-of-domain element no longer fails the array
+    eta = np.array([4.0, 4.0, 0.5, 9.0])
+    beta = np.array([1.0, 0.1, 1.0, 3.0])  # beta* = 1/3 at eta = 4: the second has no sticking
+    c1 = an.chi_c1(eta, beta)
+    assert np.isnan(c1[1]) and np.isnan(c1[2]) and c1[0] == pytest.approx(0.5) and np.isfinite(c1[3])
+    np.testing.assert_array_equal(an.has_chi_c(eta, beta), [True, False, False, True])
+    np.testing.assert_array_equal(np.isfinite(an.chi_c2(eta, beta)), an.has_chi_c(eta, beta))
+    assert math.isnan(an.chi_c1(0.5, 1.0)) and math.isnan(an.beta_star(1.0)) and not an.has_beta_star(1.0)
+    chi = np.array([0.3, 1.0])
+    d = an.stick_overlap(4.0, 1.0, chi)
+    assert np.isnan(d[0]) and d[1] == pytest.approx(1 / math.sqrt(3), rel=1e-12)
+    np.testing.assert_array_equal(np.isfinite(d), an.sticks(4.0, 1.0, chi))
+    mr = 5.6e-6
+    over = np.array([1e-3, 2 * math.sqrt(100 * mr) * 1.01])
+    np.testing.assert_array_equal(an.spring_dashpot_underdamped(100.0, over, mr), [True, False])
+    assert np.isnan(an.spring_dashpot_restitution(100.0, over, mr)[1])
+    with pytest.raises(ValueError):  # invalid parameters still raise
+        an.restitution(-1.0, 1.0, 0.3)

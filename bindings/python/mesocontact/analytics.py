@@ -1,7 +1,11 @@
 """Closed forms of chapter 3, element-wise over numpy arrays (see mesocontact._core.analytics).
 
 eta = (kp-k1)/k1, beta = kc/k1, chi = v_i/v_p (eq. 3.26). Each form is exact for
-gamma0 = 0 and fa = 0 inside its stated domain; outside it a ValueError says why.
+gamma0 = 0 and fa = 0 inside its stated domain. As in scipy.special, elements outside it are
+NaN (scalars too), and a predicate says where each form is defined: sticks (stick_overlap,
+stick_overlap_thesis), has_chi_c (chi_c1, chi_c2), has_beta_star (beta_star),
+spring_dashpot_underdamped (spring_dashpot_contact_time, spring_dashpot_restitution).
+Invalid parameters (negative stiffnesses, a bad interpolation name) raise ValueError.
 """
 from ._core import analytics as _a
 
@@ -9,6 +13,9 @@ unloading_ratio = _a.unloading_ratio
 restitution_squared = _a.restitution_squared
 restitution = _a.restitution
 sticks = _a.sticks
+has_chi_c = _a.has_chi_c
+has_beta_star = _a.has_beta_star
+spring_dashpot_underdamped = _a.spring_dashpot_underdamped
 beta_star = _a.beta_star
 chi_c1 = _a.chi_c1
 chi_c2 = _a.chi_c2

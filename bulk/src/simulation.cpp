@@ -94,7 +94,7 @@ std::unique_ptr<detail::Engine> make_engine(const Config& c, const Particles& p,
 }
 
 constexpr char kMagic[8] = {'M', 'E', 'S', 'O', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: a CRC-32 checksum at the end
 
 struct File {
   std::FILE* f;
@@ -164,7 +164,7 @@ void Simulation::write_snapshot(const std::string& path) const {
     File f(tmp, "wb");
     const char magic[8] = {'M', 'E', 'S', 'O', 'S', 'N', 'A', 'P'};
     std::fwrite(magic, 1, 8, f.f);
-    put(f.f, std::uint32_t{1});
+    put(f.f, std::uint32_t{2});  // 2: a CRC-32 checksum at the end
     put(f.f, e.time);
     put(f.f, e.config.geometry.rotation_rate);
     put(f.f, static_cast<std::uint64_t>(e.p.size()));
@@ -185,6 +185,7 @@ void Simulation::write_snapshot(const std::string& path) const {
       if (std::fwrite(rec, sizeof(double), 8, f.f) != 8) throw std::runtime_error("bulk: write failed: " + path);
     }
   }
+  detail::append_checksum(tmp);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("bulk: cannot write " + path);
 }
 
@@ -195,7 +196,8 @@ cg::Snapshot cg::read_snapshot(const std::string& path) {
     throw std::invalid_argument("bulk: " + path + " is not a mesocontact snapshot");
   std::uint32_t version = 0;
   get(f.f, version);
-  if (version != 1) throw std::invalid_argument("bulk: " + path + ": snapshot version " + std::to_string(version) + " is not supported");
+  if (version != 1 && version != 2)
+    throw std::invalid_argument("bulk: " + path + ": snapshot version " + std::to_string(version) + " is not supported");
   Snapshot s;
   double omega = 0;
   std::uint64_t n = 0, nc = 0;
@@ -203,10 +205,12 @@ cg::Snapshot cg::read_snapshot(const std::string& path) {
   // refuse counts the file cannot hold before allocating
   std::fseek(f.f, 0, SEEK_END);
   const auto size = static_cast<std::uint64_t>(std::ftell(f.f));
-  const std::uint64_t need = 44 + n * 93 + nc * 80;
-  if (n > size || nc > size || need != size)
+  const std::uint64_t trailer = version >= 2 ? 4 : 0;
+  if (n > size || nc > size || 44 + n * 93 + nc * 80 + trailer != size)
     throw std::invalid_argument("bulk: " + path + " claims " + std::to_string(n) + " particles and " + std::to_string(nc) +
-                                " contacts (" + std::to_string(need) + " bytes) but holds " + std::to_string(size) + " bytes");
+                                " contacts (" + std::to_string(44 + n * 93 + nc * 80 + trailer) + " bytes) but holds " +
+                                std::to_string(size) + " bytes");
+  if (version >= 2) detail::verified(path, "snapshot");
   std::fseek(f.f, 44, SEEK_SET);
   for (std::uint64_t i = 0; i < n; ++i) {
     double rec[11];
@@ -289,10 +293,22 @@ void Simulation::save(const std::string& path) const {
     e.save(f.f);
     if (std::fflush(f.f) != 0) throw std::runtime_error("bulk: write failed: " + path);
   }
+  detail::append_checksum(tmp);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("bulk: cannot write " + path);
 }
 
 Simulation Simulation::load(const std::string& path, int threads) {
+  {
+    File probe(path, "rb");  // FileNotFound-style message first
+    char magic[8];
+    if (std::fread(magic, 1, 8, probe.f) != 8 || std::memcmp(magic, kMagic, 8) != 0)
+      throw std::runtime_error("bulk: " + path + " is not a mesocontact checkpoint");
+    std::uint32_t version = 0;
+    get(probe.f, version);
+    if (version != kVersion)
+      throw std::runtime_error("bulk: checkpoint " + path + " was written by another version of mesocontact");
+  }
+  detail::verified(path, "checkpoint");
   File f(path, "rb");
   char magic[8];
   if (std::fread(magic, 1, 8, f.f) != 8 || std::memcmp(magic, kMagic, 8) != 0)

@@ -133,3 +133,43 @@ def test_any_array_layout_gives_the_same_particles():
         assert s.energies()["kinetic"] == ref.energies()["kinetic"]
         assert s.shortest_contact_time == ref.shortest_contact_time
         np.testing.assert_array_equal(s.radii, ref.radii)
+
+
+def _flip(path, offset):
+    data = bytearray(open(path, "rb").read())
+    data[offset] ^= 0x10
+    open(path, "wb").write(bytes(data))
+
+
+def test_corrupt_files_are_refused(tmp_path):
+    from mesocontact import cg
+
+    s = two_spheres()
+    s.step(25)
+    snap, ckpt = str(tmp_path / "s.bin"), str(tmp_path / "c.bin")
+    s.write_snapshot(snap)
+    s.save(ckpt)
+    good_snap, good_ckpt = open(snap, "rb").read(), open(ckpt, "rb").read()
+    bulk.read_snapshot(snap)
+    bulk.Simulation.load(ckpt)
+    # a flipped bit in the middle of the particle data or of the checkpoint's state
+    _flip(snap, 60)
+    with pytest.raises(ValueError, match="CRC-32"):
+        bulk.read_snapshot(snap)
+    with pytest.raises(RuntimeError, match="CRC-32"):
+        cg.sums(snap, cg.Options(coordinates="xyz", kernel="lucy", width=1e-3, axes=((-0.01, 0.01, 2),) * 3))
+    _flip(ckpt, len(good_ckpt) // 2)
+    with pytest.raises(RuntimeError, match="CRC-32"):
+        bulk.Simulation.load(ckpt)
+    # a header that claims more particles than the file holds: refused with both numbers, nothing allocated
+    data = bytearray(good_snap)
+    data[28:36] = np.array([10 ** 15], "<u8").tobytes()
+    open(snap, "wb").write(bytes(data))
+    with pytest.raises(ValueError, match=r"claims 1000000000000000 particles .* holds %d bytes" % len(data)):
+        bulk.read_snapshot(snap)
+    # truncated
+    open(snap, "wb").write(good_snap[:-10])
+    with pytest.raises(ValueError, match="claims"):
+        bulk.read_snapshot(snap)
+    with pytest.raises(FileNotFoundError):
+        bulk.read_snapshot(str(tmp_path / "missing.bin"))

@@ -30,20 +30,30 @@ def read_snapshot(path):
     """A snapshot written by Simulation.write_snapshot / run(): a dict with time, rotation_rate,
     particles (structured array: position, velocity, spin, radius, density, kind, id) and contacts
     (first, second, force on first, branch vector first->second, overlap, normal_force; walls as
-    second = -1 floor, -2 inner cylinder, -3 outer cylinder). Layout: bulk/README.md."""
+    second = -1 floor, -2 inner cylinder, -3 outer cylinder). Layout: bulk/README.md.
+
+    A header whose counts the file cannot hold, or (version 2) a CRC-32 that does not match, is
+    refused with ValueError before anything is allocated; a missing file raises FileNotFoundError.
+    """
+    import zlib
+
     with open(path, "rb") as f:
-        head = f.read(8 + 4 + 8 + 8 + 8 + 8)
-        if len(head) < 44 or head[:8] != b"MESOSNAP":
-            raise ValueError(f"{path} is not a mesocontact snapshot")
-        version = int(np.frombuffer(head[8:12], "<u4")[0])
-        if version != 1:
-            raise ValueError(f"{path}: snapshot version {version} is not supported")
-        t, omega = np.frombuffer(head[12:28], "<f8")
-        n, nc = np.frombuffer(head[28:44], "<u8")
-        particles = np.fromfile(f, dtype=_PARTICLE, count=int(n))
-        contacts = np.fromfile(f, dtype=_CONTACT, count=int(nc))
-    if len(particles) != n or len(contacts) != nc:
-        raise ValueError(f"{path} is truncated")
+        data = f.read()
+    if len(data) < 44 or data[:8] != b"MESOSNAP":
+        raise ValueError(f"{path} is not a mesocontact snapshot")
+    version = int(np.frombuffer(data[8:12], "<u4")[0])
+    if version not in (1, 2):
+        raise ValueError(f"{path}: snapshot version {version} is not supported")
+    t, omega = np.frombuffer(data[12:28], "<f8")
+    n, nc = (int(x) for x in np.frombuffer(data[28:44], "<u8"))
+    trailer = 4 if version >= 2 else 0
+    need = 44 + n * _PARTICLE.itemsize + nc * _CONTACT.itemsize + trailer
+    if need != len(data):
+        raise ValueError(f"{path} claims {n} particles and {nc} contacts ({need} bytes) but holds {len(data)} bytes")
+    if version >= 2 and zlib.crc32(data[:-4]) != int(np.frombuffer(data[-4:], "<u4")[0]):
+        raise ValueError(f"{path} is corrupt: its CRC-32 checksum does not match")
+    particles = np.frombuffer(data, dtype=_PARTICLE, count=n, offset=44).copy()
+    contacts = np.frombuffer(data, dtype=_CONTACT, count=nc, offset=44 + n * _PARTICLE.itemsize).copy()
     return {"time": float(t), "rotation_rate": float(omega), "particles": particles, "contacts": contacts}
 
 

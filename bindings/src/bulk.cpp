@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "interrupt.hpp"
 #include "mesocontact/bulk/ring_shear.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 
@@ -194,13 +195,19 @@ engine's (spatially sorted) order; `ids` maps them to the input order.)doc")
            }, "setup"_a, "threads"_a = 0, "The preset's filling (not yet settled), rotating at the preset's Omega.")
       .def_static("load", &Simulation::load, "path"_a, "threads"_a = -1, "Continue from a checkpoint (bit-identically).")
       .def("step", [](Simulation& s, long n) {
-             py::gil_scoped_release r;
-             s.step(n);
-           }, "n"_a = 1)
+             s.clear_stop();
+             if (n < 1000) {
+               py::gil_scoped_release r;
+               return s.step(n);
+             }
+             mesocontact::bindings::interruptible([&] { s.step(n); }, [&] { s.request_stop(); });  // Ctrl-C: KeyboardInterrupt
+             s.clear_stop();
+           }, "n"_a = 1, "Advance n steps; Ctrl-C stops after the current step (KeyboardInterrupt), the state stays consistent.")
       .def("run_until", [](Simulation& s, double t) {
-             py::gil_scoped_release r;
-             s.run_until(t);
-           }, "t"_a)
+             s.clear_stop();
+             mesocontact::bindings::interruptible([&] { s.run_until(t); }, [&] { s.request_stop(); });
+             s.clear_stop();
+           }, "t"_a, "Advance to time t [s]; Ctrl-C stops after the current step (KeyboardInterrupt).")
       .def_property_readonly("time", &Simulation::time)
       .def_property_readonly("steps", &Simulation::steps)
       .def_property_readonly("dt", [](const Simulation& s) { return s.config().time_step; })

@@ -6,14 +6,17 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <cmath>
 #include <sstream>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <type_traits>
 #include <string>
 #include <vector>
 
+#include "interrupt.hpp"
 #include "law.hpp"
 #include "mesocontact/analytics/closed_forms.hpp"
 #include "mesocontact/collision/collision.hpp"
@@ -56,8 +59,9 @@ collision::Method method_of(const std::string& name) {
 }
 
 collision::Options options_of(const std::string& method, double rtol, double atol, std::optional<double> dt,
-                              double phase, bool record) {
+                              double phase, bool record, long max_steps) {
   collision::Options o;
+  o.max_steps = max_steps;
   o.method = method_of(method);
   o.rtol = rtol;
   o.atol = atol;
@@ -418,40 +422,54 @@ eta = (kp-k1)/k1 (plasticity), beta = kc/k1 (adhesivity), eq. 3.26.)doc")
       });
 
   m.def("collide", [](const Law& l, const Pair& p, double v, const std::string& method, double rtol, double atol,
-                      std::optional<double> dt, double phase, bool record) {
-          const auto o = options_of(method, rtol, atol, dt, phase, record);
+                      std::optional<double> dt, double phase, bool record, long max_steps) {
+          auto o = options_of(method, rtol, atol, dt, phase, record, max_steps);
           const Model mod = l.model(p);
-          return std::visit([&](const auto& x) { return collision::collide(x, p, v, o); }, mod);
+          auto run = [&] { return std::visit([&](const auto& x) { return collision::collide(x, p, v, o); }, mod); };
+          // Only a long Verlet collision (over 1e5 steps per oscillation) runs where Ctrl-C can stop
+          // it: the worker thread would cost more than a whole exact or CVODE collision.
+          const double k = std::visit([](const auto& x) { return x.elastic().softest_stiffness(); }, mod);
+          if (o.method != collision::Method::verlet || 2 * std::numbers::pi * std::sqrt(p.reduced_mass / k) < 1e5 * o.dt)
+            return run();
+          std::atomic<bool> cancel{false};
+          o.cancel = &cancel;
+          return bindings::interruptible(run, [&] { cancel = true; });
         },
         "law"_a, "pair"_a, "v"_a, "method"_a = "cvode", "rtol"_a = 2e-13, "atol"_a = 1e-15, "dt"_a = py::none(),
-        "phase"_a = 0.0, "record"_a = false, R"doc(
+        "phase"_a = 0.0, "record"_a = false, "max_steps"_a = 100'000'000, R"doc(
 One head-on collision at impact velocity v [m/s] (relative, from infinite separation).
 
 method "cvode"  SUNDIALS CVODE with root finding at every branch switch (rtol, atol)
        "exact"  the piecewise-linear branch motion in closed form (machine precision, fastest)
        "verlet" explicit velocity Verlet with time step dt [s], as a bulk DEM steps;
-                phase in [0, 1) shifts where in a step the first force acts.
-record=True keeps the trajectory (t, delta, v, force, kinetic, potential, available).)doc");
+                phase in [0, 1) shifts where in a step the first force acts; a collision
+                expected to take more than max_steps steps (one oscillation / dt) is refused
+                with ValueError (max_steps=0: no limit), and Ctrl-C stops a long one.
+record=True keeps the trajectory (t, delta, v, force, kinetic, potential, available).
+Impact velocities below 1e-150 m/s, and for the Luding law overlaps below 1e-14 d_max^p
+(chi < ~1e-14), are refused: there the arithmetic cannot resolve the collision.)doc");
 
   m.def("sweep", [](const Law& l, const Pair& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& v,
                     unsigned threads, const std::string& method, double rtol, double atol, std::optional<double> dt,
-                    double phase) {
-          const auto o = options_of(method, rtol, atol, dt, phase, false);
+                    double phase, long max_steps) {
+          auto o = options_of(method, rtol, atol, dt, phase, false, max_steps);
           const std::vector<double> vs = velocities_of(v);
           const Model mod = l.model(p);
-          std::vector<collision::Result> r;
-          {
-            py::gil_scoped_release release;
-            r = std::visit([&](const auto& x) { return collision::sweep(x, p, std::span<const double>(vs), o, threads); },
-                           mod);
-          }
+          std::atomic<bool> cancel{false};
+          o.cancel = &cancel;
+          const auto r = bindings::interruptible(
+              [&] {
+                return std::visit([&](const auto& x) { return collision::sweep(x, p, std::span<const double>(vs), o, threads); },
+                                  mod);
+              },
+              [&] { cancel = true; });
           return sweep_result_of(vs, r);
         },
         "law"_a, "pair"_a, "v"_a, "threads"_a = 0, "method"_a = "cvode", "rtol"_a = 2e-13, "atol"_a = 1e-15,
-        "dt"_a = py::none(), "phase"_a = 0.0, R"doc(
+        "dt"_a = py::none(), "phase"_a = 0.0, "max_steps"_a = 100'000'000, R"doc(
 Collisions at every impact velocity of the array v [m/s] on `threads` threads
 (0: all cores). Returns a SweepResult of numpy arrays in input order, identical
-for any thread count.)doc");
+for any thread count. Ctrl-C stops it (KeyboardInterrupt); max_steps as in collide.)doc");
 
   py::class_<SweepResult>(m, "SweepResult", "Sweep outcome: numpy arrays, one entry per impact velocity.")
       .def_readonly("v", &SweepResult::v, "impact velocities [m/s]")

@@ -2,6 +2,7 @@
 // (formats documented in bulk/README.md), and the LAMMPS data reader.
 #include "mesocontact/bulk/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -119,7 +120,13 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void Simulation::step(long count) {
   if (count < 0) throw std::invalid_argument("bulk: step count must be >= 0");
-  impl_->engine->step(count);
+  auto& e = *impl_->engine;
+  // in chunks, so that request_stop() (a signal, Ctrl-C from Python) ends a long call
+  for (long done = 0; done < count && !e.stop.load();) {
+    const long n = std::min(count - done, 1000L);
+    e.step(n);
+    done += n;
+  }
 }
 void Simulation::run_until(double t_end) {
   if (!std::isfinite(t_end)) throw std::invalid_argument("bulk: run_until needs a finite end time");
@@ -128,6 +135,7 @@ void Simulation::run_until(double t_end) {
   while (e.time + 0.5 * dt < t_end && !e.stop.load()) e.step(1);
 }
 void Simulation::request_stop() { impl_->engine->stop.store(true); }
+void Simulation::clear_stop() { impl_->engine->stop.store(false); }
 bool Simulation::stop_requested() const { return impl_->engine->stop.load(); }
 double Simulation::time() const { return impl_->engine->time; }
 long Simulation::steps() const { return impl_->engine->steps; }

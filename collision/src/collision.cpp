@@ -156,8 +156,13 @@ void check_resolution(const Model& model, double v_inf, const Scales& sc) {
   }
 }
 
+void check_cancel(const std::atomic<bool>* cancel) {
+  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+}
+
 template <class Model, class Advance>
-Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Advance&& advance) {
+Result drive(const Model& model, const Pair& pair, double v_inf, bool record, const std::atomic<bool>* cancel,
+             Advance&& advance) {
   using Phase = typename Model::Phase;
   check_velocity(v_inf);
   const Scales sc = scales_of(model, pair, v_inf);
@@ -177,6 +182,7 @@ Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Ad
   if (s.phase == Phase::in_contact) tally.contact_started(r, 0.0, v);
   const double force_scale = sc.time * sc.time / (pair.reduced_mass * sc.length);
   for (int guard = 0; guard < 100000; ++guard) {
+    check_cancel(cancel);
     // The branch, its switches, and the driver's own roots, in priority order.
     const contact::Line line = model.line(s);
     const contact::Switches sw = model.switches(s);
@@ -233,7 +239,8 @@ Result drive(const Model& model, const Pair& pair, double v_inf, bool record, Ad
 }
 
 template <class Model>
-Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double dt, double phase, bool record) {
+Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double dt, double phase, bool record,
+                      long step_limit, const std::atomic<bool>* cancel) {
   using Phase = typename Model::Phase;
   check_velocity(v_inf);
   if (!std::isfinite(dt) || !(dt > 0.0))
@@ -262,8 +269,14 @@ Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double
   push();
   const Scales sc = scales_of(model, pair, v_inf);
   check_resolution(model, v_inf, sc);
-  const long max_steps = static_cast<long>(std::ceil(2e4 * 2 * std::numbers::pi * sc.time / dt)) + 1000000;
+  const double expected = 2 * std::numbers::pi * sc.time / dt;  // one oscillation of the softest branch
+  if (step_limit > 0 && expected > static_cast<double>(step_limit))
+    throw std::invalid_argument("collide(method=verlet): dt = " + num(dt) + " s needs about " + num(expected) +
+                                " steps for one oscillation, beyond max_steps = " + num(static_cast<double>(step_limit)) +
+                                "; pass a larger max_steps (0: no limit) to run it anyway");
+  const long max_steps = static_cast<long>(std::ceil(2e4 * expected)) + 1000000;
   for (long step = 0; step < max_steps; ++step) {
+    if ((step & 0xFFFF) == 0) check_cancel(cancel);
     const double d_old = d, v_old = v;
     const Phase phase_old = s.phase;
     const double v_half = v - 0.5 * dt * f / m;
@@ -313,19 +326,21 @@ Result collide(const Model& model, const Pair& pair, double impact_velocity, con
         throw std::invalid_argument("collide(method=cvode): rtol = " + num(o.rtol) + " must be in [1e-15, 1) and atol = " +
                                     num(o.atol) + " in (0, 1) (atol is on the scaled overlap and velocity)");
       const detail::CvodeSettings cs{o.rtol, o.atol};
-      return drive(model, pair, impact_velocity, o.record,
+      return drive(model, pair, impact_velocity, o.record, o.cancel,
                    [&](const Segment& seg, double t0, double d0, double v0, bool restart, detail::Recorder* rec) {
                      return detail::advance_cvode(seg, t0, d0, v0, restart, cs, rec);
                    });
     }
     case Method::exact: {
       if (o.samples_per_branch < 1) throw std::invalid_argument("collide(method=exact): samples_per_branch must be >= 1");
-      return drive(model, pair, impact_velocity, o.record,
+      return drive(model, pair, impact_velocity, o.record, o.cancel,
                    [&](const Segment& seg, double t0, double d0, double v0, bool, detail::Recorder* rec) {
                      return detail::advance_exact(seg, t0, d0, v0, rec, o.samples_per_branch);
                    });
     }
-    case Method::verlet: return collide_verlet(model, pair, impact_velocity, o.dt, o.phase, o.record);
+    case Method::verlet:
+      if (o.max_steps < 0) throw std::invalid_argument("collide(method=verlet): max_steps must be >= 0 (0: no limit)");
+      return collide_verlet(model, pair, impact_velocity, o.dt, o.phase, o.record, o.max_steps, o.cancel);
   }
   throw std::invalid_argument("collide: unknown method");
 }

@@ -196,3 +196,56 @@ def test_closed_forms_give_nan_outside_their_domain_element_wise():
     assert np.isnan(an.spring_dashpot_restitution(100.0, over, mr)[1])
     with pytest.raises(ValueError):  # invalid parameters still raise
         an.restitution(-1.0, 1.0, 0.3)
+
+
+class _Interrupted(Exception):
+    pass
+
+
+@pytest.mark.parametrize("what", ["verlet", "sweep", "step"])
+def test_long_calls_stop_on_a_signal(what):
+    # Ctrl-C arrives as a Python signal handler's exception (KeyboardInterrupt for SIGINT); here a
+    # SIGUSR1 handler raises _Interrupted so that a late signal cannot stop the test run itself.
+    import os
+    import signal
+    import threading
+    import time
+
+    from mesocontact import bulk
+
+    law = mc.Luding(k1=1e2, kp=5e2, kc=1e2, phi_f=0.05)
+    pair = mc.Pair(radius=1.1e-3, density=2000.0)
+    calls = {  # each would run for minutes
+        "verlet": lambda: mc.collide(law, pair, 0.1, method="verlet", dt=1e-11, max_steps=0),
+        "sweep": lambda: mc.sweep(law, pair, np.full(100000, 0.1), method="cvode", threads=1),
+        "step": lambda: bulk.Simulation.from_preset(bulk.preset("ci"), 1).step(10 ** 8),
+    }
+
+    def handler(signum, frame):
+        raise _Interrupted()
+
+    old = signal.signal(signal.SIGUSR1, handler)
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGUSR1))
+    try:
+        timer.start()
+        t0 = time.perf_counter()
+        with pytest.raises(_Interrupted):
+            calls[what]()
+        assert time.perf_counter() - t0 < 10.0
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGUSR1, old)
+
+
+def test_verlet_refuses_more_steps_than_its_limit():
+    law = mc.Luding(k1=1e2, kp=5e2, kc=1e2, phi_f=0.05)
+    pair = mc.Pair(radius=1.1e-3, density=2000.0)
+    with pytest.raises(ValueError, match="max_steps"):
+        mc.collide(law, pair, 0.1, method="verlet", dt=1e-15)
+    with pytest.raises(ValueError, match="max_steps"):
+        mc.sweep(law, pair, [0.1], method="verlet", dt=1e-15)
+    # a limit of its own: the default step runs, a tighter limit refuses it
+    dt = law.time_step(pair)
+    assert mc.collide(law, pair, 0.1, method="verlet", dt=dt).e > 0
+    with pytest.raises(ValueError, match="max_steps = 10"):
+        mc.collide(law, pair, 0.1, method="verlet", dt=dt, max_steps=10)

@@ -118,7 +118,8 @@ class Simulation {
   void step(long count = 1);
   // Advance until time() >= t_end or stop() was called (SIGINT/SIGTERM handlers call it).
   void run_until(double t_end);
-  void request_stop();
+  void request_stop();  // step() and run_until() return after the current step
+  void clear_stop();
   [[nodiscard]] bool stop_requested() const;
 
   [[nodiscard]] double time() const;

@@ -23,8 +23,10 @@
 // turning point, whose overlap is reported as delta_stick. With reversible or
 // jump-in non-contact adhesion a pair that turns back in the attractive range
 // (d_a < d < 0) is stuck as well (delta_stick < 0).
+#include <atomic>
 #include <cstddef>
 #include <functional>
+#include <stdexcept>
 #include <span>
 #include <vector>
 
@@ -69,6 +71,17 @@ struct Options {
   double phase = 0;     // verlet: start phase*dt of free flight before the first force acts, in [0, 1)
   bool record = false;  // keep the trajectory
   int samples_per_branch = 64;  // exact: trajectory samples per branch segment
+  // verlet: refuse a collision expected to take more steps than this (about one oscillation of
+  // the softest branch, 2 pi sqrt(m_r/k), divided by dt); 0: no limit
+  long max_steps = 100'000'000;
+  // set from another thread to stop a collision or a sweep: it then throws Cancelled (checked at
+  // every branch switch, every 65536 Verlet steps and before each collision of a sweep)
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// Thrown when Options::cancel was set.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("collide: cancelled") {}
 };
 
 template <class Model>

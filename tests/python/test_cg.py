@@ -204,3 +204,29 @@ def test_steady_start_finds_where_the_band_stops_moving():
     assert min(drifting) >= len(t) - 3  # a drift is seen in every window longer than three blocks
     # an unresolved band (errors above half the width) is never steady
     assert cg.steady_start(t, 80e-3 + 0 * t, np.full(t.size, 5e-3), 7e-3 + 0 * t, err) is None
+
+
+def test_plots_take_an_ax_and_keep_the_callers_backend(ci_run):
+    # library plots never switch the backend (that breaks inline plots in Jupyter)
+    import subprocess
+    import sys
+
+    code = f"""
+import matplotlib
+matplotlib.use("svg")
+import matplotlib.pyplot as plt
+import numpy as np
+from mesocontact import bulk, cg, figures
+fig, axs = plt.subplots(1, 4)
+ds = cg.coarse_grain({ci_run!r}, width="0.5d", quiet=True)
+assert cg.plot_field(ds, "pressure", ax=axs[0]) is axs[0]
+r, om = bulk.angular_velocity_profile(cg.snapshots_of({ci_run!r})[-3:], np.linspace(0.05, 0.11, 13))
+assert bulk.plot_profile(r, om, 0.085, ax=axs[1]) is axs[1]
+assert bulk.plot_snapshot(bulk.read_snapshot(cg.snapshots_of({ci_run!r})[-1]), axes=axs[2:]) == tuple(axs[2:])
+assert matplotlib.get_backend() == "svg", matplotlib.get_backend()
+print("ok")
+"""
+    env = dict(os.environ)
+    env.pop("MPLBACKEND", None)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr

@@ -93,15 +93,29 @@ def angular_velocity_profile(snapshots, r_edges, z_range=None):
     return opts.grid()["r"], cg.derive(total, opts)["omega"]
 
 
-def plot_profile(r, omega, split_radius, path, title=""):
-    """A PNG of omega(r) with the split marked and an erf fit (eq. 2.1) when SciPy is there."""
-    import matplotlib
-    matplotlib.use("Agg")
+def plot_profile(r, omega, split_radius, path=None, title="", ax=None):
+    """omega(r) with the split marked and an erf fit (eq. 2.1).
+
+    Parameters
+    ----------
+    r, omega : array_like
+        Radii [m] and scaled angular velocity [-].
+    split_radius : float
+        R_s [m].
+    path : str, optional
+        Also save the figure there (PNG).
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Axes
+    """
     import matplotlib.pyplot as plt
 
     r, omega = np.asarray(r), np.asarray(omega)
     ok = np.isfinite(omega)
-    fig, ax = plt.subplots(figsize=(6, 4))
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 4))
     ax.plot(r[ok] * 1e3, omega[ok], "ko", ms=4, label="DEM, all heights")
     try:
         from .cg import erf_profile, fit_profile
@@ -116,9 +130,10 @@ def plot_profile(r, omega, split_radius, path, title=""):
     ax.set_ylabel("omega = <v_phi> / (r Omega)")
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    if path is not None:
+        ax.figure.tight_layout()
+        ax.figure.savefig(path, dpi=110)
+    return ax
 
 
 def main(argv=None):
@@ -140,19 +155,36 @@ def main(argv=None):
     setup = preset(a.preset)
     out = a.out or f"ringshear-{a.preset}"
     s = run(setup, out, run_time=a.time, threads=a.threads, vtk=not a.no_vtk, resume=a.resume, quiet=a.quiet)
-    plot_profile(s["r"], s["omega"], setup.geometry.split_radius, os.path.join(out, "profile.png"),
-                 f"preset {a.preset}: scaled angular velocity, second half of the shearing")
+    import matplotlib
+    matplotlib.use("Agg")  # the command line draws to files
+    import matplotlib.pyplot as plt
+
+    ax = plot_profile(s["r"], s["omega"], setup.geometry.split_radius, os.path.join(out, "profile.png"),
+                      f"preset {a.preset}: scaled angular velocity, second half of the shearing")
+    plt.close(ax.figure)
     print(f"{'stopped' if s['interrupted'] else 'done'}: t = {s['simulated_time']:.4g} s, {s['steps']} steps, "
           f"{s['particle_steps_per_second']:.3g} particle-steps/s; {out}/profile.png, {out}/profile.csv, "
           f"checkpoint {s['checkpoint']}")
     return 130 if s["interrupted"] else 0
 
 
-def plot_snapshot(snapshot, path, title=""):
+def plot_snapshot(snapshot, path=None, title="", axes=None):
     """Top view (x, y) and the (r, z) cross-section of a snapshot, coloured by the scaled
-    angular velocity v_phi/(r Omega) of each particle (glued particles grey)."""
-    import matplotlib
-    matplotlib.use("Agg")
+    angular velocity v_phi/(r Omega) of each particle (glued particles grey).
+
+    Parameters
+    ----------
+    snapshot : dict
+        From read_snapshot.
+    path : str, optional
+        Also save the figure there (PNG).
+    axes : (Axes, Axes), optional
+        Where to draw the top view and the section.
+
+    Returns
+    -------
+    (Axes, Axes)
+    """
     import matplotlib.pyplot as plt
 
     p = snapshot["particles"]
@@ -161,7 +193,10 @@ def plot_snapshot(snapshot, path, title=""):
     om = snapshot["rotation_rate"] or 1.0
     w = (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0]) / r ** 2 / om
     mobile = p["kind"] == 0
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1, 1.3]})
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1, 1.3]})
+    a, b = axes
+    fig = a.figure
     s = (p["radius"] / p["radius"].max()) ** 2 * 6
     a.scatter(x[~mobile, 0] * 1e3, x[~mobile, 1] * 1e3, s=s[~mobile], c="0.7")
     sc = a.scatter(x[mobile, 0] * 1e3, x[mobile, 1] * 1e3, s=s[mobile], c=w[mobile], cmap="viridis", vmin=0, vmax=1)
@@ -174,5 +209,6 @@ def plot_snapshot(snapshot, path, title=""):
     b.set_title("all azimuths: r-z section", fontsize=9)
     fig.colorbar(sc, ax=[a, b], label="v_phi / (r Omega)")
     fig.suptitle(title or f"t = {snapshot['time']:.3f} s", fontsize=10)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return a, b

@@ -113,9 +113,7 @@ def run_sweep(cfg, out=None, plot=None, quiet=False):
             row += [d[k][i] for k in cols[(2 if has_vp else 1):]]
             w.writerow([int(x) if isinstance(x, (np.bool_, bool)) else x for x in row])
     if plot:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # main() set the non-interactive backend
 
         fig, ax = plt.subplots(figsize=(6, 4))
         x = chi if has_vp else d["v"]
@@ -189,6 +187,11 @@ def _ringshear(args):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
+    try:  # the command line draws to files: a non-interactive backend, set before pyplot is imported
+        import matplotlib
+        matplotlib.use("Agg")
+    except ImportError:
+        pass
     if argv[:1] in (["ringshear"], ["cg"]):  # their own parsers (bulk.main, cg.main), flags passed through
         try:
             if argv[0] == "ringshear":

@@ -54,9 +54,7 @@ class _Figure:
     """Collects the curves of one figure for the CSV and the differences for the summary."""
 
     def __init__(self, name, out):
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # the backend is the caller's (the command line sets Agg)
 
         self.plt = plt
         self.name = name

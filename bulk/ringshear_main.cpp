@@ -8,12 +8,13 @@
 #include <string>
 
 #include "mesocontact/bulk/ring_shear.hpp"
+#include "mesocontact/version.hpp"
 
 namespace {
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: mesocontact-ringshear [--preset ci|demo|thesis|quarter] [--out DIR] [--time SECONDS]\n"
-               "                             [--threads N] [--resume CHECKPOINT] [--no-vtk] [--quiet] [--list]\n"
+               "                             [--threads N] [--resume CHECKPOINT] [--no-vtk] [--quiet] [--list] [--version]\n"
                "Settles the preset's filling, then shears it; writes DIR/snapshots/*.bin, DIR/vtk/*.vtu,\n"
                "DIR/profile.csv and DIR/checkpoint.bin (also on SIGINT/SIGTERM; continue with --resume).\n");
 }
@@ -40,6 +41,9 @@ int main(int argc, char** argv) {
       else if (a == "--quiet") o.quiet = true;
       else if (a == "--list") {
         for (const auto& n : preset_names()) std::printf("%s: %s\n\n", n.c_str(), preset(n).why.c_str());
+        return 0;
+      } else if (a == "--version") {
+        std::printf("mesocontact %s\n", mesocontact::version);
         return 0;
       } else if (a == "--help" || a == "-h") {
         usage(stdout);

@@ -20,6 +20,7 @@
 #include "law.hpp"
 #include "mesocontact/analytics/closed_forms.hpp"
 #include "mesocontact/collision/collision.hpp"
+#include "mesocontact/version.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -557,5 +558,5 @@ d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). NaN where the pair does not stick (st
 
   bind_bulk(m);
   bind_cg(m);
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = mesocontact::version;
 }

@@ -83,3 +83,19 @@ def test_figures_subset(tmp_path):
     diffs = _rows(tmp_path / "differences.csv")
     assert max(float(d["max_abs_difference"]) for d in diffs if d["method"] == "exact") < 1e-12
     assert max(float(d["max_abs_difference"]) for d in diffs if d["method"] == "cvode") < 1e-9
+
+
+def test_one_version_everywhere(capsys):
+    import re
+    import subprocess
+
+    import mesocontact
+
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0 and capsys.readouterr().out.strip() == f"mesocontact {mesocontact.__version__}"
+    build = os.path.dirname(os.path.dirname(os.path.dirname(mesocontact.__file__)))
+    cxx = subprocess.run([os.path.join(build, "mesocontact-ringshear"), "--version"], capture_output=True, text=True)
+    assert cxx.returncode == 0 and cxx.stdout.strip() == f"mesocontact {mesocontact.__version__}"
+    top = open(os.path.join(os.path.dirname(__file__), "..", "..", "CMakeLists.txt")).read()
+    assert re.search(r"project\(mesocontact VERSION ([0-9.]+)", top).group(1) == mesocontact.__version__

@@ -209,6 +209,9 @@ def main(argv=None):
             return 1
     ap = argparse.ArgumentParser(prog="mesocontact", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
+    from . import __version__
+
+    ap.add_argument("--version", action="version", version=f"mesocontact {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
     f = sub.add_parser("figures", help="the chapter-3 figures with closed forms overlaid (PNG + CSV)")
     f.add_argument("--out", default="figures", help="output folder (default: figures)")

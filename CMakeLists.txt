@@ -38,12 +38,24 @@ add_library(mesocontact_sundials INTERFACE)
 target_include_directories(mesocontact_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(mesocontact_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_FIXEDPOINT_LIB}
   ${SUNDIALS_LINSOLDENSE_LIB} ${SUNDIALS_MATRIXDENSE_LIB})
+set_target_properties(mesocontact_sundials PROPERTIES EXPORT_NAME sundials)
+install(TARGETS mesocontact_sundials EXPORT mesocontact-targets)
 
 add_subdirectory(contact)
 add_subdirectory(analytics)
 add_subdirectory(collision)
 add_subdirectory(bulk)
 add_subdirectory(bindings)
+
+# find_package(mesocontact) after cmake --install: the targets mesocontact::contact, ::collision,
+# ::analytics and ::bulk, with their Debian dependencies found again by the config file.
+include(CMakePackageConfigHelpers)
+install(EXPORT mesocontact-targets NAMESPACE mesocontact:: DESTINATION lib/cmake/mesocontact)
+configure_package_config_file(cmake/mesocontact-config.cmake.in ${PROJECT_BINARY_DIR}/mesocontact-config.cmake
+  INSTALL_DESTINATION lib/cmake/mesocontact)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/mesocontact-config-version.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/mesocontact-config.cmake ${PROJECT_BINARY_DIR}/mesocontact-config-version.cmake
+  DESTINATION lib/cmake/mesocontact)
 
 if(MESOCONTACT_TESTS)
   enable_testing()

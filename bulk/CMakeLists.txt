@@ -7,7 +7,7 @@ target_include_directories(mesocontact_bulk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # libeigen3-dev: tensors and eigen-decompositions of the coarse-grained fields
 target_link_libraries(mesocontact_bulk PUBLIC mesocontact::contact PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
-set_target_properties(mesocontact_bulk PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(mesocontact_bulk PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME bulk)
 # sqrt without the errno branch (results unchanged: no input here is negative or NaN by design).
 target_compile_options(mesocontact_bulk PRIVATE -fno-math-errno)
 
@@ -16,4 +16,5 @@ add_executable(mesocontact-ringshear ringshear_main.cpp)
 target_link_libraries(mesocontact-ringshear PRIVATE mesocontact::bulk)
 set_target_properties(mesocontact-ringshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(DIRECTORY include/ DESTINATION include)
-install(TARGETS mesocontact_bulk mesocontact-ringshear)
+install(TARGETS mesocontact_bulk EXPORT mesocontact-targets)
+install(TARGETS mesocontact-ringshear)

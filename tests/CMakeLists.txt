@@ -36,3 +36,13 @@ target_link_libraries(test_cg PRIVATE mesocontact::bulk)
 add_test(NAME test_cg COMMAND test_cg --log_level=message)
 add_executable(bench_cg bench/bench_cg.cpp)
 target_link_libraries(bench_cg PRIVATE mesocontact::bulk)
+
+# find_package(mesocontact) works after cmake --install: install into a folder of the build tree,
+# then configure, build and run tests/consumer (a user's own project) against it.
+# (Not in the sanitizer build: a plain consumer cannot link instrumented libraries.)
+set(_prefix ${CMAKE_BINARY_DIR}/consumer-install)
+if(NOT MESOCONTACT_SANITIZE)
+add_test(NAME consumer_project COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${_prefix}
+         -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_BINARY_DIR}/consumer-build
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+endif()

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -77,6 +78,13 @@ std::unique_ptr<detail::Engine> make_system(const Config& c, const Particles& p,
   }
 }
 
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
 std::unique_ptr<detail::Engine> make_engine(const Config& c, const Particles& p, bool fresh) {
   validate(c, p);
   std::unique_ptr<detail::Engine> e = c.law.normal == ContactLaw::Normal::spring_dashpot
@@ -91,6 +99,18 @@ std::unique_ptr<detail::Engine> make_engine(const Config& c, const Particles& p,
       << tc / 50.0 << " s is the usual choice";
     throw std::invalid_argument(s.str());
   }
+  // Explicit damping: a velocity-proportional force is stepped stably only while gamma dt / m_r
+  // stays below 1 (beyond 2 the velocity grows each step and the run blows up).
+  double mmin = INFINITY;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::mobile)
+      mmin = std::min(mmin, 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3) * p.density[i]);
+  for (auto [gamma, what] : {std::pair{c.law.normal_viscosity, "normal"}, {c.law.tangential_viscosity, "tangential"}})
+    if (gamma > 0.0 && std::isfinite(mmin) && c.time_step * gamma > 0.5 * mmin)
+      throw std::invalid_argument("bulk: time step " + num(c.time_step) + " s with " + what + " viscosity " + num(gamma) +
+                                  " kg/s makes gamma dt / m_r = " + num(c.time_step * gamma / (0.5 * mmin)) +
+                                  " for the lightest pair (m_r = " + num(0.5 * mmin) +
+                                  " kg); explicit damping needs it below 1: reduce dt or the viscosity");
   return e;
 }
 
@@ -123,9 +143,52 @@ void Simulation::step(long count) {
   auto& e = *impl_->engine;
   // in chunks, so that request_stop() (a signal, Ctrl-C from Python) ends a long call
   for (long done = 0; done < count && !e.stop.load();) {
-    const long n = std::min(count - done, 1000L);
+    const long n = std::min(count - done, 100L);
     e.step(n);
     done += n;
+    check_health();
+  }
+}
+
+void Simulation::check_health() const {
+  const auto& e = *impl_->engine;
+  const auto& p = e.p;
+  const Geometry& g = e.config.geometry;
+  const double dt = e.config.time_step, tc = e.shortest_contact_time();
+  const std::string where = " at step " + std::to_string(e.steps) + " (t = " + num(e.time) + " s)";
+  const std::string advice = "; reduce the time step (dt = " + num(dt) + " s is t_c/" + num(tc / dt) +
+                             ") or raise the stiffness, or check the set-up's velocities";
+  const auto forces = e.forces();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 &x = p.position[i], &v = p.velocity[i], &f = forces[i];
+    const std::string who = "particle id " + std::to_string(p.id[i]);
+    if (!(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z) && std::isfinite(v.x) && std::isfinite(v.y) &&
+          std::isfinite(v.z) && std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z)))
+      throw std::runtime_error("bulk: the run blew up" + where + ": " + who + " has a non-finite position, velocity or force" +
+                               advice);
+    if (p.kind[i] != Kind::mobile) continue;
+    const double a = p.radius[i];
+    bool outside = false;
+    if (g.kind == Geometry::Kind::ring) {
+      const double r = std::hypot(x.x, x.y);
+      outside = r < g.inner_radius - a || r > g.outer_radius + a || x.z < -a;
+    } else if (g.kind == Geometry::Kind::box) {
+      outside = x.z < -a;
+    }
+    if (outside)
+      throw std::runtime_error("bulk: the run blew up" + where + ": " + who + " left the domain at (" + num(x.x) + ", " +
+                               num(x.y) + ", " + num(x.z) + ") m" + advice);
+  }
+  for (const auto& c : e.contacts()) {
+    const double a = c.second >= 0 ? std::min(p.radius[static_cast<std::size_t>(c.first)], p.radius[static_cast<std::size_t>(c.second)])
+                                   : p.radius[static_cast<std::size_t>(c.first)];
+    if (c.overlap > kMaxOverlap * a)
+      throw std::runtime_error("bulk: the run blew up" + where + ": particles id " +
+                               std::to_string(p.id[static_cast<std::size_t>(c.first)]) + " and " +
+                               (c.second >= 0 ? "id " + std::to_string(p.id[static_cast<std::size_t>(c.second)])
+                                              : std::string("wall ") + std::to_string(-c.second)) +
+                               " overlap by " + num(c.overlap) + " m, more than " + num(kMaxOverlap) +
+                               " of the smaller radius " + num(a) + " m" + advice);
   }
 }
 void Simulation::run_until(double t_end) {
@@ -165,6 +228,7 @@ void Simulation::set_rotation_rate(double omega) {
 
 // ---- snapshot: little-endian binary, layout in bulk/README.md ----
 void Simulation::write_snapshot(const std::string& path) const {
+  check_health();  // never a NaN in a snapshot
   const auto& e = *impl_->engine;
   const auto contacts = e.contacts();
   const std::string tmp = path + ".part";

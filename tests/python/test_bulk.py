@@ -173,3 +173,27 @@ def test_corrupt_files_are_refused(tmp_path):
         bulk.read_snapshot(snap)
     with pytest.raises(FileNotFoundError):
         bulk.read_snapshot(str(tmp_path / "missing.bin"))
+
+
+def test_a_blown_up_run_stops_with_a_clear_message(tmp_path):
+    # two spheres pressed to 1.9 radii of overlap on a very soft spring (t_c = 0.07 s, 7400 steps):
+    # the check finds the overlap at once, names both particles and says what to change
+    law = bulk.ContactLaw("spring_dashpot", k=1e-2, gamma_n=0.0, kt=0.0, mu=0.0)
+    a = 1.1e-3
+    x = np.array([[0.0, 0, 0], [0.1 * a, 0, 0]])
+    s = bulk.Simulation(law, bulk.Geometry("open"), 1e-5, x, np.full(2, a), gravity=(0, 0, 0))
+    with pytest.raises(RuntimeError, match=r"blew up at step 100 .* id 0 and id 1 overlap .* reduce the time step"):
+        s.step(1000)
+    with pytest.raises(RuntimeError, match="blew up"):
+        s.write_snapshot(str(tmp_path / "never.bin"))
+    assert not os.path.exists(tmp_path / "never.bin")
+    # a sound run is not stopped
+    two_spheres().step(2000)
+
+
+def test_time_step_too_long_for_the_damping_is_refused():
+    # gamma dt / m_r = 9: the explicit damping would blow the run up (speeds of 400 m/s in 100 steps)
+    law = bulk.ContactLaw("spring_dashpot", k=100.0, gamma_n=10.0, kt=0.0, mu=0.0)
+    x = np.array([[0.0, 0, 0], [3e-3, 0, 0]])
+    with pytest.raises(ValueError, match="gamma dt / m_r"):
+        bulk.Simulation(law, bulk.Geometry("open"), 1e-5, x, np.full(2, 1.1e-3), gravity=(0, 0, 0))

@@ -115,7 +115,15 @@ class Simulation {
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
 
+  // Advance count steps. Every 100 steps (and before a snapshot) the run is checked for a
+  // blow-up (check_health); a failed check throws std::runtime_error naming the particles, the
+  // step and what to change.
   void step(long count = 1);
+  // Throws std::runtime_error if a position, velocity or force is not finite, a mobile particle
+  // has left the domain (ring: r outside [R_i - a, R_o + a] or z below -a; box: z below -a), or
+  // an overlap exceeds kMaxOverlap of the smaller radius.
+  void check_health() const;
+  static constexpr double kMaxOverlap = 1.0;  // a surface reaching the other centre: nothing physical is left
   // Advance until time() >= t_end or stop() was called (SIGINT/SIGTERM handlers call it).
   void run_until(double t_end);
   void request_stop();  // step() and run_until() return after the current step

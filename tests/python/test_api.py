@@ -249,3 +249,17 @@ def test_verlet_refuses_more_steps_than_its_limit():
     assert mc.collide(law, pair, 0.1, method="verlet", dt=dt).e > 0
     with pytest.raises(ValueError, match="max_steps = 10"):
         mc.collide(law, pair, 0.1, method="verlet", dt=dt, max_steps=10)
+
+
+def test_laws_and_pairs_pickle_by_value():
+    import pickle
+
+    pair = mc.Pair(radius=(1.0e-3, 1.3e-3), density=(2000.0, 2500.0))
+    for law in (mc.Luding(k1=1e2, kp=5e2, kc=30.0, phi_f=0.04, interpolation="sqrt", fa=1e-6, non_contact="reversible"),
+                mc.LinearSpringDashpot(k=100.0, gamma=1e-3), mc.WaltonBraun(k1=100.0, k2=300.0)):
+        back = pickle.loads(pickle.dumps(law))
+        assert type(back) is type(law) and back.parameters == law.parameters
+        p2 = pickle.loads(pickle.dumps(pair))
+        assert (p2.reduced_mass, p2.reduced_radius) == (pair.reduced_mass, pair.reduced_radius)
+        v = 0.05
+        assert mc.collide(back, p2, v, method="exact").e == mc.collide(law, pair, v, method="exact").e

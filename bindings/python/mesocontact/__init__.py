@@ -37,6 +37,27 @@ __all__ = [
 ]
 
 
+def _rebuild_law(name, parameters):
+    return globals()[name](**parameters)
+
+
+def _rebuild_pair(reduced_mass, reduced_radius):
+    return Pair.from_reduced(reduced_mass, reduced_radius)
+
+
+def _register_pickling():
+    """Laws and pairs pickle by value (for multiprocessing, joblib): a law by its constructor
+    parameters, a pair by its reduced mass and radius (all a collision uses)."""
+    import copyreg
+
+    for cls in (Luding, LinearSpringDashpot, WaltonBraun):
+        copyreg.pickle(cls, lambda law: (_rebuild_law, (type(law).__name__, dict(law.parameters))))
+    copyreg.pickle(Pair, lambda p: (_rebuild_pair, (p.reduced_mass, p.reduced_radius)))
+
+
+_register_pickling()
+
+
 def replace(law, **changes):
     """A copy of `law` with some constructor arguments changed, e.g. replace(law, kc=50.0)."""
     params = dict(law.parameters)

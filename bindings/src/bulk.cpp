@@ -53,6 +53,13 @@ std::vector<Vec3> to_vectors(const py::array_t<double, py::array::c_style | py::
 // normal: a law object (mesocontact.Luding, ...: the same value collide takes) or, as a short
 // form for the two laws of the thesis's bulk runs, "spring_dashpot" / "luding" with k (k1), kp,
 // kc, phi_f and gamma_n, which build the same contact::NormalLaw.
+// "mesocontact.LinearSpringDashpot, mesocontact.WaltonBraun, ...": the registered laws.
+std::string law_classes() {
+  std::string s;
+  contact::NormalLaws::for_each([&]<class E>() { s += (s.empty() ? "mesocontact." : ", mesocontact.") + std::string(E::class_name); });
+  return s;
+}
+
 ContactLaw law_from(py::object normal, std::optional<double> k, double kp, double kc, double phi_f,
                     std::optional<double> gamma_n, std::optional<double> kt, std::optional<double> gamma_t, double mu,
                     double G_star_t) {
@@ -65,15 +72,15 @@ ContactLaw law_from(py::object normal, std::optional<double> k, double kp, doubl
     } else if (name == "luding") {
       l.normal = contact::NormalLaw::luding_law({kk, kp, kc, phi_f, contact::Luding::Interpolation::linear}, g);
     } else {
-      throw std::invalid_argument("normal must be a law (mesocontact.LinearSpringDashpot, WaltonBraun, Luding) or "
-                                  "\"spring_dashpot\" / \"luding\", got \"" + name + "\"");
+      throw std::invalid_argument("normal must be a law (" + law_classes() + ") or \"spring_dashpot\" / \"luding\", got \"" +
+                                  name + "\"");
     }
   } else {
     try {
       l.normal = normal.cast<contact::NormalLaw>();
     } catch (const py::cast_error&) {
-      throw std::invalid_argument("normal must be a law (mesocontact.LinearSpringDashpot, WaltonBraun, Luding) or a "
-                                  "name, got " + std::string(py::str(py::repr(normal))));
+      throw std::invalid_argument("normal must be a law (" + law_classes() + ") or a name, got " +
+                                  std::string(py::str(py::repr(normal))));
     }
     if (k || gamma_n || kp != 0.0 || kc != 0.0 || phi_f != 0.0)
       throw std::invalid_argument("k, kp, kc, phi_f and gamma_n belong to the law object given as normal; set them there");
@@ -86,7 +93,7 @@ ContactLaw law_from(py::object normal, std::optional<double> k, double kp, doubl
   const double k0 = l.normal.piecewise_linear() ? l.normal.loading_stiffness() : 0.0;
   l.tangential_stiffness = G_star_t > 0.0 ? 0.0 : kt.value_or(2.0 / 7.0 * k0);
   l.tangential_shear_modulus = G_star_t;
-  l.tangential_viscosity = gamma_t.value_or(l.normal.viscosity / 4.0);
+  l.tangential_viscosity = gamma_t.value_or(l.normal.viscosity() / 4.0);
   l.friction = mu;
   return l;
 }
@@ -133,8 +140,9 @@ Contact law of a bulk run: the normal law and the Coulomb spring.
 
 ContactLaw(normal=mc.Luding(k1=..., kp=..., kc=..., phi_f=..., gamma=..., interpolation=...,
            fa=..., non_contact=...), kt=2/7 k1, gamma_t=gamma/4, mu=0.01)
-takes the same law object that mc.collide takes (LinearSpringDashpot, WaltonBraun, Luding with
-either interpolation, viscosity and non-contact adhesion). The short form
+takes the same law object that mc.collide takes (every registered law: LinearSpringDashpot,
+WaltonBraun and Luding, each with viscosity and non-contact adhesion, Luding with either
+interpolation; Hertz). The short form
 ContactLaw(normal="spring_dashpot"|"luding", k, kp=0, kc=0, phi_f=0, gamma_n=0.002, ...) builds
 the same law (k is the spring stiffness or the Luding k1 [N/m]). kt [N/m], gamma_t [kg/s], mu [-].
 Each pair gets the law for its reduced radius and mass; a wall is a sphere of infinite radius
@@ -145,10 +153,11 @@ and mass.)doc")
                              "the normal law (a mesocontact law object, as collide takes it)")
       .def_property_readonly("normal_name", [](const ContactLaw& l) { return std::string(l.normal.name()); })
       .def_property_readonly("k", [](const ContactLaw& l) { return l.normal.loading_stiffness(); }, "k or k1 [N/m]")
-      .def_property_readonly("kp", [](const ContactLaw& l) { return l.normal.luding.limit_stiffness; })
-      .def_property_readonly("kc", [](const ContactLaw& l) { return l.normal.luding.adhesive_stiffness; })
-      .def_property_readonly("phi_f", [](const ContactLaw& l) { return l.normal.luding.plasticity_depth; })
-      .def_property_readonly("gamma_n", [](const ContactLaw& l) { return l.normal.viscosity; })
+      .def_property_readonly("kp", [](const ContactLaw& l) { return l.normal.number("kp"); }, "the Luding law's kp [N/m]")
+      .def_property_readonly("kc", [](const ContactLaw& l) { return l.normal.number("kc"); }, "the Luding law's kc [N/m]")
+      .def_property_readonly("phi_f", [](const ContactLaw& l) { return l.normal.number("phi_f"); }, "the Luding law's phi_f")
+      .def_property_readonly("gamma_n", [](const ContactLaw& l) { return l.normal.viscosity(); },
+                             "the normal viscosity gamma0 [kg/s] (0 for Hertz, whose damping is A)")
       .def_readwrite("kt", &ContactLaw::tangential_stiffness)
       .def_readwrite("gamma_t", &ContactLaw::tangential_viscosity)
       .def_readwrite("mu", &ContactLaw::friction)

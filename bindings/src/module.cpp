@@ -13,6 +13,9 @@
 #include <numbers>
 #include <stdexcept>
 #include <type_traits>
+#include <algorithm>
+#include <tuple>
+#include <variant>
 #include <string>
 #include <vector>
 
@@ -40,14 +43,6 @@ contact::Luding::Interpolation interpolation_of(const std::string& name) {
     value_error("interpolation must be \"linear\" or \"sqrt\", got \"" + name + "\"");
   return *i;
 }
-std::string interpolation_name(contact::Luding::Interpolation i) { return std::string(contact::interpolation_names(i)); }
-contact::NonContactAdhesion::Mode mode_of(const std::string& name) {
-  const auto m = contact::non_contact_names.parse(name);
-  if (!m) value_error("non_contact must be " + contact::non_contact_names.choices() + ", got \"" + name + "\"");
-  return *m;
-}
-std::string mode_name(contact::NonContactAdhesion::Mode m) { return std::string(contact::non_contact_names(m)); }
-
 collision::Method method_of(const std::string& name) {
   if (name == "cvode") return collision::Method::cvode;
   if (name == "exact") return collision::Method::exact;
@@ -139,99 +134,148 @@ std::vector<double> velocities_of(const py::array_t<double, py::array::c_style |
 }
 
 // ---- laws ----
-struct SpringDashpotLaw : Law {};
-struct WaltonBraunLaw : Law {};
-struct LudingLaw : Law {};
-struct HertzLaw : Law {};
+// The Python class of each registered law (contact/normal_law.hpp): a view of Law
+// (contact::NormalLaw) whose constructor, signature, properties, repr and docstring all come
+// from the law's parameter table. A law's own closed forms are added to its class below.
+template <class E>
+struct LawOf : Law {};
 
-contact::Hertz::End end_of(const std::string& name) {
-  const auto e = contact::end_names.parse(name);
-  if (!e)
-    value_error("end must be \"force\" (the surfaces part where the force reaches zero) or \"overlap\" (at d = 0), got \"" +
-                name + "\"");
-  return *e;
+py::object to_python(const contact::ParameterValue& v) {
+  if (const double* x = std::get_if<double>(&v)) return py::float_(*x);
+  return py::str(std::get<std::string>(v));
 }
-std::string end_name(contact::Hertz::End e) { return std::string(contact::end_names(e)); }
-HertzLaw hertz_law(double E_star, double A, const std::string& end) {
-  HertzLaw law;
-  law.kind = Law::Kind::hertz;
-  law.hertz = {E_star, A, end_of(end)};
-  law.validate();
-  return law;
+
+contact::ParameterValue from_python(py::handle x, const contact::ParameterInfo& p, const std::string& law) {
+  const std::string what = law + ": " + p.field.name;
+  if (p.option) {
+    if (!py::isinstance<py::str>(x)) value_error(what + " must be " + p.choices + ", got " + std::string(py::str(py::repr(x))));
+    return x.cast<std::string>();
+  }
+  if (py::isinstance<py::bool_>(x) || py::isinstance<py::str>(x) || x.is_none())
+    value_error(what + " [" + p.field.unit + "] must be a number, got " + std::string(py::str(py::repr(x))));
+  const double d = PyFloat_AsDouble(x.ptr());  // floats, ints, numpy scalars
+  if (d == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    value_error(what + " [" + p.field.unit + "] must be a number, got " + std::string(py::str(py::repr(x))));
+  }
+  return d;
 }
-const contact::Hertz& hertz_of(const Law& l, const Model& m) {
-  if (l.kind != Law::Kind::hertz) value_error("not a Hertz law");
-  return std::get<contact::Hertz>(m);
+
+std::string parameter_list(const std::vector<contact::ParameterInfo>& table) {
+  std::string s;
+  for (const auto& p : table) s += (s.empty() ? "" : ", ") + std::string(p.field.name);
+  return s;
 }
-// A Hertz law's closed form f(law, pair, v), element-wise over impact speeds v, as a method.
+
+// Positional arguments in table order, then keywords; None for a parameter that defaults to
+// another's value means that default.
+Law law_from_arguments(const char* name, const py::args& args, const py::kwargs& kwargs) {
+  const auto table = Law::parameters_of(name);
+  const std::string cls = Law::unset(name).class_name();
+  if (args.size() > table.size())
+    value_error(cls + " takes at most " + std::to_string(table.size()) + " parameters (" + parameter_list(table) +
+                "), got " + std::to_string(args.size()) + " positional");
+  Law::Values given;
+  for (std::size_t i = 0; i < args.size(); ++i) given.emplace_back(table[i].field.name, from_python(args[i], table[i], cls));
+  for (const auto& [k, v] : kwargs) {
+    const std::string key = py::str(k);
+    const auto p = std::find_if(table.begin(), table.end(), [&](const auto& q) { return key == q.field.name; });
+    if (p == table.end()) value_error(cls + " has no parameter '" + key + "'; its parameters: " + parameter_list(table));
+    if (static_cast<std::size_t>(p - table.begin()) < args.size())
+      value_error(cls + ": " + key + " given both by position and by name");
+    if (v.is_none() && p->same_as) continue;
+    given.emplace_back(key, from_python(v, *p, cls));
+  }
+  return Law::build(name, given);
+}
+
+// The numpy-style docstring and the inspect.Signature of a law's constructor, from its table.
+std::string law_docstring(const Law& unset, const char* doc) {
+  std::ostringstream s;
+  s << unset.class_name() << "(";
+  bool first = true;
+  for (const auto& p : unset.parameters()) {
+    s << (first ? "" : ", ") << p.field.name;
+    first = false;
+    if (p.same_as) s << "=None";
+    else if (!p.required) s << "=" << std::string(py::str(py::repr(to_python(p.default_value))));
+  }
+  s << ")\n\n" << doc << "\n\nParameters\n----------\n";
+  for (const auto& p : unset.parameters()) {
+    s << p.field.name << " : " << (p.option ? "str" : "float") << (p.required ? "" : ", optional") << "\n    "
+      << p.field.meaning;
+    if (*p.field.unit && std::string(p.field.unit) != "1") s << " [" << p.field.unit << "]";
+    s << " (" << p.field.equation << ").";
+    if (p.option) s << " One of " << p.choices << ".";
+    if (p.same_as) s << " Default: the value of " << p.same_as << ".";
+    else if (!p.required) s << " Default: " << std::string(py::str(py::repr(to_python(p.default_value)))) << ".";
+    s << "\n";
+  }
+  s << "\nThe law is a value: collide, sweep and a bulk run (mesocontact.Contact) take it; its\n"
+       "registry name '" << unset.name() << "' is how config and restart files name it.";
+  return s.str();
+}
+py::object law_signature(const Law& unset) {
+  const py::module_ inspect = py::module_::import("inspect");
+  const py::object Parameter = inspect.attr("Parameter");
+  py::list params;
+  for (const auto& p : unset.parameters()) {
+    py::object dflt = p.required ? Parameter.attr("empty") : p.same_as ? py::none() : to_python(p.default_value);
+    params.append(Parameter(p.field.name, Parameter.attr("POSITIONAL_OR_KEYWORD"), "default"_a = dflt));
+  }
+  return inspect.attr("Signature")(params);
+}
+
+template <class E>
+py::class_<LawOf<E>, Law> bind_law(py::module_& m) {
+  const Law unset = Law::unset(E::name);
+  py::class_<LawOf<E>, Law> c(m, E::class_name, law_docstring(unset, E::doc).c_str());
+  c.def(py::init([](const py::args& args, const py::kwargs& kwargs) {
+    LawOf<E> l;
+    static_cast<Law&>(l) = law_from_arguments(E::name, args, kwargs);
+    return l;
+  }));
+  for (const auto& p : unset.parameters()) {
+    const std::string name = p.field.name;
+    std::string doc = std::string(p.field.meaning) + (*p.field.unit ? " [" + std::string(p.field.unit) + "]" : "");
+    c.def_property_readonly(name.c_str(), [name](const Law& l) { return to_python(l.value(name)); }, doc.c_str());
+  }
+  c.attr("__signature__") = law_signature(unset);
+  return c;
+}
+template <class... E>
+auto bind_laws(py::module_& m, std::variant<E...>*) {
+  return std::tuple<py::class_<LawOf<E>, Law>...>(bind_law<E>(m)...);
+}
+
+// A Hertz law's closed form f(model, pair, v), element-wise over impact speeds v, as a method.
+const contact::Hertz hertz_model(const Law& l, const Pair& p) {
+  (void)l.as<contact::HertzLaw>();
+  return std::get<contact::Hertz>(l.model(p));
+}
 template <class F>
 auto at_speeds(F f) {
   return [f](const Law& l, const Pair& p, py::object v) {
-    const contact::Hertz h = hertz_of(l, l.model(p));
+    const contact::Hertz h = hertz_model(l, p);
     return py::vectorize([f, h, p](double x) { return f(h, p, x); })(v);
   };
-}
-
-LudingLaw luding_law(double k1, double kp, double kc, double phi_f, double gamma, const std::string& interpolation,
-               double fa, std::optional<double> kc_adh, const std::string& non_contact) {
-  LudingLaw law;
-  law.kind = Law::Kind::luding;
-  law.luding = {k1, kp, kc, phi_f, interpolation_of(interpolation)};
-  law.viscosity = gamma;
-  law.adhesion = {fa, kc_adh.value_or(kc), mode_of(non_contact)};
-  law.validate();
-  return law;
-}
-
-std::string describe(const Law& l) {
-  std::ostringstream s;
-  s.precision(6);
-  switch (l.kind) {
-    case Law::Kind::spring_dashpot: s << "LinearSpringDashpot(k=" << l.stiffness << ", gamma=" << l.viscosity; break;
-    case Law::Kind::walton_braun:
-      s << "WaltonBraun(k1=" << l.luding.loading_stiffness << ", k2=" << l.luding.limit_stiffness;
-      break;
-    case Law::Kind::hertz:
-      s << "Hertz(E_star=" << l.hertz.effective_modulus << ", A=" << l.hertz.dissipation_time << ", end='"
-        << end_name(l.hertz.end) << "'";
-      break;
-    case Law::Kind::luding:
-      s << "Luding(k1=" << l.luding.loading_stiffness << ", kp=" << l.luding.limit_stiffness
-        << ", kc=" << l.luding.adhesive_stiffness << ", phi_f=" << l.luding.plasticity_depth << ", gamma=" << l.viscosity
-        << ", interpolation='" << interpolation_name(l.luding.interpolation) << "'";
-      if (l.adhesion.active())
-        s << ", fa=" << l.adhesion.force << ", kc_adh=" << l.adhesion.stiffness << ", non_contact='"
-          << mode_name(l.adhesion.mode) << "'";
-      break;
-  }
-  s << ")";
-  return s.str();
 }
 
 const contact::Luding& luding_of(const Model& m) { return std::get<contact::LudingModel>(m).elastic(); }
 
 void require_elasto_plastic(const Law& l, const char* what) {
-  if (l.kind != Law::Kind::luding)
-    value_error(std::string(what) + " exists for the elasto-plastic Luding law only (a " + describe(l) +
+  if (!l.is<contact::LudingLaw>())
+    value_error(std::string(what) + " exists for the elasto-plastic Luding law only (a " + l.describe() +
                 " has no plastic limit)");
 }
-
-py::dict parameters_of(const Law& l) {
-  switch (l.kind) {
-    case Law::Kind::spring_dashpot: return py::dict("k"_a = l.stiffness, "gamma"_a = l.viscosity);
-    case Law::Kind::walton_braun: return py::dict("k1"_a = l.luding.loading_stiffness, "k2"_a = l.luding.limit_stiffness);
-    case Law::Kind::hertz:
-      return py::dict("E_star"_a = l.hertz.effective_modulus, "A"_a = l.hertz.dissipation_time,
-                      "end"_a = end_name(l.hertz.end));
-    case Law::Kind::luding:
-      return py::dict("k1"_a = l.luding.loading_stiffness, "kp"_a = l.luding.limit_stiffness,
-                      "kc"_a = l.luding.adhesive_stiffness, "phi_f"_a = l.luding.plasticity_depth, "gamma"_a = l.viscosity,
-                      "interpolation"_a = interpolation_name(l.luding.interpolation), "fa"_a = l.adhesion.force,
-                      "kc_adh"_a = l.adhesion.stiffness,
-                      "non_contact"_a =
-                          mode_name(l.adhesion.mode));
-  }
-  return {};
+// k1, the limit (or constant unloading) stiffness and kc of the hysteretic laws (eq. 3.26).
+struct Hysteresis {
+  double k1, kp, kc;
+};
+Hysteresis hysteresis_of(const Law& l, const char* what) {
+  if (const auto* w = std::get_if<contact::WaltonBraunLaw>(&l.law)) return {w->k1, w->k2, 0.0};
+  if (const auto* u = std::get_if<contact::LudingLaw>(&l.law)) return {u->k1, u->kp, u->kc};
+  value_error(std::string(what) + " is defined for the hysteretic laws (Luding, WaltonBraun), not for " + l.describe());
 }
 
 // Element-wise closed forms over numpy arrays (scalars stay scalars). As in scipy.special, an
@@ -272,18 +316,11 @@ auto domain_of(R (*f)(A...)) {
 }  // namespace
 
 py::object mesocontact::bindings::law_object(const Law& law) {
-  auto as = [&](auto tag) {
-    decltype(tag) x;
+  return std::visit([&](const auto& e) {
+    LawOf<std::decay_t<decltype(e)>> x;
     static_cast<Law&>(x) = law;
     return py::cast(x);
-  };
-  switch (law.kind) {
-    case Law::Kind::spring_dashpot: return as(SpringDashpotLaw{});
-    case Law::Kind::walton_braun: return as(WaltonBraunLaw{});
-    case Law::Kind::luding: return as(LudingLaw{});
-    case Law::Kind::hertz: return as(HertzLaw{});
-  }
-  return py::cast(law);
+  }, law.law);
 }
 
 void bind_bulk(py::module_& root);  // bulk.cpp
@@ -339,8 +376,11 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
 
   // ---- laws ----
   py::class_<Law> law(m, "Law", "A normal contact law (base class): parameters, not yet bound to a pair.");
-  law.def_property_readonly("parameters", &parameters_of,
-                            "The constructor arguments as a dict: type(law)(**law.parameters) rebuilds the law.")
+  law.def_property_readonly("parameters", [](const Law& l) {
+        py::dict d;
+        for (const auto& [k, v] : l.values()) d[py::str(k)] = to_python(v);
+        return d;
+      }, "The constructor arguments as a dict: type(law)(**law.parameters) rebuilds the law.")
       .def_property_readonly("fields", [](const Law& l) {
         py::list out;
         for (const contact::Field& f : l.fields())
@@ -349,7 +389,8 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
       }, "The field table: each parameter's name, unit, meaning and the thesis equation it enters.")
       .def_property_readonly("registry_name", [](const Law& l) { return std::string(l.name()); },
                              "The law's name in config and restart files (law.normal = ...).")
-      .def_property_readonly("gamma", [](const Law& l) { return l.viscosity; }, "normal viscosity gamma0 [kg/s]")
+      .def_property_readonly("piecewise_linear", &Law::piecewise_linear,
+                             "Whether the force is linear in (d, v) on each branch (what method=\"exact\" needs).")
       .def("time_step", [](const Law& l, const Pair& p, double steps, std::optional<double> v) {
              return visit_model(l, p, [&](const auto& mod) {
                if constexpr (contact::PiecewiseLinear<std::decay_t<decltype(mod)>>) {
@@ -364,73 +405,35 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
            }, "pair"_a, "steps_per_contact"_a = 50.0, "v"_a = py::none(),
            "Explicit DEM time step t_c/steps [s]: t_c = pi sqrt(m_r/k) of the stiffest branch, or for\n"
            "Hertz its elastic contact time at the impact speed v [m/s] (shorter for faster impacts).")
-      .def("__repr__", &describe);
+      .def("__repr__", &Law::describe);
 
-  py::class_<SpringDashpotLaw, Law>(m, "LinearSpringDashpot", R"doc(
-Linear spring-dashpot, eq. 3.3-3.5: f = k d + gamma v for d > 0.
+  // One class per registered law, then each law's own closed forms.
+  auto classes = bind_laws(m, static_cast<Law::Laws*>(nullptr));
+  {
+    py::list all;
+    contact::NormalLaws::for_each([&]<class E>() { all.append(m.attr(E::class_name)); });
+    m.attr("law_classes") = py::tuple(all);
+  }
+  using contact::HertzLaw;
+  using contact::SpringDashpotLaw;
 
-k [N/m] spring stiffness, gamma [kg/s] normal viscosity gamma0. No history;
-e_n = exp(-eta0 t_c) with eta0 = gamma/(2 m_r), t_c = pi/sqrt(k/m_r - eta0^2).)doc")
-      .def(py::init([](double k, double gamma) {
-             SpringDashpotLaw l;
-             l.kind = Law::Kind::spring_dashpot;
-             l.stiffness = k;
-             l.viscosity = gamma;
-             l.validate();
-             return l;
-           }),
-           "k"_a, "gamma"_a = 0.0)
-      .def_property_readonly("k", [](const Law& l) { return l.stiffness; }, "spring stiffness [N/m]")
+  std::get<py::class_<LawOf<SpringDashpotLaw>, Law>>(classes)
       .def("contact_time", [](const Law& l, const Pair& p) {
-             return analytics::spring_dashpot_contact_time(l.stiffness, l.viscosity, p.reduced_mass);
-           }, "pair"_a, "t_c = pi/omega [s] (eq. 3.4)")
+             const auto& e = l.as<SpringDashpotLaw>();
+             return analytics::spring_dashpot_contact_time(e.k, e.gamma, p.reduced_mass);
+           }, "pair"_a, "t_c = pi/omega [s] (eq. 3.4; without non-contact adhesion)")
       .def("restitution", [](const Law& l, const Pair& p) {
-             return analytics::spring_dashpot_restitution(l.stiffness, l.viscosity, p.reduced_mass);
-           }, "pair"_a, "e_n = exp(-eta0 t_c) (eq. 3.5)")
+             const auto& e = l.as<SpringDashpotLaw>();
+             return analytics::spring_dashpot_restitution(e.k, e.gamma, p.reduced_mass);
+           }, "pair"_a, "e_n = exp(-eta0 t_c) (eq. 3.5; without non-contact adhesion)")
       .def_static("for_restitution", [](double e, double tc, const Pair& p) {
              const auto sd = analytics::spring_dashpot_for(e, tc, p.reduced_mass);
-             SpringDashpotLaw l;
-             l.kind = Law::Kind::spring_dashpot;
-             l.stiffness = sd.k;
-             l.viscosity = sd.gamma0;
-             return l;
+             return mesocontact::bindings::law_object(Law::spring_dashpot_law(sd.k, sd.gamma0));
            }, "restitution"_a, "contact_time"_a, "pair"_a,
            "The spring-dashpot with restitution e in (0, 1] and contact duration t_c [s] for this pair.");
 
-  py::class_<WaltonBraunLaw, Law>(m, "WaltonBraun", R"doc(
-Walton-Braun hysteretic spring, eq. 3.7: loading k1 d, unloading and re-loading
-k2 (d - d0) with a constant k2 > k1 [N/m]; e_n = sqrt(k1/k2) for every impact velocity.
-It is the Luding law with kc = 0 and constant k2 (same branches, no copy).)doc")
-      .def(py::init([](double k1, double k2) {
-             WaltonBraunLaw l;
-             l.kind = Law::Kind::walton_braun;
-             l.luding = {k1, k2, 0.0, 0.0, contact::Luding::Interpolation::constant};
-             l.validate();
-             return l;
-           }),
-           "k1"_a, "k2"_a)
-      .def_property_readonly("k1", [](const Law& l) { return l.luding.loading_stiffness; }, "loading stiffness [N/m]")
-      .def_property_readonly("k2", [](const Law& l) { return l.luding.limit_stiffness; }, "unloading stiffness [N/m]");
-
-  py::class_<HertzLaw, Law>(m, "Hertz", R"doc(
-Hertz contact with viscoelastic damping (Brilliantov et al. 1996), not piecewise linear:
-
-    f = k_H (d^{3/2} + (3/2) A sqrt(d) v),   k_H = (4/3) E* sqrt(R*)      (d > 0)
-
-E_star [Pa]  effective modulus E*, 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
-             (analytics.hertz_effective_modulus); R* = r12/2 of the pair
-A [s]        dissipation time (0: elastic); e depends on the speed through
-             b = (3/2) A (k_H/m_r)^{2/5} v^{1/5} (damping_parameter)
-end          "force": the surfaces part where f reaches zero (delayed recovery,
-             Schwager and Poeschel 2008; a DEM clips f at 0); "overlap": at d = 0,
-             the tensile force accepted (Ramirez et al. 1999)
-Integrated by method "cvode" or "verlet" (not "exact": it is not piecewise linear).
-No history but the phase.)doc")
-      .def(py::init(&hertz_law), "E_star"_a, "A"_a = 0.0, "end"_a = "force")
-      .def_property_readonly("E_star", [](const Law& l) { return l.hertz.effective_modulus; }, "effective modulus E* [Pa]")
-      .def_property_readonly("A", [](const Law& l) { return l.hertz.dissipation_time; }, "dissipation time [s]")
-      .def_property_readonly("end", [](const Law& l) { return end_name(l.hertz.end); })
-      .def("stiffness", [](const Law& l, const Pair& p) { return hertz_of(l, l.model(p)).stiffness(); }, "pair"_a,
+  std::get<py::class_<LawOf<HertzLaw>, Law>>(classes)
+      .def("stiffness", [](const Law& l, const Pair& p) { return hertz_model(l, p).stiffness(); }, "pair"_a,
            "k_H = (4/3) E* sqrt(R*) [N/m^1.5]")
       .def("max_overlap", at_speeds(&analytics::hertz::max_overlap), "pair"_a, "v"_a, "Elastic largest overlap (5 m_r v^2/(4 k_H))^{2/5} [m] (exact for A = 0).")
       .def("contact_time", at_speeds(&analytics::hertz::contact_time), "pair"_a, "v"_a, "Elastic contact time 2.94326 d_max/v [s] (exact for A = 0).")
@@ -447,52 +450,30 @@ No history but the phase.)doc")
            "Closed-form restitution at impact speed v: the Pade form (force end, b <= 3) or the series\n"
            "(overlap end, b <= 0.1); NaN beyond (integrate with collide there).")
       .def_static("for_restitution", [](double e, double v, const Pair& p, double E_star, const std::string& end) {
-             if (end_of(end) != contact::Hertz::End::force)
+             HertzLaw h;
+             h.E_star = E_star;
+             if (!contact::end_names.parse(end))
+               value_error("end must be " + contact::end_names.choices() + ", got \"" + end + "\"");
+             h.end = *contact::end_names.parse(end);
+             if (h.end != contact::Hertz::End::force)
                value_error("for_restitution inverts the force end's Pade form; for end=\"overlap\" find A with collide");
-             const contact::Hertz elastic({E_star, 0.0, contact::Hertz::End::force}, p.reduced_radius);
-             return hertz_law(E_star, analytics::hertz::dissipation_time_for(e, elastic, p, v), end);
+             const contact::Hertz elastic(h.params(), p.reduced_radius);
+             h.A = analytics::hertz::dissipation_time_for(e, elastic, p, v);
+             return mesocontact::bindings::law_object(Law(h));
            }, "restitution"_a, "v"_a, "pair"_a, "E_star"_a, "end"_a = "force",
            "The Hertz law of modulus E* whose damping gives restitution e at impact speed v for this pair\n"
            "(e in [0.134, 1]; within the Pade form's accuracy: 2.1e-6 for e >= 0.722, 6.4e-5 for e >= 0.394,\n"
            "5.2e-4 below).");
 
-  py::class_<LudingLaw, Law>(m, "Luding", R"doc(
-Adhesive elasto-plastic contact law (Luding), eq. 3.6-3.14, with optional
-viscosity and non-contact adhesion (eq. 3.15-3.16).
-
-k1 [N/m]   plastic loading stiffness           kp [N/m]  limit stiffness, kp > k1
-kc [N/m]   adhesive (tensile) stiffness, >= 0   phi_f [-] plasticity depth:
-           d_max^p = kp/(kp-k1) phi_f r12 (eq. 3.11)
-gamma [kg/s]  normal viscosity gamma0
-interpolation "linear" (k2 linear in d_max, eq. 3.10) or "sqrt" (eq. 3.44)
-fa [N]     non-contact adhesion force (0: off); kc_adh [N/m] its stiffness
-           (default kc, as in the thesis); non_contact "jump-in" (no force on
-           first approach) or "reversible".
-Branches: loading k1 d; unloading k2 (d - d0); limit kp (d - d0^p) once
-d_max >= d_max^p; tensile -kc d below d_min (eq. 3.9). History: d_max.
-eta = (kp-k1)/k1 (plasticity), beta = kc/k1 (adhesivity), eq. 3.26.)doc")
-      .def(py::init(&luding_law), "k1"_a, "kp"_a, "kc"_a, "phi_f"_a, "gamma"_a = 0.0, "interpolation"_a = "linear",
-           "fa"_a = 0.0, "kc_adh"_a = py::none(), "non_contact"_a = "jump-in")
-      .def_property_readonly("k1", [](const Law& l) { return l.luding.loading_stiffness; }, "[N/m]")
-      .def_property_readonly("kp", [](const Law& l) { return l.luding.limit_stiffness; }, "[N/m]")
-      .def_property_readonly("kc", [](const Law& l) { return l.luding.adhesive_stiffness; }, "[N/m]")
-      .def_property_readonly("phi_f", [](const Law& l) { return l.luding.plasticity_depth; }, "plasticity depth [-]")
-      .def_property_readonly("fa", [](const Law& l) { return l.adhesion.force; }, "non-contact adhesion force [N]")
-      .def_property_readonly("kc_adh", [](const Law& l) { return l.adhesion.stiffness; }, "[N/m]")
-      .def_property_readonly("interpolation", [](const Law& l) { return interpolation_name(l.luding.interpolation); })
-      .def_property_readonly("non_contact", [](const Law& l) {
-        return mode_name(l.adhesion.mode);
-      });
-
-  // eta, beta, d_max^p, v_p: the elasto-plastic laws (Walton-Braun has eta, beta; no plastic limit).
+  // eta, beta: the hysteretic laws (Walton-Braun: beta = 0); d_max^p, v_p: the Luding law.
   law.def_property_readonly("eta", [](const Law& l) {
-        if (l.kind == Law::Kind::spring_dashpot) value_error("eta = (kp-k1)/k1 is not defined for a spring-dashpot");
-        return (l.luding.limit_stiffness - l.luding.loading_stiffness) / l.luding.loading_stiffness;
-      }, "plasticity eta = (kp-k1)/k1 (eq. 3.26)")
+        const Hysteresis h = hysteresis_of(l, "eta = (kp-k1)/k1");
+        return (h.kp - h.k1) / h.k1;
+      }, "plasticity eta = (kp-k1)/k1 (eq. 3.26; Walton-Braun: (k2-k1)/k1)")
       .def_property_readonly("beta", [](const Law& l) {
-        if (l.kind == Law::Kind::spring_dashpot) value_error("beta = kc/k1 is not defined for a spring-dashpot");
-        return l.luding.adhesive_stiffness / l.luding.loading_stiffness;
-      }, "adhesivity beta = kc/k1 (eq. 3.26)")
+        const Hysteresis h = hysteresis_of(l, "beta = kc/k1");
+        return h.kc / h.k1;
+      }, "adhesivity beta = kc/k1 (eq. 3.26; Walton-Braun: 0)")
       .def("delta_max_p", [](const Law& l, const Pair& p) {
              require_elasto_plastic(l, "delta_max_p");
              return luding_of(l.model(p)).plastic_limit_overlap();
@@ -551,7 +532,7 @@ eta = (kp-k1)/k1 (plasticity), beta = kc/k1 (adhesivity), eq. 3.26.)doc")
                       std::optional<double> dt, double phase, bool record, long max_steps) {
           auto o = options_of(method, rtol, atol, dt, phase, record, max_steps);
           const Model mod = l.model(p);
-          auto run = [&] { return std::visit([&](const auto& x) { return collision::collide(x, p, v, o); }, mod); };
+          auto run = [&] { return collision::collide(mod, p, v, o); };
           // Only a long Verlet collision (over 1e5 steps per oscillation) runs where Ctrl-C can stop
           // it: the worker thread would cost more than a whole exact or CVODE collision.
           const double k = std::visit([&](const auto& x) {
@@ -587,10 +568,7 @@ Impact velocities below 1e-150 m/s, and for the Luding law overlaps below 1e-14 
           std::atomic<bool> cancel{false};
           o.cancel = &cancel;
           const auto r = bindings::interruptible(
-              [&] {
-                return std::visit([&](const auto& x) { return collision::sweep(x, p, std::span<const double>(vs), o, threads); },
-                                  mod);
-              },
+              [&] { return collision::sweep(mod, p, std::span<const double>(vs), o, threads); },
               [&] { cancel = true; });
           return sweep_result_of(vs, r);
         },

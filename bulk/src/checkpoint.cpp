@@ -172,34 +172,16 @@ std::vector<std::uint8_t> CheckpointReader::u8(const std::string& name, std::siz
 std::vector<std::int8_t> CheckpointReader::i8(const std::string& name, std::size_t count) const { return get<std::int8_t>(name, 'b', count); }
 
 // ---- the configuration ----
-namespace {
-// A named option of the law from its key: the names are the law's own (contact/value_names.hpp).
-template <class Names>
-auto option(const CheckpointReader& r, const std::string& key, const Names& names) {
-  const std::string& text = r.text(key);
-  const auto v = names.parse(text);
-  if (!v) throw std::invalid_argument("bulk: checkpoint: " + key + " = " + text + " is not " + names.choices());
-  return *v;
-}
-}  // namespace
 
 void write_config(CheckpointWriter& w, const Config& c) {
   const contact::NormalLaw& n = c.law.normal;
   w.key("mesocontact", mesocontact::version);
+  // the law by its registry name and its parameters by their table's names (contact/normal_law.hpp)
   w.key("law.normal", std::string(n.name()));
-  w.key("law.normal.k", n.stiffness);
-  w.key("law.normal.gamma", n.viscosity);
-  w.key("law.normal.k1", n.luding.loading_stiffness);
-  w.key("law.normal.kp", n.luding.limit_stiffness);
-  w.key("law.normal.kc", n.luding.adhesive_stiffness);
-  w.key("law.normal.phi_f", n.luding.plasticity_depth);
-  w.key("law.normal.interpolation", std::string(contact::interpolation_names(n.luding.interpolation)));
-  w.key("law.normal.fa", n.adhesion.force);
-  w.key("law.normal.kc_adh", n.adhesion.stiffness);
-  w.key("law.normal.non_contact", std::string(contact::non_contact_names(n.adhesion.mode)));
-  w.key("law.normal.E_star", n.hertz.effective_modulus);
-  w.key("law.normal.A", n.hertz.dissipation_time);
-  w.key("law.normal.end", std::string(contact::end_names(n.hertz.end)));
+  for (const auto& [key, value] : n.values()) {
+    if (const double* x = std::get_if<double>(&value)) w.key("law.normal." + key, *x);
+    else w.key("law.normal." + key, std::get<std::string>(value));
+  }
   w.key("law.kt", c.law.tangential_stiffness);
   w.key("law.gamma_t", c.law.tangential_viscosity);
   w.key("law.mu", c.law.friction);
@@ -225,23 +207,22 @@ void write_config(CheckpointWriter& w, const Config& c) {
 
 Config read_config(const CheckpointReader& r) {
   Config c;
-  contact::NormalLaw& n = c.law.normal;
-  n = {};
-  n.kind = contact::NormalLaw::kind_from_name(r.text("law.normal"));
-  n.stiffness = r.number("law.normal.k");
-  n.viscosity = r.number("law.normal.gamma");
-  n.luding.loading_stiffness = r.number("law.normal.k1");
-  n.luding.limit_stiffness = r.number("law.normal.kp");
-  n.luding.adhesive_stiffness = r.number("law.normal.kc");
-  n.luding.plasticity_depth = r.number("law.normal.phi_f");
-  n.luding.interpolation = option(r, "law.normal.interpolation", contact::interpolation_names);
-  n.adhesion.force = r.number("law.normal.fa");
-  n.adhesion.stiffness = r.number("law.normal.kc_adh");
-  n.adhesion.mode = option(r, "law.normal.non_contact", contact::non_contact_names);
-  n.hertz.effective_modulus = r.number("law.normal.E_star");
-  n.hertz.dissipation_time = r.number("law.normal.A");
-  n.hertz.end = option(r, "law.normal.end", contact::end_names);
-  n.validate();
+  try {
+    // The law's own parameters by name; a key the checkpoint lacks takes the law's default
+    // (or, under its older name, the value an earlier build wrote).
+    const std::string name = r.text("law.normal");
+    contact::NormalLaw::Values given;
+    for (const contact::ParameterInfo& p : contact::NormalLaw::parameters_of(name)) {
+      std::string key = "law.normal." + std::string(p.field.name);
+      if (!r.has(key) && p.alias) key = "law.normal." + std::string(p.alias);
+      if (!r.has(key)) continue;
+      if (p.option) given.emplace_back(p.field.name, r.text(key));
+      else given.emplace_back(p.field.name, r.number(key));
+    }
+    c.law.normal = contact::NormalLaw::build(name, given);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("bulk: checkpoint: law.normal: ") + e.what());
+  }
   c.law.tangential_stiffness = r.number("law.kt");
   c.law.tangential_viscosity = r.number("law.gamma_t");
   c.law.friction = r.number("law.mu");

@@ -272,6 +272,20 @@ std::string json_escaped(const std::string& text) {
 }
 }  // namespace
 
+// The normal law's parameters as JSON members, by their table's names (contact/normal_law.hpp).
+static std::string parameters_json(const contact::NormalLaw& n) {
+  std::ostringstream o;
+  o.precision(17);
+  bool first = true;
+  for (const auto& [key, value] : n.values()) {
+    o << (first ? "" : ", ") << "\"" << key << "\": ";
+    first = false;
+    if (const double* x = std::get_if<double>(&value)) o << json_number(*x);
+    else o << "\"" << json_escaped(std::get<std::string>(value)) << "\"";
+  }
+  return o.str();
+}
+
 std::string to_json(const RingShear& s) {
   std::ostringstream o;
   o.precision(17);
@@ -281,14 +295,9 @@ std::string to_json(const RingShear& s) {
     << "  \"geometry\": {\"inner_radius\": " << g.inner_radius << ", \"outer_radius\": " << g.outer_radius
     << ", \"split_radius\": " << g.split_radius << ", \"wedge_angle\": " << g.wedge_angle
     << ", \"rotation_rate\": " << g.rotation_rate << "},\n"
-    << "  \"law\": {\"normal\": \"" << l.normal.name() << "\", \"k\": " << json_number(l.normal.loading_stiffness())
-    << ", \"kp\": " << l.normal.luding.limit_stiffness << ", \"kc\": " << l.normal.luding.adhesive_stiffness
-    << ", \"phi_f\": " << l.normal.luding.plasticity_depth << ", \"interpolation\": \""
-    << contact::interpolation_names(l.normal.luding.interpolation)
-    << "\", \"gamma_n\": " << l.normal.viscosity << ", \"fa\": " << l.normal.adhesion.force
-    << ", \"kc_adh\": " << l.normal.adhesion.stiffness << ", \"non_contact\": \""
-    << contact::non_contact_names(l.normal.adhesion.mode)
-    << "\", \"kt\": " << l.tangential_stiffness << ", \"gamma_t\": " << l.tangential_viscosity << ", \"mu\": " << l.friction << ", \"G_star_t\": " << l.tangential_shear_modulus
+    << "  \"law\": {\"normal\": \"" << l.normal.name() << "\", \"parameters\": {" << parameters_json(l.normal)
+    << "}, \"loading_stiffness\": " << json_number(l.normal.loading_stiffness())
+    << ", \"kt\": " << l.tangential_stiffness << ", \"gamma_t\": " << l.tangential_viscosity << ", \"mu\": " << l.friction << ", \"G_star_t\": " << l.tangential_shear_modulus
     << "},\n"
     << "  \"mean_radius\": " << s.mean_radius << ",\n  \"density\": " << s.density << ",\n  \"fill_height\": "
     << s.fill_height << ",\n  \"solid_fraction\": " << s.solid_fraction << ",\n  \"glued_coverage\": "

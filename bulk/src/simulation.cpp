@@ -54,9 +54,9 @@ void validate(const Config& c, const Particles& p) {
   if (!finite_vec(c.gravity)) bad("gravity must be finite");
   const ContactLaw& l = c.law;
   l.normal.validate();
-  if (l.normal.adhesion.active()) {
+  if (l.normal.adhesion().active()) {
     // the attractive range must lie inside the neighbour list's skin
-    const double range = -l.normal.adhesion.range();
+    const double range = -l.normal.adhesion().range();
     double asum = 0.0;
     for (double a : p.radius) asum += a;
     const double skin = c.skin > 0.0 ? c.skin : 0.2 * asum / static_cast<double>(std::max<std::size_t>(1, p.size()));  // the engine's default
@@ -119,7 +119,7 @@ std::unique_ptr<detail::Engine> make_engine(const Config& c, const Particles& p,
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == Kind::mobile)
       mmin = std::min(mmin, 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3) * p.density[i]);
-  for (auto [gamma, what] : {std::pair{c.law.normal.viscosity, "normal"}, {c.law.tangential_viscosity, "tangential"}})
+  for (auto [gamma, what] : {std::pair{c.law.normal.viscosity(), "normal"}, {c.law.tangential_viscosity, "tangential"}})
     if (gamma > 0.0 && std::isfinite(mmin) && c.time_step * gamma > 0.5 * mmin)
       throw std::invalid_argument("bulk: time step " + num(c.time_step) + " s with " + what + " viscosity " + num(gamma) +
                                   " kg/s makes gamma dt / m_r = " + num(c.time_step * gamma / (0.5 * mmin)) +

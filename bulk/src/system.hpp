@@ -22,7 +22,7 @@
 #include "neighbour_list.hpp"
 #include "walls.hpp"
 #include "mesocontact/bulk/simulation.hpp"
-#include "mesocontact/contact/normal_model.hpp"
+#include "mesocontact/contact/normal_law.hpp"
 #include "mesocontact/contact/tangential.hpp"
 
 namespace mesocontact::bulk::detail {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <variant>
 
 #include "cvode.hpp"
 #include "exact.hpp"
@@ -357,10 +358,8 @@ Result collide_verlet(const Model& model, const Pair& pair, double v_inf, double
   return r;
 }
 
-}  // namespace
-
 template <class Model>
-Result collide(const Model& model, const Pair& pair, double impact_velocity, const Options& o) {
+Result collide_model(const Model& model, const Pair& pair, double impact_velocity, const Options& o) {
   switch (o.method) {
     case Method::cvode: {
       if (!(o.rtol >= 1e-15 && o.rtol < 1.0) || !(o.atol > 0.0 && o.atol < 1.0))
@@ -389,6 +388,8 @@ Result collide(const Model& model, const Pair& pair, double impact_velocity, con
   throw std::invalid_argument("collide: unknown method");
 }
 
+}  // namespace
+
 void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& body) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)));
@@ -413,30 +414,30 @@ void parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
     if (e) std::rethrow_exception(e);
 }
 
-template <class Model>
+// Every law of the registry (contact/normal_law.hpp) through its model's alternative.
+Result collide(const Model& model, const Pair& pair, double impact_velocity, const Options& o) {
+  return std::visit([&](const auto& m) { return collide_model(m, pair, impact_velocity, o); }, model);
+}
+Result collide(const contact::NormalLaw& law, const Pair& pair, double impact_velocity, const Options& o) {
+  return collide(law.model(pair), pair, impact_velocity, o);
+}
+
 std::vector<Result> sweep(const Model& model, const Pair& pair, std::span<const double> v, const Options& o,
                           unsigned threads) {
   std::vector<Result> out(v.size());
   parallel_for(v.size(), threads, [&](std::size_t i) { out[i] = collide(model, pair, v[i], o); });
   return out;
 }
+std::vector<Result> sweep(const contact::NormalLaw& law, const Pair& pair, std::span<const double> v, const Options& o,
+                          unsigned threads) {
+  return sweep(law.model(pair), pair, v, o, threads);
+}
 
-template <class Model>
 std::vector<Result> sweep_models(std::span<const Model> models, const Pair& pair, double v, const Options& o,
                                  unsigned threads) {
   std::vector<Result> out(models.size());
   parallel_for(models.size(), threads, [&](std::size_t i) { out[i] = collide(models[i], pair, v, o); });
   return out;
 }
-
-#define MESOCONTACT_INSTANTIATE(M)                                                                              \
-  template Result collide<M>(const M&, const Pair&, double, const Options&);                                   \
-  template std::vector<Result> sweep<M>(const M&, const Pair&, std::span<const double>, const Options&, unsigned); \
-  template std::vector<Result> sweep_models<M>(std::span<const M>, const Pair&, double, const Options&, unsigned);
-
-MESOCONTACT_INSTANTIATE(contact::SpringDashpotModel)
-MESOCONTACT_INSTANTIATE(contact::LudingModel)
-MESOCONTACT_INSTANTIATE(contact::Hertz)
-#undef MESOCONTACT_INSTANTIATE
 
 }  // namespace mesocontact::collision

@@ -6,7 +6,7 @@
 #include "mesocontact/analytics/closed_forms.hpp"
 #include "mesocontact/bulk/coarse_graining.hpp"
 #include "mesocontact/collision/collision.hpp"
-#include "mesocontact/contact/normal_model.hpp"
+#include "mesocontact/contact/normal_law.hpp"
 #include "mesocontact/version.hpp"
 
 int main() {

@@ -3,7 +3,7 @@
 // dimensionless (eta, beta) of eq. 3.26.
 #include "mesocontact/analytics/closed_forms.hpp"
 #include "mesocontact/collision/collision.hpp"
-#include "mesocontact/contact/normal_model.hpp"
+#include "mesocontact/contact/normal_law.hpp"
 
 namespace test_support {
 

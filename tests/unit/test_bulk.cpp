@@ -119,17 +119,25 @@ BOOST_AUTO_TEST_CASE(a_bulk_collision_reproduces_the_collision_module_for_every_
   auto luding = [](Interp i, double gamma, contact::NonContactAdhesion adh = {}) {
     return NormalLaw::luding_law({1e2, 5e2, 1e2, 0.05, i}, gamma, adh);
   };
-  NormalLaw wb;
-  wb.kind = NormalLaw::Kind::walton_braun, wb.luding = {1e2, 4e2, 0.0, 0.0, Interp::constant};
-  wb.validate();
   using Mode = contact::NonContactAdhesion::Mode;
+  contact::WaltonBraunLaw wbe;
+  wbe.k1 = 1e2, wbe.k2 = 4e2;
+  const NormalLaw wb(wbe);
+  wbe.gamma = 5e-4, wbe.fa = 5e-5, wbe.kc_adh = 1e2, wbe.non_contact = Mode::jump_in;
+  const NormalLaw wb_viscous_adhesive(wbe);
   struct Law {
     const char* name;
     NormalLaw law;
     double stiffest;
   };
   const Law laws[] = {{"spring-dashpot", NormalLaw::spring_dashpot_law(100.0, 0.002), 100.0},
+                      // Verlet is first order where this contact ends (f jumps by gamma v at d = 0 while
+                      // -f_a pulls): 3e-3 off the exact e at t_c/50, 1e-5 at t_c/200 (in collision/
+                      // too), so this one runs at t_c/200 (k = 100 N/m, stepped as 16 times stiffer)
+                      {"spring-dashpot, adhesion reversible",
+                       NormalLaw::spring_dashpot_law(100.0, 0.002, {1e-4, 2.0, Mode::reversible}), 1600.0},
                       {"Walton-Braun", wb, 400.0},
+                      {"Walton-Braun, viscous, adhesion jump-in", wb_viscous_adhesive, 400.0},
                       {"Luding linear", luding(Interp::linear, 0.0), 500.0},
                       {"Luding sqrt, viscous", luding(Interp::square_root, 5e-4), 500.0},
                       {"Luding, adhesion jump-in", luding(Interp::linear, 0.0, {5e-5, 1e2, Mode::jump_in}), 500.0},
@@ -176,7 +184,7 @@ BOOST_AUTO_TEST_CASE(a_bulk_collision_reproduces_the_collision_module_for_every_
         Config c;
         c.law.normal = L.law;
         c.time_step = std::numbers::pi * std::sqrt(pair.reduced_mass / L.stiffest) / 50.0;
-        const double range = -L.law.adhesion.range() * (L.law.adhesion.mode == Mode::reversible ? 1.0 : 0.0);
+        const double range = -L.law.adhesion().range() * (L.law.adhesion().mode == Mode::reversible ? 1.0 : 0.0);
         const double gap = range + 0.37 * v * c.time_step;  // the first force acts inside a step
         const double e_bulk = bulk_restitution(c, floor, v, gap, range);
         collision::Options exact, verlet;
@@ -193,18 +201,18 @@ BOOST_AUTO_TEST_CASE(a_bulk_collision_reproduces_the_collision_module_for_every_
         ++compared;
       }
     }
-  BOOST_TEST(compared == 24);
+  BOOST_TEST(compared == 32);
 
   // Hertz (not piecewise linear), both end rules, at dt = t_c/100 of the impact
   for (auto end : {contact::Hertz::End::force, contact::Hertz::End::overlap})
     for (bool floor : {false, true}) {
       const contact::Pair pair = floor ? contact::Pair(m1, 2.0 * a1) : contact::Pair::spheres(a1, rho1, a2, rho2);
-      NormalLaw hz;
-      hz.kind = NormalLaw::Kind::hertz;
-      hz.hertz = {1e7, 0.0, end};
+      contact::HertzLaw he;
+      he.E_star = 1e7, he.end = end;
       const double v = 0.2;
-      const contact::Hertz elastic(hz.hertz, pair.reduced_radius);
-      hz.hertz.dissipation_time = analytics::hertz::dissipation_time_for(0.7, elastic, pair, v);  // e = 0.7 at v
+      const contact::Hertz elastic(he.params(), pair.reduced_radius);
+      he.A = analytics::hertz::dissipation_time_for(0.7, elastic, pair, v);  // e = 0.7 at v
+      const NormalLaw hz(he);
       const auto model = std::get<contact::Hertz>(hz.model(pair));
       Config c;
       c.law.normal = hz;
@@ -400,12 +408,14 @@ BOOST_AUTO_TEST_CASE(bad_input_is_refused_with_a_reason) {
   fr.law.friction = 0.3;
   refused(fr, p, "tangential_stiffness");
   Config lud = c;
-  lud.law.normal.kind = contact::NormalLaw::Kind::luding;
-  lud.law.normal.luding = {100.0, 50.0, 0.0, 0.05};  // kp below k1
+  contact::LudingLaw bad_luding;
+  bad_luding.k1 = 100.0, bad_luding.kp = 50.0, bad_luding.kc = 0.0, bad_luding.phi_f = 0.05;  // kp below k1
+  lud.law.normal.law = bad_luding;
   refused(lud, p, "limit_stiffness");
   Config hz = c;
-  hz.law.normal.kind = contact::NormalLaw::Kind::hertz;
-  hz.law.normal.hertz = {1e8, 0.0, contact::Hertz::End::force};
+  contact::HertzLaw he;
+  he.E_star = 1e8;
+  hz.law.normal = he;
   refused(hz, p, "max_impact_speed");
   Config far = c;  // an attractive range beyond the neighbour skin
   far.law.normal = contact::NormalLaw::luding_law({100.0, 500.0, 100.0, 0.05}, 0.0, {1e-2, 1.0});

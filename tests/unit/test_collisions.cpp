@@ -250,9 +250,9 @@ BOOST_AUTO_TEST_CASE(sweeps_are_identical_for_any_thread_count) {
       BOOST_TEST(one[i].e == collision::collide(model, pair, v[i], with(method)).e);
     }
   }
-  std::vector<contact::LudingModel> models;
-  for (double beta : {0.0, 0.5, 1.0, 2.0}) models.push_back(luding_model(4.0, beta));
-  const auto r = collision::sweep_models<contact::LudingModel>(models, pair, 0.05, with(Method::exact), 2);
+  std::vector<collision::Model> models;
+  for (double beta : {0.0, 0.5, 1.0, 2.0}) models.emplace_back(luding_model(4.0, beta));
+  const auto r = collision::sweep_models(models, pair, 0.05, with(Method::exact), 2);
   for (std::size_t i = 0; i < models.size(); ++i)
     BOOST_TEST(r[i].e == collision::collide(models[i], pair, 0.05, with(Method::exact)).e);
 }

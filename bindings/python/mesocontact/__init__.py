@@ -16,26 +16,28 @@ Units are SI: N/m, kg/s, m, kg, m/s.
 """
 from ._core import (  # noqa: F401
     CollisionResult,
-    Hertz,
     Law,
-    LinearSpringDashpot,
-    Luding,
     Pair,
     SweepResult,
     Trajectory,
-    WaltonBraun,
     __version__,
     collide,
+    law_classes,
     sweep,
 )
+
+# The normal laws, one class per entry of the C++ registry (contact/normal_law.hpp):
+# LinearSpringDashpot, WaltonBraun, Luding, Hertz, ...
+LAWS = tuple(cls.__name__ for cls in law_classes)
+globals().update({cls.__name__: cls for cls in law_classes})
 from . import analytics  # noqa: F401
 from .contact import Contact, Coulomb, Mindlin  # noqa: F401
 from .calibration import CalibrationResult, calibrate  # noqa: F401
 from .tuning import retune_law  # noqa: F401
 
 __all__ = [
-    "CollisionResult", "Contact", "Coulomb", "Hertz", "Mindlin", "Law", "LinearSpringDashpot", "Luding", "Pair", "SweepResult", "Trajectory",
-    "WaltonBraun", "analytics", "calibrate", "CalibrationResult", "collide", "replace", "retune_law", "sweep",
+    "CollisionResult", "Contact", "Coulomb", "LAWS", "Mindlin", "Law", "Pair", "SweepResult", "Trajectory",
+    "analytics", "calibrate", "CalibrationResult", "collide", "replace", "retune_law", "sweep", *LAWS,
 ]
 
 
@@ -52,7 +54,7 @@ def _register_pickling():
     parameters, a pair by its reduced mass and radius (all a collision uses)."""
     import copyreg
 
-    for cls in (Luding, LinearSpringDashpot, WaltonBraun, Hertz):
+    for cls in law_classes:
         copyreg.pickle(cls, lambda law: (_rebuild_law, (type(law).__name__, dict(law.parameters))))
     copyreg.pickle(Pair, lambda p: (_rebuild_pair, (p.reduced_mass, p.reduced_radius)))
 

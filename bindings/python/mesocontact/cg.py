@@ -155,7 +155,8 @@ def _setup_dict(setup):
     return {"name": setup.name, "geometry": {"inner_radius": g.inner_radius, "outer_radius": g.outer_radius,
                                              "split_radius": g.split_radius, "wedge_angle": g.wedge_angle,
                                              "rotation_rate": g.rotation_rate},
-            "law": {"normal": law.normal_name, "k": law.k, "kc": law.kc, "mu": law.mu}, "mean_radius": setup.mean_radius,
+            "law": {"normal": law.normal_name, "parameters": dict(law.normal.parameters), "loading_stiffness": law.k,
+                    "mu": law.mu}, "mean_radius": setup.mean_radius,
             "density": setup.density, "fill_height": setup.fill_height}
 
 
@@ -174,6 +175,13 @@ def _length(x, d):
         return float(x[:-1] or 1) * d
     return float(x)
 
+
+
+def _loading_stiffness(law):
+    """k or k1 [N/m] of a setup.json's law (null for Hertz: 0, no p* scale); setup.json files
+    written before the law's parameter table name it "k"."""
+    k = law.get("loading_stiffness", law.get("k"))
+    return float(k) if k is not None and k == k else 0.0
 
 def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=3.0, r=None, z=None, x=None, y=None,
             spacing=None, wedge_angle=None, area=None, rotation_rate=None, min_samples=1, normal_stiffness=None,
@@ -231,7 +239,7 @@ def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=
                 area=area if area is not None else 0.0,
                 rotation_rate=rotation_rate if rotation_rate is not None else g.get("rotation_rate", 0.0),
                 min_samples=min_samples,
-                normal_stiffness=normal_stiffness if normal_stiffness is not None else ((s["law"].get("k") or 0.0) if s else 0.0),
+                normal_stiffness=normal_stiffness if normal_stiffness is not None else (_loading_stiffness(s["law"]) if s else 0.0),
                 mean_diameter=d or 0.0,
                 particle_density=particle_density if particle_density is not None else (s["density"] if s else 0.0),
                 threads=threads, method=method, mesh_resolution=mesh_resolution)

@@ -41,7 +41,7 @@ import time
 
 import numpy as np
 
-LAWS = ("Luding", "LinearSpringDashpot", "WaltonBraun", "Hertz")
+from . import LAWS  # noqa: E402  (the C++ registry's law classes, contact/normal_law.hpp)
 
 
 def _load_config(path):

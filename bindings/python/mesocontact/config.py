@@ -72,7 +72,13 @@ RUN_KEYS = {
     "threads": (int, "", "threads of the run (0: all cores)"),
     "vtk": (bool, "", "write VTK files beside the snapshots"),
 }
-LAW_TYPES = ("LinearSpringDashpot", "WaltonBraun", "Luding", "Hertz")
+def _law_types():
+    from . import LAWS  # the C++ registry's classes (contact/normal_law.hpp)
+
+    return LAWS
+
+
+LAW_TYPES = _law_types()
 
 
 @dataclass
@@ -280,7 +286,7 @@ def _law(t, base, changed, mc):
     params = dict(old.parameters) if kind == type(old).__name__ else {}
     if kind != type(old).__name__:
         changed.append(f"law.type = {kind}")
-    names, required = _pybind_arguments(cls)  # the constructor's own arguments are the keys
+    names, required = _law_arguments(cls)  # the constructor's own arguments are the keys
     _unknown(t, ["type"] + names + list(TANGENTIAL_KEYS), "law.")
     for k in names:
         if k in t:
@@ -314,17 +320,13 @@ def _law(t, base, changed, mc):
         raise ValueError(f"config [law]: {e}") from None
 
 
-def _pybind_arguments(cls):
-    """The keyword names of a pybind11 constructor and those without a default, from its
-    signature line in the docstring."""
-    import re
+def _law_arguments(cls):
+    """The constructor's parameter names, and those without a default, from the signature the
+    law's C++ table gives its class."""
+    import inspect
 
-    for line in (cls.__init__.__doc__ or "").splitlines():
-        m = re.match(r"\s*(?:\d+\.\s*)?__init__\(self[^,]*,\s*(.*)\)\s*->\s*None", line)
-        if m:
-            args = [a for a in re.split(r",\s*(?=\w+:)", m.group(1)) if ":" in a]
-            return [a.split(":")[0].strip() for a in args], [a.split(":")[0].strip() for a in args if "=" not in a]
-    raise RuntimeError(f"{cls.__name__}: no constructor signature to read its parameters from")
+    params = inspect.signature(cls).parameters.values()
+    return [p.name for p in params], [p.name for p in params if p.default is inspect.Parameter.empty]
 
 
 def _toml_value(v):

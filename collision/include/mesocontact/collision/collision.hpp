@@ -14,8 +14,10 @@
 //           with GSL's Brent solver: machine precision, piecewise-linear laws only.
 //   verlet  explicit velocity Verlet at a fixed time step, calling the law's
 //           explicit update every step, as a bulk DEM does.
-// cvode and verlet take any law that states force(state, d, v) (contact::Hertz); exact
-// needs a piecewise-linear one (contact::PiecewiseLinear: line(state) on each branch).
+// Every law of the registry (contact/normal_law.hpp) is taken, as a contact::NormalLaw (the
+// value Python, config and restart files hold) or as its model for the pair. cvode and verlet
+// take any law that states force(state, d, v) (contact::Hertz); exact needs a piecewise-linear
+// one (contact::PiecewiseLinear: line(state) on each branch).
 //
 // Sticking: the pair is *stuck* when, after first contact, its relative velocity
 // turns from separating to approaching while it is still inside the interaction
@@ -32,13 +34,13 @@
 #include <span>
 #include <vector>
 
-#include "mesocontact/contact/hertz.hpp"
-#include "mesocontact/contact/normal_model.hpp"
+#include "mesocontact/contact/normal_law.hpp"
 #include "mesocontact/contact/pair.hpp"
 
 namespace mesocontact::collision {
 
 using contact::Pair;
+using Model = contact::NormalLaw::Model;  // the model of any registered law for a pair
 
 struct Sample {
   double t = 0;          // time since the start of the collision [s]
@@ -87,17 +89,19 @@ struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("collide: cancelled") {}
 };
 
-template <class Model>
+// One collision of the pair at impact speed v [m/s]: on the law's model for this pair
+// (law.model(pair)), or on a model already built for it.
+Result collide(const contact::NormalLaw& law, const Pair& pair, double impact_velocity, const Options& options = {});
 Result collide(const Model& model, const Pair& pair, double impact_velocity, const Options& options = {});
 
 // Many impact velocities [m/s] on `threads` threads (0: all cores). Results in input order,
 // identical for any thread count.
-template <class Model>
+std::vector<Result> sweep(const contact::NormalLaw& law, const Pair& pair, std::span<const double> impact_velocities,
+                          const Options& options = {}, unsigned threads = 0);
 std::vector<Result> sweep(const Model& model, const Pair& pair, std::span<const double> impact_velocities,
                           const Options& options = {}, unsigned threads = 0);
 
-// One impact velocity, many laws (a parameter sweep).
-template <class Model>
+// One impact velocity, many models (a parameter sweep).
 std::vector<Result> sweep_models(std::span<const Model> models, const Pair& pair, double impact_velocity,
                                  const Options& options = {}, unsigned threads = 0);
 

@@ -28,14 +28,6 @@ namespace mesocontact::contact {
 
 struct Line;
 
-// One parameter of a contact part, as its field table states it: the name the bindings and
-// config files use, its unit, what it is, and the thesis equation (or reference) it enters.
-struct Field {
-  const char* name;
-  const char* unit;
-  const char* meaning;
-  const char* equation;
-};
 
 // A contact's history as restart files store it: each State declares its fields by name
 // (history_fields) and reads and writes them as doubles (save_history / restore_history, which

@@ -31,6 +31,8 @@
 #include <string>
 
 #include "mesocontact/contact/branch.hpp"
+#include "mesocontact/contact/pair.hpp"
+#include "mesocontact/contact/parameter.hpp"
 #include "mesocontact/contact/validate.hpp"
 #include "mesocontact/contact/value_names.hpp"
 
@@ -164,5 +166,35 @@ class Hertz {
 
 // "force": the surfaces part where f reaches zero (delayed recovery); "overlap": at d = 0.
 inline constexpr ValueNames<Hertz::End, 2> end_names{"end", {{{Hertz::End::force, "force"}, {Hertz::End::overlap, "overlap"}}}};
+
+// The registry entry (normal_law.hpp): Hertz as the user gives it.
+struct HertzLaw {
+  static constexpr const char* name = "hertz";
+  static constexpr const char* class_name = "Hertz";
+  static constexpr const char* title = "Hertz with viscoelastic damping (Brilliantov et al. 1996)";
+  static constexpr const char* doc =
+      "Hertz contact with viscoelastic damping (Brilliantov et al. 1996), not piecewise linear:\n\n"
+      "    f = k_H (d^{3/2} + (3/2) A sqrt(d) v),   k_H = (4/3) E* sqrt(R*)      (d > 0)\n\n"
+      "with R* = r12/2 of the pair. The restitution depends on the speed through\n"
+      "b = (3/2) A (k_H/m_r)^{2/5} v^{1/5}. Integrated by method \"cvode\" or \"verlet\" (not\n"
+      "\"exact\": it is not piecewise linear). No history but the phase.";
+
+  double E_star = required_value;  // [Pa]
+  double A = 0.0;                  // [s]
+  Hertz::End end = Hertz::End::force;
+
+  static constexpr auto parameters() {
+    using P = HertzLaw;
+    return std::array<Parameter<P>, 3>{
+        number<P>({"E_star", "Pa", "effective modulus E*, 1/E* = sum (1 - nu_i^2)/E_i", "Hertz; Johnson 1985"}, &P::E_star,
+                  true),
+        number<P>({"A", "s", "dissipation time of the viscoelastic damping (0: elastic)", "Brilliantov et al. 1996"}, &P::A),
+        option<P, &P::end, end_names>(
+            {"end", "", "contact end: force (delayed recovery; a DEM clips f at 0) or overlap (d = 0, tensile f accepted)",
+             "Schwager & Poeschel 2008"})};
+  }
+  [[nodiscard]] Hertz::Params params() const { return {E_star, A, end}; }
+  [[nodiscard]] Hertz model(const Pair& pair) const { return Hertz(params(), pair.reduced_radius); }
+};
 
 }  // namespace mesocontact::contact

@@ -11,6 +11,9 @@
 #include <array>
 
 #include "mesocontact/contact/branch.hpp"
+#include "mesocontact/contact/normal_model.hpp"
+#include "mesocontact/contact/pair.hpp"
+#include "mesocontact/contact/parameter.hpp"
 #include "mesocontact/contact/validate.hpp"
 
 namespace mesocontact::contact {
@@ -44,6 +47,33 @@ class LinearSpringDashpot {
 
  private:
   double stiffness_;
+};
+
+using SpringDashpotModel = NormalModel<LinearSpringDashpot>;
+
+// The registry entry (normal_law.hpp): the spring-dashpot as the user gives it, with the
+// composed model's viscosity and non-contact adhesion.
+struct SpringDashpotLaw : ViscosityAndAdhesion {
+  static constexpr const char* name = "spring_dashpot";  // config and restart files
+  static constexpr const char* class_name = "LinearSpringDashpot";  // Python
+  static constexpr const char* title = "linear spring-dashpot (eq. 3.3-3.5)";
+  static constexpr const char* doc =
+      "Linear spring-dashpot, eq. 3.3-3.5: f = k d + gamma v for d > 0, with optional non-contact\n"
+      "adhesion (eq. 3.15-3.16). No history; without adhesion e_n = exp(-eta0 t_c) with\n"
+      "eta0 = gamma/(2 m_r), t_c = pi/sqrt(k/m_r - eta0^2).";
+
+  double k = required_value;  // [N/m]
+
+  static constexpr auto parameters() {
+    using P = SpringDashpotLaw;
+    const auto a = adhesion_parameters<P>();
+    return std::array<Parameter<P>, 5>{number<P>({"k", "N/m", "spring stiffness", "eq. 3.3"}, &P::k, true),
+                                       viscosity_parameter<P>(), a[0], a[1], a[2]};
+  }
+  [[nodiscard]] SpringDashpotModel model(const Pair&) const {
+    return SpringDashpotModel(LinearSpringDashpot(k), gamma, adhesion());
+  }
+  [[nodiscard]] double loading_stiffness() const { return k; }
 };
 
 }  // namespace mesocontact::contact

@@ -38,6 +38,9 @@
 #include <string>
 
 #include "mesocontact/contact/branch.hpp"
+#include "mesocontact/contact/normal_model.hpp"
+#include "mesocontact/contact/pair.hpp"
+#include "mesocontact/contact/parameter.hpp"
 #include "mesocontact/contact/validate.hpp"
 #include "mesocontact/contact/value_names.hpp"
 
@@ -242,5 +245,45 @@ inline constexpr ValueNames<Luding::Interpolation, 4> interpolation_names{
       {Luding::Interpolation::square_root, "sqrt"},
       {Luding::Interpolation::constant, "constant"},
       {Luding::Interpolation::square_root, "square_root"}}}};
+
+using LudingModel = NormalModel<Luding>;
+
+// The registry entry (normal_law.hpp): the Luding law as the user gives it, with the composed
+// model's viscosity and non-contact adhesion (kc_a defaults to kc, as in the thesis).
+struct LudingLaw : ViscosityAndAdhesion {
+  static constexpr const char* name = "luding";
+  static constexpr const char* class_name = "Luding";
+  static constexpr const char* title = "adhesive elasto-plastic, Luding (eq. 3.6-3.16)";
+  static constexpr const char* doc =
+      "Adhesive elasto-plastic contact law (Luding), eq. 3.6-3.14, with optional viscosity and\n"
+      "non-contact adhesion (eq. 3.15-3.16).\n\n"
+      "Branches: loading k1 d; unloading k2 (d - d0); limit kp (d - d0^p) once d_max >= d_max^p;\n"
+      "tensile -kc d below d_min (eq. 3.9). History: d_max. k2(d_max) is linear in d_max (eq. 3.10)\n"
+      "or, with interpolation=\"sqrt\", eq. 3.44. eta = (kp-k1)/k1 (plasticity), beta = kc/k1\n"
+      "(adhesivity), eq. 3.26.";
+
+  double k1 = required_value, kp = required_value, kc = required_value, phi_f = required_value;
+  Luding::Interpolation interpolation = Luding::Interpolation::linear;
+
+  static constexpr auto parameters() {
+    using P = LudingLaw;
+    const auto a = adhesion_parameters<P>("kc");
+    return std::array<Parameter<P>, 9>{
+        number<P>({"k1", "N/m", "plastic (virgin) loading stiffness", "eq. 3.6"}, &P::k1, true),
+        number<P>({"kp", "N/m", "limit stiffness once d_max >= d_max^p, > k1", "eq. 3.10, 3.12"}, &P::kp, true),
+        number<P>({"kc", "N/m", "adhesive (tensile) stiffness, >= 0", "eq. 3.9"}, &P::kc, true),
+        number<P>({"phi_f", "1", "plasticity depth: d_max^p = kp/(kp-k1) phi_f r12", "eq. 3.11"}, &P::phi_f, true),
+        viscosity_parameter<P>(),
+        option<P, &P::interpolation, interpolation_names>({"interpolation", "", "k2(d_max): linear or sqrt", "eq. 3.10, 3.44"}),
+        a[0], a[1], a[2]};
+  }
+  [[nodiscard]] Luding::Params params() const { return {k1, kp, kc, phi_f, interpolation}; }
+  [[nodiscard]] LudingModel model(const Pair& pair) const {
+    if (interpolation == Luding::Interpolation::constant)
+      throw std::invalid_argument("Luding: interpolation \"constant\" (a constant k2) is the WaltonBraun law (k1, k2)");
+    return LudingModel(Luding(params(), pair.reduced_radius), gamma, adhesion());
+  }
+  [[nodiscard]] double loading_stiffness() const { return k1; }
+};
 
 }  // namespace mesocontact::contact

@@ -5,128 +5,292 @@
 // contact/ for a pair, whose length scale some laws need (the Luding d_max^p = kp/(kp-k1)
 // phi_f r12, eq. 3.11; Hertz's R* = r12/2).
 //
-//   kind            parameters used                                  model
-//   spring_dashpot  stiffness k, viscosity gamma0, adhesion           SpringDashpotModel (eq. 3.3-3.5)
-//   walton_braun    luding.{k1, kp as k2}, viscosity, adhesion        LudingModel, constant k2 (eq. 3.7)
-//   luding          luding.{k1, kp, kc, phi_f, interpolation},        LudingModel (eq. 3.6-3.16, 3.44)
-//                   viscosity, adhesion
-//   hertz           hertz.{E*, A, end}                                Hertz (not piecewise linear)
+// The registry (NormalLaws below) lists each law's entry: a plain struct of its parameters as
+// the user gives them, declared in the law's own header with
+//   name, class_name, title, doc       how config/restart files, Python and help name it
+//   parameters()                       its table (parameter.hpp): Field, number or option,
+//                                      required, default
+//   model(pair)                        the law of contact/ for a pair (its validation)
+//   loading_stiffness()                (piecewise-linear laws) k or k1 [N/m]
+//   gamma, adhesion()                  (laws composed as NormalModel) viscosity, adhesion
+// Everything else is generic over the registry: the variant of laws and of their models,
+// lookup by name, the values by parameter name, describe(), the Python classes (bindings/),
+// the restart keys (bulk/src/checkpoint.cpp), setup.json and config files.
 //
-// The registry (kinds()) names each kind as config files, restart files and the bindings
-// spell it. Adding a normal law: its header in contact/, a Kind, a registry line and a
-// model() case here, and its parameters in the bindings' constructor.
+// Adding a normal law: its header (the law and its entry), its #include and one line in
+// NormalLaws here. The integrators that can take it (cvode and verlet always; exact when it
+// is piecewise linear), the bulk engine, Python, config and restart files follow.
 #include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
+#include "mesocontact/contact/branch.hpp"
 #include "mesocontact/contact/hertz.hpp"
-#include "mesocontact/contact/normal_model.hpp"
+#include "mesocontact/contact/linear_spring_dashpot.hpp"
+#include "mesocontact/contact/luding.hpp"
 #include "mesocontact/contact/pair.hpp"
+#include "mesocontact/contact/parameter.hpp"
 #include "mesocontact/contact/walton_braun.hpp"
 
 namespace mesocontact::contact {
 
+namespace detail {
+// std::variant of the distinct types among Ts (Walton-Braun and Luding share LudingModel).
+template <class Variant, class... Ts>
+struct unique_variant {
+  using type = Variant;
+};
+template <class... Us, class T, class... Ts>
+struct unique_variant<std::variant<Us...>, T, Ts...>
+    : std::conditional_t<(std::is_same_v<T, Us> || ...), unique_variant<std::variant<Us...>, Ts...>,
+                         unique_variant<std::variant<Us..., T>, Ts...>> {};
+}  // namespace detail
+
+template <class... Entry>
+struct LawRegistry {
+  using Laws = std::variant<Entry...>;
+  using Models = typename detail::unique_variant<
+      std::variant<>, decltype(std::declval<const Entry&>().model(std::declval<const Pair&>()))...>::type;
+  static constexpr std::size_t size = sizeof...(Entry);
+  // Calls f.template operator()<E>() for each entry, in registry order.
+  template <class F>
+  static void for_each(F&& f) {
+    (f.template operator()<Entry>(), ...);
+  }
+};
+
+// The registry of normal laws: one line each.
+using NormalLaws = LawRegistry<SpringDashpotLaw,  // linear_spring_dashpot.hpp
+                               WaltonBraunLaw,    // walton_braun.hpp
+                               LudingLaw,         // luding.hpp
+                               HertzLaw>;         // hertz.hpp
+
+// What a table row says, for a law known by name only (restart and config readers, help).
+struct ParameterInfo {
+  Field field;
+  bool option = false;
+  bool required = false;
+  const char* same_as = nullptr;  // defaults to this other parameter's value
+  const char* alias = nullptr;    // an older name restart files may hold
+  std::string choices;            // an option's names, "a" or "b"
+  ParameterValue default_value;   // the entry's member initializer (NaN when required)
+};
+
 struct NormalLaw {
-  enum class Kind : unsigned char { spring_dashpot, walton_braun, luding, hertz };
-  using Model = std::variant<SpringDashpotModel, LudingModel, Hertz>;
+  using Laws = NormalLaws::Laws;
+  using Model = NormalLaws::Models;
+  using Values = std::vector<std::pair<std::string, ParameterValue>>;
 
-  Kind kind = Kind::spring_dashpot;
-  double stiffness = 0.0;      // spring-dashpot k [N/m]
-  Luding::Params luding{};     // Walton-Braun: k1, k2 (as kp), constant interpolation
-  double viscosity = 0.0;      // gamma0 [kg/s] (the piecewise-linear laws)
-  NonContactAdhesion adhesion{};
-  Hertz::Params hertz{};       // E*, A, end rule
+  Laws law{};  // default: a spring-dashpot without stiffness (invalid until set)
 
-  struct Entry {
-    Kind kind;
-    std::string_view name;  // as config and restart files spell it
-    std::string_view title;
-  };
-  static constexpr std::array<Entry, 4> kinds() {
-    return {{{Kind::spring_dashpot, "spring_dashpot", "linear spring-dashpot (eq. 3.3)"},
-             {Kind::walton_braun, "walton_braun", "Walton-Braun hysteretic spring (eq. 3.7)"},
-             {Kind::luding, "luding", "adhesive elasto-plastic, Luding (eq. 3.6-3.16)"},
-             {Kind::hertz, "hertz", "Hertz with viscoelastic damping (Brilliantov et al. 1996)"}}};
-  }
-  [[nodiscard]] std::string_view name() const {
-    for (const Entry& e : kinds())
-      if (e.kind == kind) return e.name;
-    return "?";
-  }
-  static Kind kind_from_name(std::string_view name) {
-    for (const Entry& e : kinds())
-      if (e.name == name) return e.kind;
-    std::string all;
-    for (const Entry& e : kinds()) all += (all.empty() ? "" : ", ") + std::string(e.name);
-    throw std::invalid_argument("normal law \"" + std::string(name) + "\" is not one of " + all);
+  NormalLaw() = default;
+  // A law from its entry, validated (std::invalid_argument naming the value).
+  template <class E>
+    requires requires { E::name; E::parameters(); }
+  NormalLaw(E entry) : law(std::move(entry)) {  // NOLINT: a law entry is a law
+    validate();
   }
 
-  // The field table of this kind's parameters (the names of its Python constructor).
+  template <class E>
+  [[nodiscard]] bool is() const {
+    return std::holds_alternative<E>(law);
+  }
+  // The entry, or std::invalid_argument naming what it is.
+  template <class E>
+  [[nodiscard]] const E& as() const {
+    if (const E* e = std::get_if<E>(&law)) return *e;
+    throw std::invalid_argument(std::string("this is a ") + class_name() + " law, not a " + E::class_name + ": " + describe());
+  }
+
+  [[nodiscard]] const char* name() const {
+    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::name; }, law);
+  }
+  [[nodiscard]] const char* class_name() const {
+    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::class_name; }, law);
+  }
+  [[nodiscard]] const char* title() const {
+    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::title; }, law);
+  }
+
+  // The registered names (config and restart files) and class names (Python), registry order.
+  static std::vector<std::string_view> names() {
+    std::vector<std::string_view> out;
+    NormalLaws::for_each([&]<class E>() { out.push_back(E::name); });
+    return out;
+  }
+  // A default entry of the law named `name` (or its class name), its required parameters NaN.
+  static NormalLaw unset(std::string_view name) {
+    NormalLaw out;
+    bool found = false;
+    NormalLaws::for_each([&]<class E>() {
+      if (!found && (name == E::name || name == E::class_name)) out.law = E{}, found = true;
+    });
+    if (!found) {
+      std::string all;
+      for (std::string_view n : names()) all += (all.empty() ? "" : ", ") + std::string(n);
+      throw std::invalid_argument("normal law \"" + std::string(name) + "\" is not one of " + all);
+    }
+    return out;
+  }
+  // The law named `name` with the given parameter values; the others take their defaults.
+  // std::invalid_argument for an unknown or missing parameter, a value of the wrong type, or
+  // one the law refuses.
+  static NormalLaw build(std::string_view name, const Values& given) {
+    NormalLaw out = unset(name);
+    std::visit([&](auto& e) {
+      using E = std::decay_t<decltype(e)>;
+      constexpr auto table = E::parameters();
+      for (const auto& [key, value] : given) {
+        const Parameter<E>* p = find(table, key);
+        if (!p) throw std::invalid_argument(std::string(E::class_name) + " has no parameter \"" + key + "\"; its parameters: " + list(table));
+        p->set(e, value, E::class_name);
+      }
+      auto given_named = [&](const char* n) {
+        for (const auto& g : given)
+          if (g.first == n) return true;
+        return false;
+      };
+      for (const auto& p : table) {
+        if (given_named(p.field.name)) continue;
+        if (p.required)
+          throw std::invalid_argument(std::string(E::class_name) + " needs " + p.field.name + " [" + p.field.unit +
+                                      "] (" + p.field.meaning + ")");
+        if (p.same_as) p.set(e, find(table, p.same_as)->get(e), E::class_name);
+      }
+    }, out.law);
+    out.validate();
+    return out;
+  }
+
+  // The table of the law named `name` (or of this law).
+  static std::vector<ParameterInfo> parameters_of(std::string_view name) { return unset(name).parameters(); }
+  [[nodiscard]] std::vector<ParameterInfo> parameters() const {
+    return std::visit([](const auto& e) {
+      using E = std::decay_t<decltype(e)>;
+      std::vector<ParameterInfo> out;
+      for (const auto& p : E::parameters())
+        out.push_back({p.field, p.is_option(), p.required, p.same_as, p.alias, p.is_option() ? p.choices() : "",
+                       p.get(E{})});
+      return out;
+    }, law);
+  }
   [[nodiscard]] std::vector<Field> fields() const {
-    static const Field k{"k", "N/m", "spring stiffness", "eq. 3.3"};
-    static const Field gamma{"gamma", "kg/s", "normal viscosity gamma0 (on every contact branch)", "eq. 3.3, 3.13"};
-    static const Field k1{"k1", "N/m", "plastic (virgin) loading stiffness", "eq. 3.6"};
-    static const Field k2{"k2", "N/m", "unloading and re-loading stiffness, > k1", "eq. 3.7"};
-    static const Field kp{"kp", "N/m", "limit stiffness once d_max >= d_max^p, > k1", "eq. 3.10, 3.12"};
-    static const Field kc{"kc", "N/m", "adhesive (tensile) stiffness", "eq. 3.9"};
-    static const Field phi{"phi_f", "1", "plasticity depth: d_max^p = kp/(kp-k1) phi_f r12", "eq. 3.11"};
-    static const Field interp{"interpolation", "", "k2(d_max): linear or sqrt", "eq. 3.10, 3.44"};
-    static const Field fa{"fa", "N", "non-contact adhesion force (0: off)", "eq. 3.15"};
-    static const Field kca{"kc_adh", "N/m", "stiffness of the attractive range, default kc", "eq. 3.16"};
-    static const Field mode{"non_contact", "", "jump-in (no force on first approach) or reversible", "eq. 3.15-3.16"};
-    static const Field E{"E_star", "Pa", "effective modulus E*, 1/E* = sum (1 - nu_i^2)/E_i", "Hertz; Johnson 1985"};
-    static const Field A{"A", "s", "dissipation time of the viscoelastic damping", "Brilliantov et al. 1996"};
-    static const Field end{"end", "", "contact end: force (delayed recovery) or overlap", "Schwager & Poeschel 2008"};
-    switch (kind) {
-      case Kind::spring_dashpot: return {k, gamma};
-      case Kind::walton_braun: return {k1, k2};
-      case Kind::luding: return {k1, kp, kc, phi, gamma, interp, fa, kca, mode};
-      case Kind::hertz: return {E, A, end};
-    }
-    return {};
+    std::vector<Field> out;
+    for (const ParameterInfo& p : parameters()) out.push_back(p.field);
+    return out;
   }
-
-  [[nodiscard]] bool piecewise_linear() const { return kind != Kind::hertz; }
-  // The loading stiffness: k, or k1 (N/m); NaN for Hertz (no linear stiffness).
-  [[nodiscard]] double loading_stiffness() const {
-    switch (kind) {
-      case Kind::spring_dashpot: return stiffness;
-      case Kind::walton_braun:
-      case Kind::luding: return luding.loading_stiffness;
-      case Kind::hertz: break;
+  // Every parameter's value, in table order (the constructor's arguments).
+  [[nodiscard]] Values values() const {
+    return std::visit([](const auto& e) {
+      using E = std::decay_t<decltype(e)>;
+      Values out;
+      for (const auto& p : E::parameters()) out.emplace_back(p.field.name, p.get(e));
+      return out;
+    }, law);
+  }
+  // One parameter's value by name (std::invalid_argument when the law has none of that name).
+  [[nodiscard]] ParameterValue value(std::string_view key) const {
+    return std::visit([&](const auto& e) -> ParameterValue {
+      using E = std::decay_t<decltype(e)>;
+      constexpr auto table = E::parameters();
+      if (const Parameter<E>* p = find(table, key)) return p->get(e);
+      throw std::invalid_argument(std::string(E::class_name) + " has no parameter \"" + std::string(key) +
+                                  "\"; its parameters: " + list(table));
+    }, law);
+  }
+  [[nodiscard]] double number(std::string_view key) const {
+    const ParameterValue v = value(key);
+    if (const double* x = std::get_if<double>(&v)) return *x;
+    throw std::invalid_argument(std::string(class_name()) + ": " + std::string(key) + " is a name, not a number");
+  }
+  // "Luding(k1=100, kp=500, ...)": the constructor call that rebuilds the law.
+  [[nodiscard]] std::string describe() const {
+    std::string s = std::string(class_name()) + "(";
+    bool first = true;
+    for (const auto& [key, v] : values()) {
+      s += (first ? "" : ", ") + key + "=";
+      first = false;
+      if (const double* x = std::get_if<double>(&v)) s += shortest(*x);
+      else s += "'" + std::get<std::string>(v) + "'";
     }
-    return std::numeric_limits<double>::quiet_NaN();
+    return s + ")";
   }
 
   [[nodiscard]] Model model(const Pair& pair) const {
-    switch (kind) {
-      case Kind::spring_dashpot: return SpringDashpotModel(LinearSpringDashpot(stiffness), viscosity, adhesion);
-      case Kind::walton_braun:
-        return LudingModel(WaltonBraun{luding.loading_stiffness, luding.limit_stiffness}.law(), viscosity, adhesion);
-      case Kind::luding: return LudingModel(Luding(luding, pair.reduced_radius), viscosity, adhesion);
-      case Kind::hertz: return Hertz(hertz, pair.reduced_radius);
-    }
-    return SpringDashpotModel(LinearSpringDashpot(stiffness), viscosity, adhesion);
+    return std::visit([&](const auto& e) { return Model(e.model(pair)); }, law);
   }
   // Validates by building the model once on a unit pair (std::invalid_argument naming the value).
   void validate() const { (void)model(Pair(1.0, 1.0)); }
 
-  // Constructors of the common cases.
-  static NormalLaw spring_dashpot_law(double k, double gamma0) {
-    NormalLaw l;
-    l.kind = Kind::spring_dashpot, l.stiffness = k, l.viscosity = gamma0;
-    l.validate();
-    return l;
+  [[nodiscard]] bool piecewise_linear() const {
+    return std::visit([](const auto& e) { return PiecewiseLinear<decltype(e.model(Pair(1.0, 1.0)))>; }, law);
+  }
+  // The loading stiffness k or k1 [N/m]; NaN for a law without one (Hertz).
+  [[nodiscard]] double loading_stiffness() const {
+    return std::visit([](const auto& e) {
+      if constexpr (requires { e.loading_stiffness(); }) return e.loading_stiffness();
+      else return std::numeric_limits<double>::quiet_NaN();
+    }, law);
+  }
+  // The viscosity gamma0 [kg/s] of a law composed as NormalModel; 0 for the others (Hertz's
+  // damping is its dissipation time A).
+  [[nodiscard]] double viscosity() const {
+    return std::visit([](const auto& e) {
+      if constexpr (requires { e.gamma; }) return e.gamma;
+      else return 0.0;
+    }, law);
+  }
+  [[nodiscard]] NonContactAdhesion adhesion() const {
+    return std::visit([](const auto& e) {
+      if constexpr (requires { e.adhesion(); }) return e.adhesion();
+      else return NonContactAdhesion{};
+    }, law);
+  }
+
+  // Constructors of the thesis's two bulk laws.
+  static NormalLaw spring_dashpot_law(double k, double gamma0, NonContactAdhesion adhesion = {}) {
+    SpringDashpotLaw e;
+    e.k = k, e.gamma = gamma0, e.fa = adhesion.force, e.kc_adh = adhesion.stiffness, e.non_contact = adhesion.mode;
+    return NormalLaw(e);
   }
   static NormalLaw luding_law(const Luding::Params& p, double gamma0, NonContactAdhesion adhesion = {}) {
-    NormalLaw l;
-    l.kind = Kind::luding, l.luding = p, l.viscosity = gamma0, l.adhesion = adhesion;
-    l.validate();
-    return l;
+    LudingLaw e;
+    e.k1 = p.loading_stiffness, e.kp = p.limit_stiffness, e.kc = p.adhesive_stiffness, e.phi_f = p.plasticity_depth;
+    e.interpolation = p.interpolation, e.gamma = gamma0;
+    e.fa = adhesion.force, e.kc_adh = adhesion.stiffness, e.non_contact = adhesion.mode;
+    return NormalLaw(e);
+  }
+
+ private:
+  template <class P, std::size_t N>
+  static const Parameter<P>* find(const std::array<Parameter<P>, N>& table, std::string_view key) {
+    for (const auto& p : table)
+      if (key == p.field.name) return &p;
+    return nullptr;
+  }
+  template <class P, std::size_t N>
+  static std::string list(const std::array<Parameter<P>, N>& table) {
+    std::string s;
+    for (const auto& p : table) s += (s.empty() ? "" : ", ") + std::string(p.field.name);
+    return s;
+  }
+  // The shortest decimal that reads back as x.
+  static std::string shortest(double x) {
+    for (int prec = 6; prec <= 17; ++prec) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.*g", prec, x);
+      if (std::strtod(buf, nullptr) == x || !std::isfinite(x)) return buf;
+    }
+    return std::to_string(x);
   }
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 // A normal interaction composed of parts (eq. 3.6-3.16, appendix 3.A.1):
-//   elastic law (LinearSpringDashpot or Luding/WaltonBraun) in contact (d > 0)
+//   elastic law (LinearSpringDashpot, Luding or WaltonBraun) in contact (d > 0)
 // + non-contact adhesion (-f_a in contact, the attractive range outside)
 // + viscous damping gamma0 v on every contact branch.
 //
@@ -20,9 +20,8 @@
 #include <type_traits>
 
 #include "mesocontact/contact/branch.hpp"
-#include "mesocontact/contact/linear_spring_dashpot.hpp"
-#include "mesocontact/contact/luding.hpp"
 #include "mesocontact/contact/non_contact_adhesion.hpp"
+#include "mesocontact/contact/parameter.hpp"
 #include "mesocontact/contact/validate.hpp"
 
 namespace mesocontact::contact {
@@ -154,7 +153,32 @@ class NormalModel {
   double viscosity_;
 };
 
-using SpringDashpotModel = NormalModel<LinearSpringDashpot>;
-using LudingModel = NormalModel<Luding>;
+// The parameters a NormalModel adds to its elastic law, as a law's registry entry states them
+// (normal_law.hpp): the viscosity gamma0 (eq. 3.3, 3.13) and the non-contact adhesion
+// (eq. 3.15-3.16). Every piecewise-linear law has them, off by default.
+struct ViscosityAndAdhesion {
+  double gamma = 0.0;   // gamma0 [kg/s]
+  double fa = 0.0;      // f_a [N]; 0: no non-contact adhesion
+  double kc_adh = 0.0;  // kc_a [N/m], > 0 when f_a > 0
+  NonContactAdhesion::Mode non_contact = NonContactAdhesion::Mode::jump_in;
+
+  [[nodiscard]] NonContactAdhesion adhesion() const { return {fa, kc_adh, non_contact}; }
+
+  template <class P>
+  static constexpr Parameter<P> viscosity_parameter() {
+    return number<P>({"gamma", "kg/s", "normal viscosity gamma0 (on every contact branch)", "eq. 3.3, 3.13"}, &P::gamma);
+  }
+  // f_a, kc_a, mode; `kc_adh_default`: the parameter kc_a defaults to (the thesis: kc).
+  template <class P>
+  static constexpr std::array<Parameter<P>, 3> adhesion_parameters(const char* kc_adh_default = nullptr) {
+    return {number<P>({"fa", "N", "non-contact adhesion force f_a (0: off)", "eq. 3.15"}, &P::fa),
+            number<P>({"kc_adh", "N/m", kc_adh_default ? "stiffness kc_a of the attractive range, default kc"
+                                                       : "stiffness kc_a of the attractive range (needed when fa > 0)",
+                       "eq. 3.16"},
+                      &P::kc_adh, false, kc_adh_default),
+            option<P, &P::non_contact, non_contact_names>(
+                {"non_contact", "", "jump-in (no force on first approach) or reversible", "eq. 3.15-3.16"})};
+  }
+};
 
 }  // namespace mesocontact::contact

@@ -21,7 +21,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "mesocontact/contact/branch.hpp"  // MESOCONTACT_HOT_INLINE, Field
+#include "mesocontact/contact/branch.hpp"  // MESOCONTACT_HOT_INLINE
+#include "mesocontact/contact/parameter.hpp"  // Field
 #include "mesocontact/contact/validate.hpp"
 #include "mesocontact/contact/vec3.hpp"
 

@@ -263,3 +263,97 @@ def test_laws_and_pairs_pickle_by_value():
         assert (p2.reduced_mass, p2.reduced_radius) == (pair.reduced_mass, pair.reduced_radius)
         v = 0.05
         assert mc.collide(back, p2, v, method="exact").e == mc.collide(law, pair, v, method="exact").e
+
+
+# ---- the law registry (contact/normal_law.hpp): every class from its C++ table ----
+# A valid value of each required parameter, by name (a registered law whose required
+# parameter is missing here fails the tests below: give it one).
+REQUIRED = {"k": 100.0, "k1": 100.0, "k2": 300.0, "kp": 500.0, "kc": 20.0, "phi_f": 0.05, "E_star": 1e7}
+
+
+def _example(cls):
+    import inspect
+
+    sig = inspect.signature(cls)
+    return cls(**{p.name: REQUIRED[p.name] for p in sig.parameters.values() if p.default is inspect.Parameter.empty})
+
+
+@pytest.mark.parametrize("cls", mc.law_classes, ids=lambda c: c.__name__)
+def test_every_registered_law_is_one_value_everywhere(cls, pair):
+    import inspect
+    import pickle
+
+    law = _example(cls)
+    names = [f["name"] for f in law.fields]
+    # the signature, the parameters, the properties and the field table list the same names
+    assert list(inspect.signature(cls).parameters) == names == list(law.parameters)
+    assert all(getattr(law, n) == v for n, v in law.parameters.items())
+    assert law.registry_name and cls.__name__ in mc.LAWS and getattr(mc, cls.__name__) is cls
+    assert all(f"{n} :" in cls.__doc__ for n in names) and all(f["unit"] is not None for f in law.fields)
+    # repr is the constructor call, pickling and replace rebuild it
+    assert repr(eval(repr(law), vars(mc))) == repr(law)
+    assert repr(pickle.loads(pickle.dumps(law))) == repr(law)
+    assert repr(mc.replace(law)) == repr(law)
+    # positional arguments in table order are the keywords
+    assert repr(cls(*law.parameters.values())) == repr(law)
+    # the same object collides and goes into a bulk contact law, which returns it
+    method = "exact" if law.piecewise_linear else "cvode"
+    assert 0.0 <= mc.collide(law, pair, 0.05, method=method).e <= 1.0 + 1e-9  # CVODE: elastic Hertz to 2e-11
+    back = mc.Contact(normal=law, tangential=mc.Coulomb(kt=0.0)).normal
+    assert type(back) is cls and repr(back) == repr(law)
+    # numpy scalars are numbers
+    assert repr(cls(**{k: (np.float64(v) if isinstance(v, float) else v) for k, v in law.parameters.items()})) == repr(law)
+
+
+@pytest.mark.parametrize("cls", mc.law_classes, ids=lambda c: c.__name__)
+def test_every_registered_law_refuses_bad_arguments_by_name(cls):
+    import inspect
+
+    params = list(inspect.signature(cls).parameters.values())
+    required = [p.name for p in params if p.default is inspect.Parameter.empty]
+    good = {n: REQUIRED[n] for n in required}
+    with pytest.raises(ValueError, match=f"{cls.__name__} needs {required[0]}"):
+        cls(**{k: v for k, v in good.items() if k != required[0]})
+    with pytest.raises(ValueError, match="no parameter 'stiffnes'"):
+        cls(**good, stiffnes=1.0)
+    with pytest.raises(ValueError, match="at most"):
+        cls(*range(1, len(params) + 2))
+    with pytest.raises(ValueError, match="both by position and by name"):
+        cls(*good.values(), **{required[0]: 1.0})
+    for p in params:
+        option = isinstance(getattr(_example(cls), p.name), str)
+        with pytest.raises(ValueError, match=p.name):
+            cls(**{**good, p.name: (1.0 if option else "x")})
+        with pytest.raises(ValueError, match=p.name):
+            cls(**{**good, p.name: ("cubic" if option else float("nan"))})
+
+
+def test_options_of_the_piecewise_linear_laws_are_common():
+    # viscosity and non-contact adhesion are the composed model's, so every piecewise-linear law has them
+    for cls in mc.law_classes:
+        law = _example(cls)
+        if law.piecewise_linear:
+            assert {"gamma", "fa", "kc_adh", "non_contact"} <= set(law.parameters), cls.__name__
+    assert mc.Luding(100, 500, 20, 0.05).kc_adh == 20.0  # the thesis: kc_a = kc
+    with pytest.raises(ValueError, match="kc_a"):  # no kc to default to: fa > 0 needs kc_adh
+        mc.LinearSpringDashpot(k=100, fa=1e-5)
+
+
+@pytest.mark.parametrize("cls", [mc.LinearSpringDashpot, mc.WaltonBraun], ids=lambda c: c.__name__)
+@pytest.mark.parametrize("mode", ["reversible", "jump-in"])
+def test_adhesion_of_the_spring_laws_against_its_closed_forms(cls, mode, pair):
+    # the pull-in factor of reversible adhesion (eq. 3.18b), and e_i = 1 for jump-in; the three
+    # integrators agree on the whole collision
+    fa, kca = 2e-5, 2.0
+    law = cls(**{n: REQUIRED[n] for n in ("k", "k1", "k2") if n in cls.__signature__.parameters},
+              fa=fa, kc_adh=kca, non_contact=mode)
+    for v in (0.02, 0.1, 0.5):
+        ex = mc.collide(law, pair, v, method="exact")
+        cv = mc.collide(law, pair, v, method="cvode")
+        expected_ei = an.pull_in_restitution(fa, kca, pair.reduced_mass, v) if mode == "reversible" else 1.0
+        assert ex.e_i == pytest.approx(expected_ei, rel=1e-12)
+        assert cv.e == pytest.approx(ex.e, rel=1e-9) and cv.e_o == pytest.approx(ex.e_o, rel=1e-9)
+        assert ex.e_o == pytest.approx(an.pull_off_restitution(fa, kca, pair.reduced_mass, ex.e_n * ex.e_i * v), rel=1e-12)
+        tc = math.pi * math.sqrt(pair.reduced_mass / law.parameters.get("k2", law.parameters.get("k", 0)))
+        vv = mc.collide(law, pair, v, method="verlet", dt=tc / 2000)
+        assert vv.e == pytest.approx(ex.e, abs=2e-3)

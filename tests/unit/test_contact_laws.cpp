@@ -215,3 +215,35 @@ BOOST_AUTO_TEST_CASE(validation_errors_name_parameter_and_rule) {
   expect_invalid([] { contact::CoulombFriction{0, 0, 0.5}.validate(); }, "stiffness kt");
   expect_invalid([] { contact::CoulombFriction{1, 0, -0.5}.validate(); }, "friction mu_p");
 }
+
+BOOST_AUTO_TEST_CASE(the_registry_builds_every_law_from_its_names_and_values) {
+  // Each registered law rebuilds from its registry name and its table's values (what restart
+  // files store), and refuses an unknown or missing parameter and a value of the wrong type.
+  using contact::NormalLaw;
+  std::vector<std::string_view> names, classes;
+  contact::NormalLaws::for_each([&]<class E>() {
+    names.push_back(E::name), classes.push_back(E::class_name);
+    const auto table = NormalLaw::parameters_of(E::name);
+    NormalLaw::Values given;
+    for (const auto& p : table) {
+      BOOST_TEST(std::isnan(std::get_if<double>(&p.default_value) ? *std::get_if<double>(&p.default_value) : 0.0) == p.required,
+                 E::name << "." << p.field.name << ": a required number starts as NaN, and only it");
+      if (p.required) given.emplace_back(p.field.name, std::string(p.field.name) == "k2" ? 300.0 : std::string(p.field.name) == "kp" ? 500.0 : 100.0);
+    }
+    const NormalLaw law = NormalLaw::build(E::name, given);
+    BOOST_TEST(NormalLaw::build(law.name(), law.values()).describe() == law.describe());
+    BOOST_TEST(NormalLaw::build(law.class_name(), law.values()).describe() == law.describe());
+    BOOST_TEST(law.values().size() == table.size());
+    expect_invalid([&] { (void)NormalLaw::build(E::name, {}); }, "needs");
+    auto unknown = given;
+    unknown.emplace_back("stiffnes", 1.0);
+    expect_invalid([&] { (void)NormalLaw::build(E::name, unknown); }, "no parameter \"stiffnes\"");
+    auto text = given;
+    text.front().second = std::string("soft");
+    expect_invalid([&] { (void)NormalLaw::build(E::name, text); }, "is a number");
+  });
+  BOOST_TEST(names.size() == contact::NormalLaws::size);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    for (std::size_t j = i + 1; j < names.size(); ++j) BOOST_TEST((names[i] != names[j] && classes[i] != classes[j]));
+  expect_invalid([] { (void)NormalLaw::unset("hooke"); }, "is not one of spring_dashpot");
+}

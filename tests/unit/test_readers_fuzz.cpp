@@ -184,6 +184,35 @@ BOOST_AUTO_TEST_CASE(checkpoints) {
   std::filesystem::remove(path);
 }
 
+BOOST_AUTO_TEST_CASE(a_checkpoint_stores_the_law_by_name_and_reads_older_names) {
+  // The law is stored by its registry name and its table's parameter names
+  // (law.normal.<name>, contact/normal_law.hpp); Walton-Braun's k2 was written as
+  // law.normal.kp by the version-1 writer, and such a file still reads.
+  auto s = bulk::preset("ci");
+  const double k = s.law.normal.loading_stiffness();
+  contact::WaltonBraunLaw wb;
+  wb.k1 = k, wb.k2 = 2.5 * k, wb.gamma = 1e-4;
+  s.law.normal = wb;
+  Simulation sim(bulk::simulation_config(s, 1), bulk::fill(s));
+  sim.step(50);
+  const std::string path = temp("checkpoint_law.bin");
+  sim.save(path);
+  Bytes b = slurp(path);
+  const std::string text(b.begin(), b.end());
+  for (const auto& [key, value] : s.law.normal.values())
+    BOOST_TEST(text.find("law.normal." + key) != std::string::npos, key);
+  BOOST_TEST(Simulation::load(path, 1).config().law.normal.describe() == s.law.normal.describe());
+  const std::size_t at = text.find("law.normal.k2");
+  BOOST_REQUIRE(at != std::string::npos);
+  b[at + 12] = 'p';  // law.normal.k2 -> law.normal.kp, as version 1 wrote it
+  reseal(b);
+  spit(path, b);
+  const Simulation old = Simulation::load(path, 1);
+  BOOST_TEST(old.config().law.normal.describe() == s.law.normal.describe());
+  BOOST_TEST(old.config().law.normal.as<contact::WaltonBraunLaw>().k2 == 2.5 * k);
+  std::filesystem::remove(path);
+}
+
 BOOST_AUTO_TEST_CASE(lammps_data_files) {
   // A small atom_style sphere data file (LAMMPS write_data layout), then damaged text: lines cut,
   // dropped, doubled, numbers replaced by extremes, garbage, and truncation.

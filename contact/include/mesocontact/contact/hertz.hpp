@@ -62,7 +62,7 @@ class Hertz {
     End end = End::force;
 
     void validate() const {
-      check::positive("Hertz", "effective_modulus E*", effective_modulus);
+      check::positive("Hertz", "effective_modulus E* (E_star)", effective_modulus);
       check::non_negative("Hertz", "dissipation_time A", dissipation_time);
     }
   };

@@ -22,9 +22,9 @@ struct NonContactAdhesion {
   Mode mode = Mode::jump_in;
 
   void validate() const {
-    check::non_negative("NonContactAdhesion", "force f_a", force);
-    if (force > 0.0) check::positive("NonContactAdhesion", "stiffness kc_a", stiffness);
-    else check::non_negative("NonContactAdhesion", "stiffness kc_a", stiffness);
+    check::non_negative("NonContactAdhesion", "force f_a (fa)", force);
+    if (force > 0.0) check::positive("NonContactAdhesion", "stiffness kc_a (kc_adh)", stiffness);
+    else check::non_negative("NonContactAdhesion", "stiffness kc_a (kc_adh)", stiffness);
   }
   [[nodiscard]] bool active() const { return force > 0.0; }
   [[nodiscard]] double range() const { return active() ? -force / stiffness : 0.0; }  // d_a [m], eq. 3.16

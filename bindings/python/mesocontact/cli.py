@@ -34,7 +34,6 @@ Config file (TOML shown; JSON with the same keys works too):
 """
 import argparse
 import csv
-import math
 import os
 import sys
 import time
@@ -59,23 +58,15 @@ def _table(cfg, name):
 
 
 def _number(table, key, section, default=None, kind=float):
-    """table[key] as a finite number (kind float or int), naming the key when it is not one."""
+    """table[key] as a finite number (kind float, or int: a non-negative integer), naming the
+    key when it is not one (the config loader's one value check)."""
+    from .config import _value
+
     if key not in table:
         if default is None:
             raise ValueError(f"[{section}] needs {key}")
         return default
-    x = table[key]
-    try:
-        if isinstance(x, (bool, str)) or x is None:
-            raise TypeError
-        v = kind(x)
-        if kind is float and not math.isfinite(v):
-            raise TypeError
-        if kind is int and v != x:
-            raise TypeError
-    except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"[{section}] {key} must be a finite {'integer' if kind is int else 'number'}, got {x!r}") from None
-    return v
+    return _value(table[key], kind, f"[{section}] {key}")
 
 
 def _law_from(cfg):

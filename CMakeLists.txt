@@ -13,6 +13,10 @@ option(MESOCONTACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSa
 option(MESOCONTACT_TESTS "Build the test suite" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# No fused multiply-adds from contraction: a run gives the same bits on every x86-64,
+# -march=native builds included (an FMA-contracted AVX2 pair loop is 8% faster, its bits
+# differ from CPU to CPU).
+add_compile_options(-ffp-contract=off)
 if(MESOCONTACT_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -95,16 +95,17 @@ struct Shape {
   }
   // Lucy weight and gradient at the displacement u (|u| the d-dimensional distance).
   [[nodiscard]] double lucy(const double* u, double* grad) const {
+    const int n = d < 3 ? d : 3;  // d is 1, 2 or 3 (said so, or GCC's -march=native sees u[3] read)
     double s2 = 0.0;
-    for (int k = 0; k < d; ++k) s2 += u[k] * u[k];
+    for (int k = 0; k < n; ++k) s2 += u[k] * u[k];
     const double c = reach, s = std::sqrt(s2) / c;
     if (s >= 1.0) {
-      for (int k = 0; k < d; ++k) grad[k] = 0.0;
+      for (int k = 0; k < n; ++k) grad[k] = 0.0;
       return 0.0;
     }
     const double om = 1.0 - s;
     const double g = -12.0 * lucy_a * om * om / (c * c);  // (dphi/ds) / (s c^2)
-    for (int k = 0; k < d; ++k) grad[k] = g * u[k];
+    for (int k = 0; k < n; ++k) grad[k] = g * u[k];
     return lucy_a * (1.0 + 3.0 * s) * om * om * om;
   }
   // 1-D cumulative distribution: integral of the 1-D kernel from -inf to u.

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double rate = static_cast<double>(p.size()) * static_cast<double>(steps) / wall;
   std::printf("mesocontact N=%zu mu=%g threads=%d steps=%ld wall=%.3f s rebuilds=%zu pairs=%zu "
-              "particle_steps_per_s=%.4e ns_per_particle_step=%.1f kinetic=%.6e\n",
+              "particle_steps_per_s=%.4e ns_per_particle_step=%.1f kinetic=%.17g\n",
               p.size(), mu, threads, steps, wall, sim.neighbour_rebuilds() - rebuilds0, sim.pair_count(), rate,
               1e9 / rate, sim.energies().kinetic);
   return 0;

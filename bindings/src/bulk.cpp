@@ -56,7 +56,7 @@ std::vector<Vec3> to_vectors(const py::array_t<double, py::array::c_style | py::
 // "mesocontact.LinearSpringDashpot, mesocontact.WaltonBraun, ...": the registered laws.
 std::string law_classes() {
   std::string s;
-  contact::NormalLaws::for_each([&]<class E>() { s += (s.empty() ? "mesocontact." : ", mesocontact.") + std::string(E::class_name); });
+  contact::NormalLaws::for_each([&]<class E>() { s.append(s.empty() ? "mesocontact." : ", mesocontact.").append(E::class_name); });
   return s;
 }
 

@@ -163,7 +163,7 @@ contact::ParameterValue from_python(py::handle x, const contact::ParameterInfo& 
 
 std::string parameter_list(const std::vector<contact::ParameterInfo>& table) {
   std::string s;
-  for (const auto& p : table) s += (s.empty() ? "" : ", ") + std::string(p.field.name);
+  for (const auto& p : table) s.append(s.empty() ? "" : ", ").append(p.field.name);
   return s;
 }
 

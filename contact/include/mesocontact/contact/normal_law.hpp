@@ -136,7 +136,7 @@ struct NormalLaw {
     });
     if (!found) {
       std::string all;
-      for (std::string_view n : names()) all += (all.empty() ? "" : ", ") + std::string(n);
+      for (std::string_view n : names()) all.append(all.empty() ? "" : ", ").append(n);
       throw std::invalid_argument("normal law \"" + std::string(name) + "\" is not one of " + all);
     }
     return out;
@@ -217,7 +217,7 @@ struct NormalLaw {
     std::string s = std::string(class_name()) + "(";
     bool first = true;
     for (const auto& [key, v] : values()) {
-      s += (first ? "" : ", ") + key + "=";
+      s.append(first ? "" : ", ").append(key).append("=");
       first = false;
       if (const double* x = std::get_if<double>(&v)) s += shortest(*x);
       else s += "'" + std::get<std::string>(v) + "'";
@@ -280,7 +280,7 @@ struct NormalLaw {
   template <class P, std::size_t N>
   static std::string list(const std::array<Parameter<P>, N>& table) {
     std::string s;
-    for (const auto& p : table) s += (s.empty() ? "" : ", ") + std::string(p.field.name);
+    for (const auto& p : table) s.append(s.empty() ? "" : ", ").append(p.field.name);
     return s;
   }
   // The shortest decimal that reads back as x.

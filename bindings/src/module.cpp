@@ -145,18 +145,24 @@ py::object to_python(const contact::ParameterValue& v) {
   return py::str(std::get<std::string>(v));
 }
 
+// repr(x), cut to 60 characters
+std::string short_repr(py::handle x) {
+  std::string r = py::str(py::repr(x));
+  return r.size() > 60 ? r.substr(0, 57) + "..." : r;
+}
+
 contact::ParameterValue from_python(py::handle x, const contact::ParameterInfo& p, const std::string& law) {
   const std::string what = law + ": " + p.field.name;
   if (p.option) {
-    if (!py::isinstance<py::str>(x)) value_error(what + " must be " + p.choices + ", got " + std::string(py::str(py::repr(x))));
+    if (!py::isinstance<py::str>(x)) value_error(what + " must be " + p.choices + ", got " + short_repr(x));
     return x.cast<std::string>();
   }
   if (py::isinstance<py::bool_>(x) || py::isinstance<py::str>(x) || x.is_none())
-    value_error(what + " [" + p.field.unit + "] must be a number, got " + std::string(py::str(py::repr(x))));
+    value_error(what + " [" + p.field.unit + "] must be a number, got " + short_repr(x));
   const double d = PyFloat_AsDouble(x.ptr());  // floats, ints, numpy scalars
   if (d == -1.0 && PyErr_Occurred()) {
     PyErr_Clear();
-    value_error(what + " [" + p.field.unit + "] must be a number, got " + std::string(py::str(py::repr(x))));
+    value_error(what + " [" + p.field.unit + "] must be a number, got " + short_repr(x));
   }
   return d;
 }

@@ -24,6 +24,7 @@
 #include "mesocontact/analytics/closed_forms.hpp"
 #include "mesocontact/analytics/hertz.hpp"
 #include "mesocontact/collision/collision.hpp"
+#include "mesocontact/contact/tangential.hpp"
 #include "mesocontact/version.hpp"
 
 namespace py = pybind11;
@@ -175,13 +176,12 @@ std::string parameter_list(const std::vector<contact::ParameterInfo>& table) {
 
 // Positional arguments in table order, then keywords; None for a parameter that defaults to
 // another's value means that default.
-Law law_from_arguments(const char* name, const py::args& args, const py::kwargs& kwargs) {
-  const auto table = Law::parameters_of(name);
-  const std::string cls = Law::unset(name).class_name();
+contact::ParameterValues values_from_arguments(const std::string& cls, const std::vector<contact::ParameterInfo>& table,
+                                               const py::args& args, const py::kwargs& kwargs) {
   if (args.size() > table.size())
     value_error(cls + " takes at most " + std::to_string(table.size()) + " parameters (" + parameter_list(table) +
                 "), got " + std::to_string(args.size()) + " positional");
-  Law::Values given;
+  contact::ParameterValues given;
   for (std::size_t i = 0; i < args.size(); ++i) given.emplace_back(table[i].field.name, from_python(args[i], table[i], cls));
   for (const auto& [k, v] : kwargs) {
     const std::string key = py::str(k);
@@ -192,22 +192,23 @@ Law law_from_arguments(const char* name, const py::args& args, const py::kwargs&
     if (v.is_none() && p->same_as) continue;
     given.emplace_back(key, from_python(v, *p, cls));
   }
-  return Law::build(name, given);
+  return given;
 }
 
-// The numpy-style docstring and the inspect.Signature of a law's constructor, from its table.
-std::string law_docstring(const Law& unset, const char* doc) {
+// The numpy-style docstring and the inspect.Signature of a constructor, from its table.
+std::string table_docstring(const char* class_name, const char* doc, const std::vector<contact::ParameterInfo>& table,
+                            const std::string& footer) {
   std::ostringstream s;
-  s << unset.class_name() << "(";
+  s << class_name << "(";
   bool first = true;
-  for (const auto& p : unset.parameters()) {
+  for (const auto& p : table) {
     s << (first ? "" : ", ") << p.field.name;
     first = false;
     if (p.same_as) s << "=None";
     else if (!p.required) s << "=" << std::string(py::str(py::repr(to_python(p.default_value))));
   }
   s << ")\n\n" << doc << "\n\nParameters\n----------\n";
-  for (const auto& p : unset.parameters()) {
+  for (const auto& p : table) {
     s << p.field.name << " : " << (p.option ? "str" : "float") << (p.required ? "" : ", optional") << "\n    "
       << p.field.meaning;
     if (*p.field.unit && std::string(p.field.unit) != "1") s << " [" << p.field.unit << "]";
@@ -217,15 +218,14 @@ std::string law_docstring(const Law& unset, const char* doc) {
     else if (!p.required) s << " Default: " << std::string(py::str(py::repr(to_python(p.default_value)))) << ".";
     s << "\n";
   }
-  s << "\nThe law is a value: collide, sweep and a bulk run (mesocontact.Contact) take it; its\n"
-       "registry name '" << unset.name() << "' is how config and restart files name it.";
+  s << "\n" << footer;
   return s.str();
 }
-py::object law_signature(const Law& unset) {
+py::object table_signature(const std::vector<contact::ParameterInfo>& table) {
   const py::module_ inspect = py::module_::import("inspect");
   const py::object Parameter = inspect.attr("Parameter");
   py::list params;
-  for (const auto& p : unset.parameters()) {
+  for (const auto& p : table) {
     py::object dflt = p.required ? Parameter.attr("empty") : p.same_as ? py::none() : to_python(p.default_value);
     params.append(Parameter(p.field.name, Parameter.attr("POSITIONAL_OR_KEYWORD"), "default"_a = dflt));
   }
@@ -235,10 +235,12 @@ py::object law_signature(const Law& unset) {
 template <class E>
 py::class_<LawOf<E>, Law> bind_law(py::module_& m) {
   const Law unset = Law::unset(E::name);
-  py::class_<LawOf<E>, Law> c(m, E::class_name, law_docstring(unset, E::doc).c_str());
+  const std::string footer = std::string("The law is a value: collide, sweep and a bulk run (mesocontact.Contact) take it; its\n"
+                                         "registry name '") + E::name + "' is how config and restart files name it.";
+  py::class_<LawOf<E>, Law> c(m, E::class_name, table_docstring(E::class_name, E::doc, unset.parameters(), footer).c_str());
   c.def(py::init([](const py::args& args, const py::kwargs& kwargs) {
     LawOf<E> l;
-    static_cast<Law&>(l) = law_from_arguments(E::name, args, kwargs);
+    static_cast<Law&>(l) = Law::build(E::name, values_from_arguments(E::class_name, Law::parameters_of(E::name), args, kwargs));
     return l;
   }));
   for (const auto& p : unset.parameters()) {
@@ -246,8 +248,56 @@ py::class_<LawOf<E>, Law> bind_law(py::module_& m) {
     std::string doc = std::string(p.field.meaning) + (*p.field.unit ? " [" + std::string(p.field.unit) + "]" : "");
     c.def_property_readonly(name.c_str(), [name](const Law& l) { return to_python(l.value(name)); }, doc.c_str());
   }
-  c.attr("__signature__") = law_signature(unset);
+  c.attr("__signature__") = table_signature(unset.parameters());
   return c;
+}
+
+// A tangential part (contact/tangential.hpp: CoulombSpring, MindlinSpring) as a Python value
+// class from its table: constructor, signature, docstring, properties, repr, ==, pickling.
+template <class E>
+void bind_part(py::module_& m) {
+  const auto table = contact::table::infos<E>();
+  py::class_<E> c(m, E::class_name,
+                  table_docstring(E::class_name, E::doc, table, "mc.Contact(normal=..., tangential=...) takes it.").c_str());
+  auto make = [](const contact::ParameterValues& given) {
+    E e = contact::table::build<E>(given);
+    e.validate();
+    return e;
+  };
+  c.def(py::init([make](const py::args& args, const py::kwargs& kwargs) {
+    return make(values_from_arguments(E::class_name, contact::table::infos<E>(), args, kwargs));
+  }));
+  for (const auto& p : table) {
+    const std::string name = p.field.name;
+    std::string doc = std::string(p.field.meaning) + (*p.field.unit ? " [" + std::string(p.field.unit) + "]" : "");
+    c.def_property_readonly(name.c_str(), [name](const E& e) { return to_python(contact::table::value(e, name)); },
+                            doc.c_str());
+  }
+  c.def_property_readonly("parameters", [](const E& e) {
+    py::dict d;
+    for (const auto& [k, v] : contact::table::values(e)) d[py::str(k)] = to_python(v);
+    return d;
+  }, "The constructor arguments as a dict.");
+  c.def_property_readonly("fields", [](const E&) {
+    py::list out;
+    for (const auto& p : contact::table::infos<E>())
+      out.append(py::dict("name"_a = p.field.name, "unit"_a = p.field.unit, "meaning"_a = p.field.meaning,
+                          "equation"_a = p.field.equation));
+    return out;
+  }, "The field table: each parameter's name, unit, meaning and the thesis equation it enters.");
+  c.def("__repr__", [](const E& e) { return contact::table::describe(E::class_name, contact::table::values(e)); });
+  c.def("__eq__", [](const E& a, py::object b) {
+    return py::isinstance<E>(b) && contact::table::values(a) == contact::table::values(b.cast<const E&>());
+  });
+  c.def("__hash__", [](const E& e) { return py::hash(py::str(contact::table::describe(E::class_name, contact::table::values(e)))); });
+  c.def(py::pickle([](const E& e) {
+    py::dict d;
+    for (const auto& [k, v] : contact::table::values(e)) d[py::str(k)] = to_python(v);
+    return d;
+  }, [make](const py::dict& d) {
+    return make(values_from_arguments(E::class_name, contact::table::infos<E>(), py::args(), py::kwargs(d)));
+  }));
+  c.attr("__signature__") = table_signature(table);
 }
 template <class... E>
 auto bind_laws(py::module_& m, std::variant<E...>*) {
@@ -420,6 +470,8 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
     contact::NormalLaws::for_each([&]<class E>() { all.append(m.attr(E::class_name)); });
     m.attr("law_classes") = py::tuple(all);
   }
+  bind_part<contact::CoulombSpring>(m);  // mesocontact.Coulomb
+  bind_part<contact::MindlinSpring>(m);  // mesocontact.Mindlin
   using contact::HertzLaw;
   using contact::SpringDashpotLaw;
 

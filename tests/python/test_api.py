@@ -357,3 +357,31 @@ def test_adhesion_of_the_spring_laws_against_its_closed_forms(cls, mode, pair):
         tc = math.pi * math.sqrt(pair.reduced_mass / law.parameters.get("k2", law.parameters.get("k", 0)))
         vv = mc.collide(law, pair, v, method="verlet", dt=tc / 2000)
         assert vv.e == pytest.approx(ex.e, abs=2e-3)
+
+
+@pytest.mark.parametrize("cls,required", [(mc.Coulomb, {"kt": 10.0}), (mc.Mindlin, {"G_star": 1e7})],
+                         ids=["Coulomb", "Mindlin"])
+def test_tangential_parts_are_values_from_their_tables(cls, required):
+    import inspect
+    import pickle
+
+    part = cls(**required, gamma_t=1e-4, mu=0.3)
+    names = [f["name"] for f in part.fields]
+    assert list(inspect.signature(cls).parameters) == names == list(part.parameters)
+    assert all(f"{n} :" in cls.__doc__ for n in names)
+    assert eval(repr(part), vars(mc)) == part and pickle.loads(pickle.dumps(part)) == part
+    assert part != cls(**required, gamma_t=1e-4, mu=0.31) and hash(part) == hash(cls(*part.parameters.values()))
+    law = mc.Contact(normal=mc.Hertz(E_star=1e7), tangential=part)
+    assert law.mu == 0.3 and law.gamma_t == 1e-4
+    key = next(iter(required))
+    with pytest.raises(ValueError, match=f"{cls.__name__} needs {key}"):
+        cls(mu=0.3)
+    with pytest.raises(ValueError, match="no parameter 'kn'"):
+        cls(**required, kn=1.0)
+    for n in names:
+        with pytest.raises(ValueError, match=n):
+            cls(**{**required, n: -1.0})
+        with pytest.raises(ValueError, match=n):
+            cls(**{**required, n: "soft"})
+    with pytest.raises(ValueError, match="mu > 0 needs"):
+        mc.Coulomb(kt=0.0, mu=0.3)

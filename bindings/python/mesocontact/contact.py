@@ -8,73 +8,11 @@ mc.collide takes: LinearSpringDashpot, WaltonBraun, Luding, Hertz) and a tangent
     ('luding', 0.5)
 
 The result is a mesocontact.bulk.ContactLaw (the C++ bulk::ContactLaw: contact::NormalLaw plus
-the Coulomb spring of contact/tangential.hpp). Rolling and torsion resistance (appendix 3.D) are
-not parts yet.
+the Coulomb spring of contact/tangential.hpp). Coulomb and Mindlin are the tangential parts'
+classes, built from their C++ tables (contact/tangential.hpp) as the normal laws are. Rolling
+and torsion resistance (appendix 3.D) are not parts yet.
 """
-from dataclasses import dataclass
-
-
-@dataclass(frozen=True)
-class Coulomb:
-    """The tangential part: a spring-dashpot limited by Coulomb friction (thesis sec. 4.2.1,
-    contact/tangential.hpp): the spring xi follows the tangential slip, f_t = -kt xi - gamma_t v_t,
-    capped at mu f_n (the spring is then reset to the cap).
-
-    Parameters
-    ----------
-    kt : float
-        Tangential stiffness [N/m] (the thesis: 2/7 kn).
-    gamma_t : float
-        Tangential viscosity [kg/s] (the thesis: gamma_n / 4).
-    mu : float
-        Coulomb friction coefficient mu_p [-].
-    """
-    kt: float
-    gamma_t: float = 0.0
-    mu: float = 0.0
-
-    @staticmethod
-    def fields():
-        """The field table (name, unit, meaning, thesis equation) of contact/tangential.hpp."""
-        from ._core.bulk import tangential_fields
-
-        return tangential_fields()
-
-    def __post_init__(self):
-        for name in ("kt", "gamma_t", "mu"):
-            x = getattr(self, name)
-            if not (isinstance(x, (int, float)) and x >= 0 and x == x and x != float("inf")):
-                raise ValueError(f"Coulomb: {name} = {x!r} must be a finite number >= 0")
-        if self.mu > 0 and self.kt == 0:
-            raise ValueError("Coulomb: mu > 0 needs a tangential stiffness kt > 0")
-
-
-@dataclass(frozen=True)
-class Mindlin:
-    """The tangential part of Hertz-Mindlin contacts: the Coulomb spring of `Coulomb` with
-    Mindlin's no-slip stiffness k_t = 8 G* sqrt(R* d) at the current overlap d (Mindlin 1949;
-    R* = a1 a2/(a1 + a2), a wall one of infinite radius; contact/tangential.hpp).
-
-    Parameters
-    ----------
-    G_star : float
-        Effective shear modulus G* [Pa], 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2.
-    gamma_t : float
-        Tangential viscosity [kg/s].
-    mu : float
-        Coulomb friction coefficient mu_p [-].
-    """
-    G_star: float
-    gamma_t: float = 0.0
-    mu: float = 0.0
-
-    def __post_init__(self):
-        for name in ("G_star", "gamma_t", "mu"):
-            x = getattr(self, name)
-            if not (isinstance(x, (int, float)) and x >= 0 and x == x and x != float("inf")):
-                raise ValueError(f"Mindlin: {name} = {x!r} must be a finite number >= 0")
-        if not self.G_star > 0:
-            raise ValueError(f"Mindlin: G_star = {self.G_star!r} must be > 0")
+from ._core import Coulomb, Mindlin  # noqa: F401  (the tangential parts, from their C++ tables)
 
 
 def Contact(normal, tangential=None):  # noqa: N802  (reads as a type: mc.Contact(normal=..., tangential=...))

@@ -74,21 +74,10 @@ using NormalLaws = LawRegistry<SpringDashpotLaw,  // linear_spring_dashpot.hpp
                                LudingLaw,         // luding.hpp
                                HertzLaw>;         // hertz.hpp
 
-// What a table row says, for a law known by name only (restart and config readers, help).
-struct ParameterInfo {
-  Field field;
-  bool option = false;
-  bool required = false;
-  const char* same_as = nullptr;  // defaults to this other parameter's value
-  const char* alias = nullptr;    // an older name restart files may hold
-  std::string choices;            // an option's names, "a" or "b"
-  ParameterValue default_value;   // the entry's member initializer (NaN when required)
-};
-
 struct NormalLaw {
   using Laws = NormalLaws::Laws;
   using Model = NormalLaws::Models;
-  using Values = std::vector<std::pair<std::string, ParameterValue>>;
+  using Values = ParameterValues;
 
   Laws law{};  // default: a spring-dashpot without stiffness (invalid until set)
 
@@ -146,27 +135,7 @@ struct NormalLaw {
   // one the law refuses.
   static NormalLaw build(std::string_view name, const Values& given) {
     NormalLaw out = unset(name);
-    std::visit([&](auto& e) {
-      using E = std::decay_t<decltype(e)>;
-      constexpr auto table = E::parameters();
-      for (const auto& [key, value] : given) {
-        const Parameter<E>* p = find(table, key);
-        if (!p) throw std::invalid_argument(std::string(E::class_name) + " has no parameter \"" + key + "\"; its parameters: " + list(table));
-        p->set(e, value, E::class_name);
-      }
-      auto given_named = [&](const char* n) {
-        for (const auto& g : given)
-          if (g.first == n) return true;
-        return false;
-      };
-      for (const auto& p : table) {
-        if (given_named(p.field.name)) continue;
-        if (p.required)
-          throw std::invalid_argument(std::string(E::class_name) + " needs " + p.field.name + " [" + p.field.unit +
-                                      "] (" + p.field.meaning + ")");
-        if (p.same_as) p.set(e, find(table, p.same_as)->get(e), E::class_name);
-      }
-    }, out.law);
+    std::visit([&](auto& e) { e = table::build<std::decay_t<decltype(e)>>(given); }, out.law);
     out.validate();
     return out;
   }
@@ -174,14 +143,7 @@ struct NormalLaw {
   // The table of the law named `name` (or of this law).
   static std::vector<ParameterInfo> parameters_of(std::string_view name) { return unset(name).parameters(); }
   [[nodiscard]] std::vector<ParameterInfo> parameters() const {
-    return std::visit([](const auto& e) {
-      using E = std::decay_t<decltype(e)>;
-      std::vector<ParameterInfo> out;
-      for (const auto& p : E::parameters())
-        out.push_back({p.field, p.is_option(), p.required, p.same_as, p.alias, p.is_option() ? p.choices() : "",
-                       p.get(E{})});
-      return out;
-    }, law);
+    return std::visit([](const auto& e) { return table::infos<std::decay_t<decltype(e)>>(); }, law);
   }
   [[nodiscard]] std::vector<Field> fields() const {
     std::vector<Field> out;
@@ -190,22 +152,11 @@ struct NormalLaw {
   }
   // Every parameter's value, in table order (the constructor's arguments).
   [[nodiscard]] Values values() const {
-    return std::visit([](const auto& e) {
-      using E = std::decay_t<decltype(e)>;
-      Values out;
-      for (const auto& p : E::parameters()) out.emplace_back(p.field.name, p.get(e));
-      return out;
-    }, law);
+    return std::visit([](const auto& e) { return table::values(e); }, law);
   }
   // One parameter's value by name (std::invalid_argument when the law has none of that name).
   [[nodiscard]] ParameterValue value(std::string_view key) const {
-    return std::visit([&](const auto& e) -> ParameterValue {
-      using E = std::decay_t<decltype(e)>;
-      constexpr auto table = E::parameters();
-      if (const Parameter<E>* p = find(table, key)) return p->get(e);
-      throw std::invalid_argument(std::string(E::class_name) + " has no parameter \"" + std::string(key) +
-                                  "\"; its parameters: " + list(table));
-    }, law);
+    return std::visit([&](const auto& e) { return table::value(e, key); }, law);
   }
   [[nodiscard]] double number(std::string_view key) const {
     const ParameterValue v = value(key);
@@ -213,17 +164,7 @@ struct NormalLaw {
     throw std::invalid_argument(std::string(class_name()) + ": " + std::string(key) + " is a name, not a number");
   }
   // "Luding(k1=100, kp=500, ...)": the constructor call that rebuilds the law.
-  [[nodiscard]] std::string describe() const {
-    std::string s = std::string(class_name()) + "(";
-    bool first = true;
-    for (const auto& [key, v] : values()) {
-      s.append(first ? "" : ", ").append(key).append("=");
-      first = false;
-      if (const double* x = std::get_if<double>(&v)) s += shortest(*x);
-      else s += "'" + std::get<std::string>(v) + "'";
-    }
-    return s + ")";
-  }
+  [[nodiscard]] std::string describe() const { return table::describe(class_name(), values()); }
 
   [[nodiscard]] Model model(const Pair& pair) const {
     return std::visit([&](const auto& e) { return Model(e.model(pair)); }, law);
@@ -270,28 +211,6 @@ struct NormalLaw {
     return NormalLaw(e);
   }
 
- private:
-  template <class P, std::size_t N>
-  static const Parameter<P>* find(const std::array<Parameter<P>, N>& table, std::string_view key) {
-    for (const auto& p : table)
-      if (key == p.field.name) return &p;
-    return nullptr;
-  }
-  template <class P, std::size_t N>
-  static std::string list(const std::array<Parameter<P>, N>& table) {
-    std::string s;
-    for (const auto& p : table) s.append(s.empty() ? "" : ", ").append(p.field.name);
-    return s;
-  }
-  // The shortest decimal that reads back as x.
-  static std::string shortest(double x) {
-    for (int prec = 6; prec <= 17; ++prec) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.*g", prec, x);
-      if (std::strtod(buf, nullptr) == x || !std::isfinite(x)) return buf;
-    }
-    return std::to_string(x);
-  }
 };
 
 }  // namespace mesocontact::contact

@@ -9,12 +9,16 @@
 // Defaults are the entry struct's own member initializers. A required number starts as NaN,
 // so a law built without it fails its validation naming it.
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
+#include <vector>
 
 namespace mesocontact::contact {
 
@@ -96,5 +100,99 @@ constexpr Parameter<P> option(Field f) {
   p.text = &A::text, p.parse = &A::parse, p.choices = &A::choices;
   return p;
 }
+
+// ---- what any entry with a parameters() table gets (normal laws, tangential parts) ----
+
+// A table row as data, for a part known by name only (restart and config readers, help).
+struct ParameterInfo {
+  Field field;
+  bool option = false;
+  bool required = false;
+  const char* same_as = nullptr;  // defaults to this other parameter's value
+  const char* alias = nullptr;    // an older name restart files may hold
+  std::string choices;            // an option's names, "a" or "b"
+  ParameterValue default_value;   // the entry's member initializer (NaN when required)
+};
+using ParameterValues = std::vector<std::pair<std::string, ParameterValue>>;
+
+namespace table {
+
+template <class E>
+const Parameter<E>* find(std::string_view key) {
+  static constexpr auto rows = E::parameters();
+  for (const auto& p : rows)
+    if (key == p.field.name) return &p;
+  return nullptr;
+}
+template <class E>
+std::string names() {
+  std::string s;
+  for (const auto& p : E::parameters()) s.append(s.empty() ? "" : ", ").append(p.field.name);
+  return s;
+}
+template <class E>
+std::vector<ParameterInfo> infos() {
+  std::vector<ParameterInfo> out;
+  for (const auto& p : E::parameters())
+    out.push_back({p.field, p.is_option(), p.required, p.same_as, p.alias, p.is_option() ? p.choices() : "", p.get(E{})});
+  return out;
+}
+// Every parameter's value, in table order (the constructor's arguments).
+template <class E>
+ParameterValues values(const E& e) {
+  ParameterValues out;
+  for (const auto& p : E::parameters()) out.emplace_back(p.field.name, p.get(e));
+  return out;
+}
+template <class E>
+ParameterValue value(const E& e, std::string_view key) {
+  if (const Parameter<E>* p = find<E>(key)) return p->get(e);
+  throw std::invalid_argument(std::string(E::class_name) + " has no parameter \"" + std::string(key) +
+                              "\"; its parameters: " + names<E>());
+}
+// The entry with the given values, the others at their defaults (not yet validated).
+// std::invalid_argument for an unknown or missing parameter or a value of the wrong type.
+template <class E>
+E build(const ParameterValues& given) {
+  E e{};
+  for (const auto& [key, v] : given) {
+    const Parameter<E>* p = find<E>(key);
+    if (!p) throw std::invalid_argument(std::string(E::class_name) + " has no parameter \"" + key + "\"; its parameters: " + names<E>());
+    p->set(e, v, E::class_name);
+  }
+  for (const auto& p : E::parameters()) {
+    bool given_here = false;
+    for (const auto& g : given) given_here = given_here || g.first == p.field.name;
+    if (given_here) continue;
+    if (p.required)
+      throw std::invalid_argument(std::string(E::class_name) + " needs " + p.field.name + " [" + p.field.unit + "] (" +
+                                  p.field.meaning + ")");
+    if (p.same_as) p.set(e, find<E>(p.same_as)->get(e), E::class_name);
+  }
+  return e;
+}
+// The shortest decimal that reads back as x.
+inline std::string shortest(double x) {
+  for (int prec = 6; prec <= 17; ++prec) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
+    if (std::strtod(buf, nullptr) == x || !std::isfinite(x)) return buf;
+  }
+  return std::to_string(x);
+}
+// "Luding(k1=100, kp=500, ...)": the constructor call that rebuilds the entry.
+inline std::string describe(const char* class_name, const ParameterValues& values) {
+  std::string s = std::string(class_name) + "(";
+  bool first = true;
+  for (const auto& [key, v] : values) {
+    s.append(first ? "" : ", ").append(key).append("=");
+    first = false;
+    if (const double* x = std::get_if<double>(&v)) s += shortest(*x);
+    else s.append("'").append(std::get<std::string>(v)).append("'");
+  }
+  return s + ")";
+}
+
+}  // namespace table
 
 }  // namespace mesocontact::contact

@@ -92,4 +92,61 @@ struct CoulombFriction {
   }
 };
 
+// The tangential parts as a user gives them (Python's mesocontact.Coulomb and .Mindlin), each
+// with its table (parameter.hpp), as the normal laws' registry entries: the Python classes,
+// their signatures, docstrings, properties, repr and pickling come from these.
+struct CoulombSpring {
+  static constexpr const char* name = "coulomb";
+  static constexpr const char* class_name = "Coulomb";
+  static constexpr const char* title = "Coulomb-limited tangential spring-dashpot (sec. 4.2.1)";
+  static constexpr const char* doc =
+      "The tangential part: a spring-dashpot limited by Coulomb friction (thesis sec. 4.2.1): the\n"
+      "spring xi follows the tangential slip, f_t = -kt xi - gamma_t v_t, capped at mu f_n (the\n"
+      "spring is then reset to the cap). kt = 0 (and mu = 0): no tangential force.";
+
+  double kt = required_value, gamma_t = 0.0, mu = 0.0;
+
+  static constexpr auto parameters() {
+    using P = CoulombSpring;
+    return std::array<Parameter<P>, 3>{
+        number<P>({"kt", "N/m", "tangential stiffness (the thesis: 2/7 kn)", "sec. 4.2.1"}, &P::kt, true),
+        number<P>({"gamma_t", "kg/s", "tangential viscosity (the thesis: gamma_n/4)", "sec. 4.2.1"}, &P::gamma_t),
+        number<P>({"mu", "1", "Coulomb friction coefficient mu_p: |f_t| <= mu_p |f_n|", "sec. 4.2.1, ch. 4"}, &P::mu)};
+  }
+  void validate() const {
+    check::non_negative("Coulomb", "kt", kt);
+    check::non_negative("Coulomb", "gamma_t", gamma_t);
+    check::non_negative("Coulomb", "mu", mu);
+    if (mu > 0.0 && !(kt > 0.0)) check::fail("Coulomb", "kt", kt, "mu > 0 needs a tangential stiffness kt > 0");
+  }
+  [[nodiscard]] CoulombFriction friction() const { return {kt, gamma_t, mu, 0.0}; }
+};
+
+struct MindlinSpring {
+  static constexpr const char* name = "mindlin";
+  static constexpr const char* class_name = "Mindlin";
+  static constexpr const char* title = "Hertz-Mindlin tangential spring (Mindlin 1949)";
+  static constexpr const char* doc =
+      "The tangential part of Hertz-Mindlin contacts: the Coulomb spring with Mindlin's no-slip\n"
+      "stiffness k_t = 8 G* sqrt(R* d) at the current overlap d (Mindlin 1949; R* = a1 a2/(a1 + a2),\n"
+      "a wall one of infinite radius); xi is not rescaled when k_t changes.";
+
+  double G_star = required_value, gamma_t = 0.0, mu = 0.0;
+
+  static constexpr auto parameters() {
+    using P = MindlinSpring;
+    return std::array<Parameter<P>, 3>{
+        number<P>({"G_star", "Pa", "effective shear modulus G*, 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2", "Mindlin 1949"},
+                  &P::G_star, true),
+        number<P>({"gamma_t", "kg/s", "tangential viscosity", "sec. 4.2.1"}, &P::gamma_t),
+        number<P>({"mu", "1", "Coulomb friction coefficient mu_p: |f_t| <= mu_p |f_n|", "sec. 4.2.1, ch. 4"}, &P::mu)};
+  }
+  void validate() const {
+    check::positive("Mindlin", "G_star", G_star);
+    check::non_negative("Mindlin", "gamma_t", gamma_t);
+    check::non_negative("Mindlin", "mu", mu);
+  }
+  [[nodiscard]] CoulombFriction friction() const { return {0.0, gamma_t, mu, G_star}; }
+};
+
 }  // namespace mesocontact::contact

@@ -28,6 +28,11 @@
 
 namespace mesocontact::contact {
 
+// The fields the tangential parts share (the bulk's law.* keys and the Python parts).
+inline constexpr Field kt_field{"kt", "N/m", "tangential stiffness (the thesis: 2/7 kn)", "sec. 4.2.1"};
+inline constexpr Field gamma_t_field{"gamma_t", "kg/s", "tangential viscosity (the thesis: gamma_n/4)", "sec. 4.2.1"};
+inline constexpr Field mu_field{"mu", "1", "Coulomb friction coefficient mu_p: |f_t| <= mu_p |f_n|", "sec. 4.2.1, ch. 4"};
+
 struct CoulombFriction {
   double stiffness = 0.0;  // kt [N/m]
   double damping = 0.0;    // gamma_t [kg/s]
@@ -36,9 +41,9 @@ struct CoulombFriction {
 
   // The parameters as the bindings and config files name them (law.kt, law.gamma_t, law.mu).
   static constexpr std::array<Field, 4> fields() {
-    return {{{"kt", "N/m", "tangential stiffness (the thesis: 2/7 kn)", "sec. 4.2.1"},
-             {"gamma_t", "kg/s", "tangential viscosity (the thesis: gamma_n/4)", "sec. 4.2.1"},
-             {"mu", "1", "Coulomb friction coefficient mu_p: |f_t| <= mu_p |f_n|", "sec. 4.2.1, ch. 4"},
+    return {{kt_field,
+             gamma_t_field,
+             mu_field,
              {"G_star_t", "Pa", "effective shear modulus G*: > 0 makes kt Mindlin's 8 G* sqrt(R* d) (0: the constant kt)",
               "Mindlin 1949"}}};
   }
@@ -109,9 +114,7 @@ struct CoulombSpring {
   static constexpr auto parameters() {
     using P = CoulombSpring;
     return std::array<Parameter<P>, 3>{
-        number<P>({"kt", "N/m", "tangential stiffness (the thesis: 2/7 kn)", "sec. 4.2.1"}, &P::kt, true),
-        number<P>({"gamma_t", "kg/s", "tangential viscosity (the thesis: gamma_n/4)", "sec. 4.2.1"}, &P::gamma_t),
-        number<P>({"mu", "1", "Coulomb friction coefficient mu_p: |f_t| <= mu_p |f_n|", "sec. 4.2.1, ch. 4"}, &P::mu)};
+        number<P>(kt_field, &P::kt, true), number<P>(gamma_t_field, &P::gamma_t), number<P>(mu_field, &P::mu)};
   }
   void validate() const {
     check::non_negative("Coulomb", "kt", kt);
@@ -138,8 +141,7 @@ struct MindlinSpring {
     return std::array<Parameter<P>, 3>{
         number<P>({"G_star", "Pa", "effective shear modulus G*, 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2", "Mindlin 1949"},
                   &P::G_star, true),
-        number<P>({"gamma_t", "kg/s", "tangential viscosity", "sec. 4.2.1"}, &P::gamma_t),
-        number<P>({"mu", "1", "Coulomb friction coefficient mu_p: |f_t| <= mu_p |f_n|", "sec. 4.2.1, ch. 4"}, &P::mu)};
+        number<P>(gamma_t_field, &P::gamma_t), number<P>(mu_field, &P::mu)};
   }
   void validate() const {
     check::positive("Mindlin", "G_star", G_star);

@@ -146,6 +146,29 @@ py::object to_python(const contact::ParameterValue& v) {
   return py::str(std::get<std::string>(v));
 }
 
+py::dict as_dict(const contact::ParameterValues& values) {
+  py::dict d;
+  for (const auto& [k, v] : values) d[py::str(k)] = to_python(v);
+  return d;
+}
+py::list field_list(const std::vector<contact::ParameterInfo>& table) {
+  py::list out;
+  for (const auto& p : table)
+    out.append(py::dict("name"_a = p.field.name, "unit"_a = p.field.unit, "meaning"_a = p.field.meaning,
+                        "equation"_a = p.field.equation));
+  return out;
+}
+// One read-only property per table row, its value got by value_of(object, name).
+template <class Class, class ValueOf>
+void add_parameter_properties(Class& c, const std::vector<contact::ParameterInfo>& table, ValueOf value_of) {
+  for (const auto& p : table) {
+    const std::string name = p.field.name;
+    const std::string doc = std::string(p.field.meaning) + (*p.field.unit ? " [" + std::string(p.field.unit) + "]" : "");
+    c.def_property_readonly(name.c_str(), [name, value_of](const typename Class::type& x) { return to_python(value_of(x, name)); },
+                            doc.c_str());
+  }
+}
+
 // repr(x), cut to 60 characters
 std::string short_repr(py::handle x) {
   std::string r = py::str(py::repr(x));
@@ -240,14 +263,10 @@ py::class_<LawOf<E>, Law> bind_law(py::module_& m) {
   py::class_<LawOf<E>, Law> c(m, E::class_name, table_docstring(E::class_name, E::doc, unset.parameters(), footer).c_str());
   c.def(py::init([](const py::args& args, const py::kwargs& kwargs) {
     LawOf<E> l;
-    static_cast<Law&>(l) = Law::build(E::name, values_from_arguments(E::class_name, Law::parameters_of(E::name), args, kwargs));
+    static_cast<Law&>(l) = Law::build(E::name, values_from_arguments(E::class_name, contact::table::infos<E>(), args, kwargs));
     return l;
   }));
-  for (const auto& p : unset.parameters()) {
-    const std::string name = p.field.name;
-    std::string doc = std::string(p.field.meaning) + (*p.field.unit ? " [" + std::string(p.field.unit) + "]" : "");
-    c.def_property_readonly(name.c_str(), [name](const Law& l) { return to_python(l.value(name)); }, doc.c_str());
-  }
+  add_parameter_properties(c, unset.parameters(), [](const Law& l, const std::string& n) { return l.value(n); });
   c.attr("__signature__") = table_signature(unset.parameters());
   return c;
 }
@@ -267,34 +286,17 @@ void bind_part(py::module_& m) {
   c.def(py::init([make](const py::args& args, const py::kwargs& kwargs) {
     return make(values_from_arguments(E::class_name, contact::table::infos<E>(), args, kwargs));
   }));
-  for (const auto& p : table) {
-    const std::string name = p.field.name;
-    std::string doc = std::string(p.field.meaning) + (*p.field.unit ? " [" + std::string(p.field.unit) + "]" : "");
-    c.def_property_readonly(name.c_str(), [name](const E& e) { return to_python(contact::table::value(e, name)); },
-                            doc.c_str());
-  }
-  c.def_property_readonly("parameters", [](const E& e) {
-    py::dict d;
-    for (const auto& [k, v] : contact::table::values(e)) d[py::str(k)] = to_python(v);
-    return d;
-  }, "The constructor arguments as a dict.");
-  c.def_property_readonly("fields", [](const E&) {
-    py::list out;
-    for (const auto& p : contact::table::infos<E>())
-      out.append(py::dict("name"_a = p.field.name, "unit"_a = p.field.unit, "meaning"_a = p.field.meaning,
-                          "equation"_a = p.field.equation));
-    return out;
-  }, "The field table: each parameter's name, unit, meaning and the thesis equation it enters.");
+  add_parameter_properties(c, table, [](const E& e, const std::string& n) { return contact::table::value(e, n); });
+  c.def_property_readonly("parameters", [](const E& e) { return as_dict(contact::table::values(e)); },
+                          "The constructor arguments as a dict.");
+  c.def_property_readonly("fields", [](const E&) { return field_list(contact::table::infos<E>()); },
+                          "The field table: each parameter's name, unit, meaning and the thesis equation it enters.");
   c.def("__repr__", [](const E& e) { return contact::table::describe(E::class_name, contact::table::values(e)); });
   c.def("__eq__", [](const E& a, py::object b) {
     return py::isinstance<E>(b) && contact::table::values(a) == contact::table::values(b.cast<const E&>());
   });
   c.def("__hash__", [](const E& e) { return py::hash(py::str(contact::table::describe(E::class_name, contact::table::values(e)))); });
-  c.def(py::pickle([](const E& e) {
-    py::dict d;
-    for (const auto& [k, v] : contact::table::values(e)) d[py::str(k)] = to_python(v);
-    return d;
-  }, [make](const py::dict& d) {
+  c.def(py::pickle([](const E& e) { return as_dict(contact::table::values(e)); }, [make](const py::dict& d) {
     return make(values_from_arguments(E::class_name, contact::table::infos<E>(), py::args(), py::kwargs(d)));
   }));
   c.attr("__signature__") = table_signature(table);
@@ -432,17 +434,10 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
 
   // ---- laws ----
   py::class_<Law> law(m, "Law", "A normal contact law (base class): parameters, not yet bound to a pair.");
-  law.def_property_readonly("parameters", [](const Law& l) {
-        py::dict d;
-        for (const auto& [k, v] : l.values()) d[py::str(k)] = to_python(v);
-        return d;
-      }, "The constructor arguments as a dict: type(law)(**law.parameters) rebuilds the law.")
-      .def_property_readonly("fields", [](const Law& l) {
-        py::list out;
-        for (const contact::Field& f : l.fields())
-          out.append(py::dict("name"_a = f.name, "unit"_a = f.unit, "meaning"_a = f.meaning, "equation"_a = f.equation));
-        return out;
-      }, "The field table: each parameter's name, unit, meaning and the thesis equation it enters.")
+  law.def_property_readonly("parameters", [](const Law& l) { return as_dict(l.values()); },
+                            "The constructor arguments as a dict: type(law)(**law.parameters) rebuilds the law.")
+      .def_property_readonly("fields", [](const Law& l) { return field_list(l.parameters()); },
+                             "The field table: each parameter's name, unit, meaning and the thesis equation it enters.")
       .def_property_readonly("registry_name", [](const Law& l) { return std::string(l.name()); },
                              "The law's name in config and restart files (law.normal = ...).")
       .def_property_readonly("piecewise_linear", &Law::piecewise_linear,
@@ -508,11 +503,7 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
            "Closed-form restitution at impact speed v: the Pade form (force end, b <= 3) or the series\n"
            "(overlap end, b <= 0.1); NaN beyond (integrate with collide there).")
       .def_static("for_restitution", [](double e, double v, const Pair& p, double E_star, const std::string& end) {
-             HertzLaw h;
-             h.E_star = E_star;
-             if (!contact::end_names.parse(end))
-               value_error("end must be " + contact::end_names.choices() + ", got \"" + end + "\"");
-             h.end = *contact::end_names.parse(end);
+             HertzLaw h = contact::table::build<HertzLaw>({{"E_star", E_star}, {"end", end}});  // the table's own checks
              if (h.end != contact::Hertz::End::force)
                value_error("for_restitution inverts the force end's Pade form; for end=\"overlap\" find A with collide");
              const contact::Hertz elastic(h.params(), p.reduced_radius);

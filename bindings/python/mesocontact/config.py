@@ -72,13 +72,7 @@ RUN_KEYS = {
     "threads": (int, "", "threads of the run (0: all cores)"),
     "vtk": (bool, "", "write VTK files beside the snapshots"),
 }
-def _law_types():
-    from . import LAWS  # the C++ registry's classes (contact/normal_law.hpp)
-
-    return LAWS
-
-
-LAW_TYPES = _law_types()
+from . import LAWS as LAW_TYPES  # noqa: E402  (the C++ registry's classes, contact/normal_law.hpp)
 
 
 @dataclass

@@ -171,7 +171,6 @@ inline constexpr ValueNames<Hertz::End, 2> end_names{"end", {{{Hertz::End::force
 struct HertzLaw {
   static constexpr const char* name = "hertz";
   static constexpr const char* class_name = "Hertz";
-  static constexpr const char* title = "Hertz with viscoelastic damping (Brilliantov et al. 1996)";
   static constexpr const char* doc =
       "Hertz contact with viscoelastic damping (Brilliantov et al. 1996), not piecewise linear:\n\n"
       "    f = k_H (d^{3/2} + (3/2) A sqrt(d) v),   k_H = (4/3) E* sqrt(R*)      (d > 0)\n\n"

@@ -56,7 +56,6 @@ using SpringDashpotModel = NormalModel<LinearSpringDashpot>;
 struct SpringDashpotLaw : ViscosityAndAdhesion {
   static constexpr const char* name = "spring_dashpot";  // config and restart files
   static constexpr const char* class_name = "LinearSpringDashpot";  // Python
-  static constexpr const char* title = "linear spring-dashpot (eq. 3.3-3.5)";
   static constexpr const char* doc =
       "Linear spring-dashpot, eq. 3.3-3.5: f = k d + gamma v for d > 0, with optional non-contact\n"
       "adhesion (eq. 3.15-3.16). No history; without adhesion e_n = exp(-eta0 t_c) with\n"

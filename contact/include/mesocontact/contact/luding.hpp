@@ -253,7 +253,6 @@ using LudingModel = NormalModel<Luding>;
 struct LudingLaw : ViscosityAndAdhesion {
   static constexpr const char* name = "luding";
   static constexpr const char* class_name = "Luding";
-  static constexpr const char* title = "adhesive elasto-plastic, Luding (eq. 3.6-3.16)";
   static constexpr const char* doc =
       "Adhesive elasto-plastic contact law (Luding), eq. 3.6-3.14, with optional viscosity and\n"
       "non-contact adhesion (eq. 3.15-3.16).\n\n"

@@ -7,7 +7,7 @@
 //
 // The registry (NormalLaws below) lists each law's entry: a plain struct of its parameters as
 // the user gives them, declared in the law's own header with
-//   name, class_name, title, doc       how config/restart files, Python and help name it
+//   name, class_name, doc              how config/restart files, Python and help name it
 //   parameters()                       its table (parameter.hpp): Field, number or option,
 //                                      required, default
 //   model(pair)                        the law of contact/ for a pair (its validation)
@@ -106,9 +106,6 @@ struct NormalLaw {
   [[nodiscard]] const char* class_name() const {
     return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::class_name; }, law);
   }
-  [[nodiscard]] const char* title() const {
-    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::title; }, law);
-  }
 
   // The registered names (config and restart files) and class names (Python), registry order.
   static std::vector<std::string_view> names() {
@@ -144,11 +141,6 @@ struct NormalLaw {
   static std::vector<ParameterInfo> parameters_of(std::string_view name) { return unset(name).parameters(); }
   [[nodiscard]] std::vector<ParameterInfo> parameters() const {
     return std::visit([](const auto& e) { return table::infos<std::decay_t<decltype(e)>>(); }, law);
-  }
-  [[nodiscard]] std::vector<Field> fields() const {
-    std::vector<Field> out;
-    for (const ParameterInfo& p : parameters()) out.push_back(p.field);
-    return out;
   }
   // Every parameter's value, in table order (the constructor's arguments).
   [[nodiscard]] Values values() const {

@@ -103,7 +103,6 @@ struct CoulombFriction {
 struct CoulombSpring {
   static constexpr const char* name = "coulomb";
   static constexpr const char* class_name = "Coulomb";
-  static constexpr const char* title = "Coulomb-limited tangential spring-dashpot (sec. 4.2.1)";
   static constexpr const char* doc =
       "The tangential part: a spring-dashpot limited by Coulomb friction (thesis sec. 4.2.1): the\n"
       "spring xi follows the tangential slip, f_t = -kt xi - gamma_t v_t, capped at mu f_n (the\n"
@@ -122,13 +121,11 @@ struct CoulombSpring {
     check::non_negative("Coulomb", "mu", mu);
     if (mu > 0.0 && !(kt > 0.0)) check::fail("Coulomb", "kt", kt, "mu > 0 needs a tangential stiffness kt > 0");
   }
-  [[nodiscard]] CoulombFriction friction() const { return {kt, gamma_t, mu, 0.0}; }
 };
 
 struct MindlinSpring {
   static constexpr const char* name = "mindlin";
   static constexpr const char* class_name = "Mindlin";
-  static constexpr const char* title = "Hertz-Mindlin tangential spring (Mindlin 1949)";
   static constexpr const char* doc =
       "The tangential part of Hertz-Mindlin contacts: the Coulomb spring with Mindlin's no-slip\n"
       "stiffness k_t = 8 G* sqrt(R* d) at the current overlap d (Mindlin 1949; R* = a1 a2/(a1 + a2),\n"
@@ -148,7 +145,6 @@ struct MindlinSpring {
     check::non_negative("Mindlin", "gamma_t", gamma_t);
     check::non_negative("Mindlin", "mu", mu);
   }
-  [[nodiscard]] CoulombFriction friction() const { return {0.0, gamma_t, mu, G_star}; }
 };
 
 }  // namespace mesocontact::contact

@@ -30,7 +30,6 @@ struct WaltonBraun {
 struct WaltonBraunLaw : ViscosityAndAdhesion {
   static constexpr const char* name = "walton_braun";
   static constexpr const char* class_name = "WaltonBraun";
-  static constexpr const char* title = "Walton-Braun hysteretic spring (eq. 3.7)";
   static constexpr const char* doc =
       "Walton-Braun hysteretic spring, eq. 3.7: loading k1 d, unloading and re-loading k2 (d - d0)\n"
       "with a constant k2 > k1; without viscosity and adhesion e_n = sqrt(k1/k2) for every impact\n"

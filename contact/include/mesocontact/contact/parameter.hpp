@@ -144,22 +144,23 @@ ParameterValues values(const E& e) {
   for (const auto& p : E::parameters()) out.emplace_back(p.field.name, p.get(e));
   return out;
 }
+// The row named `key`, or std::invalid_argument listing the names there are.
 template <class E>
-ParameterValue value(const E& e, std::string_view key) {
-  if (const Parameter<E>* p = find<E>(key)) return p->get(e);
+const Parameter<E>& row(std::string_view key) {
+  if (const Parameter<E>* p = find<E>(key)) return *p;
   throw std::invalid_argument(std::string(E::class_name) + " has no parameter \"" + std::string(key) +
                               "\"; its parameters: " + names<E>());
+}
+template <class E>
+ParameterValue value(const E& e, std::string_view key) {
+  return row<E>(key).get(e);
 }
 // The entry with the given values, the others at their defaults (not yet validated).
 // std::invalid_argument for an unknown or missing parameter or a value of the wrong type.
 template <class E>
 E build(const ParameterValues& given) {
   E e{};
-  for (const auto& [key, v] : given) {
-    const Parameter<E>* p = find<E>(key);
-    if (!p) throw std::invalid_argument(std::string(E::class_name) + " has no parameter \"" + key + "\"; its parameters: " + names<E>());
-    p->set(e, v, E::class_name);
-  }
+  for (const auto& [key, v] : given) row<E>(key).set(e, v, E::class_name);
   for (const auto& p : E::parameters()) {
     bool given_here = false;
     for (const auto& g : given) given_here = given_here || g.first == p.field.name;

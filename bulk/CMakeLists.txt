@@ -1,7 +1,7 @@
 # The bulk DEM engine (split-bottom ring shear). Forces come from contact/ through
 # NormalModel::update and CoulombFriction::update; OpenMP over pairs and particles.
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # GCC's libgomp
-add_library(mesocontact_bulk src/simulation.cpp src/checkpoint.cpp src/ring_shear.cpp src/coarse_graining.cpp src/cg_volume.cpp)
+add_library(mesocontact_bulk src/simulation.cpp src/checkpoint.cpp src/ring_shear.cpp src/run_folder.cpp src/coarse_graining.cpp src/cg_volume.cpp)
 add_library(mesocontact::bulk ALIAS mesocontact_bulk)
 target_include_directories(mesocontact_bulk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

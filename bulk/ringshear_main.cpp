@@ -14,9 +14,25 @@ namespace {
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: mesocontact-ringshear [--preset ci|demo|thesis|quarter] [--out DIR] [--time SECONDS]\n"
-               "                             [--threads N] [--resume CHECKPOINT] [--no-vtk] [--quiet] [--list] [--version]\n"
-               "Settles the preset's filling, then shears it; writes DIR/snapshots/*.bin, DIR/vtk/*.vtu,\n"
-               "DIR/profile.csv and DIR/checkpoint.bin (also on SIGINT/SIGTERM; continue with --resume).\n");
+               "                             [--threads N] [--resume CHECKPOINT | --overwrite] [--no-vtk] [--quiet] [--list]\n"
+               "                             [--version]\n"
+               "Settles the preset's filling, then shears it; writes DIR/setup.json, DIR/snapshots/*.bin,\n"
+               "DIR/vtk/*.vtu with DIR/vtk/snapshots.pvd, DIR/timeseries.csv, DIR/run.log, DIR/profile.csv and\n"
+               "DIR/checkpoint.bin (also on SIGINT/SIGTERM; continue with --resume DIR/checkpoint.bin).\n"
+               "A run folder holds one run: a non-empty DIR is refused unless --resume or --overwrite (clears it).\n"
+               "--time: seconds of shearing (>= 0; default the preset's); --threads: >= 0 (0: all cores).\n");
+}
+// A flag's value as a number, or std::invalid_argument naming the flag.
+double number(const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(x)) throw std::invalid_argument(flag + " takes a number, got '" + text + "'");
+  return x;
 }
 }  // namespace
 
@@ -34,9 +50,14 @@ int main(int argc, char** argv) {
       };
       if (a == "--preset") name = value();
       else if (a == "--out") o.output_dir = value(), out_given = true;
-      else if (a == "--time") o.run_time = std::stod(value());
-      else if (a == "--threads") o.threads = std::stoi(value());
+      else if (a == "--time") o.run_time = number(a, value());
+      else if (a == "--threads") {
+        const double t = number(a, value());
+        if (t != std::floor(t) || t < 0 || t > 4096) throw std::invalid_argument(std::string("--threads must be an integer in [0, 4096], got ") + argv[i]);
+        o.threads = static_cast<int>(t);
+      }
       else if (a == "--resume") o.resume = value();
+      else if (a == "--overwrite") o.overwrite = true;
       else if (a == "--no-vtk") o.vtk = false;
       else if (a == "--quiet") o.quiet = true;
       else if (a == "--list") {

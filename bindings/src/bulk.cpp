@@ -6,6 +6,8 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -164,10 +166,12 @@ and mass.)doc")
       .def_readwrite("G_star_t", &ContactLaw::tangential_shear_modulus,
                      "G* [Pa]: > 0 makes the tangential spring Mindlin's 8 G* sqrt(R* d) (kt is then 0)")
       .def("__repr__", [](const ContactLaw& l) {
-        const std::string spring = l.tangential_shear_modulus > 0.0 ? "G_star_t=" + num(l.tangential_shear_modulus)
-                                                                     : "kt=" + num(l.tangential_stiffness);
-        return "ContactLaw(" + std::string(py::str(py::repr(normal_object(l.normal)))) + ", " + spring +
-               ", gamma_t=" + num(l.tangential_viscosity) + ", mu=" + num(l.friction) + ")";
+        // as mc.Contact builds it (eval(repr(c)) in mesocontact's namespace rebuilds it)
+        using mesocontact::contact::table::shortest;
+        const std::string part = l.tangential_shear_modulus > 0.0 ? "Mindlin(G_star=" + shortest(l.tangential_shear_modulus)
+                                                                   : "Coulomb(kt=" + shortest(l.tangential_stiffness);
+        return "Contact(normal=" + std::string(py::str(py::repr(normal_object(l.normal)))) + ", tangential=" + part +
+               ", gamma_t=" + shortest(l.tangential_viscosity) + ", mu=" + shortest(l.friction) + "))";
       })
       .def(py::pickle([](const ContactLaw& l) {  // by value: the law object and the tangential part
              return py::make_tuple(normal_object(l.normal), l.tangential_stiffness, l.tangential_viscosity, l.friction,
@@ -271,9 +275,21 @@ and mass.)doc")
   m.def("tangential_fields", [] {
     py::list out;
     for (const mesocontact::contact::Field& f : mesocontact::contact::CoulombFriction::fields())
-      out.append(py::dict("name"_a = f.name, "unit"_a = f.unit, "meaning"_a = f.meaning, "equation"_a = f.equation));
+      out.append(py::dict("name"_a = f.name, "unit"_a = f.unit, "meaning"_a = f.meaning, "equation"_a = f.equation,
+                          "range"_a = mesocontact::contact::non_negative.text()));  // CoulombFriction::validate
     return out;
-  }, "The tangential part's field table (name, unit, meaning, thesis equation): contact/tangential.hpp.");
+  }, "The tangential part's field table (name, unit, meaning, thesis equation, valid range): contact/tangential.hpp.");
+  m.def("setup_fields", [] {
+    py::list out;
+    for (const SetupField& f : setup_fields()) {
+      const char* type = f.type == SetupField::Type::text ? "text" : f.type == SetupField::Type::integer ? "integer" : "number";
+      out.append(py::dict("name"_a = f.name, "unit"_a = f.unit, "meaning"_a = f.meaning, "type"_a = type,
+                          "range"_a = f.type == SetupField::Type::text      ? std::string("text")
+                                      : f.type == SetupField::Type::integer ? std::string("a non-negative integer")
+                                                                            : f.range.text()));
+    }
+    return out;
+  }, "The ring-shear set-up's field table (name, unit, meaning, type, valid range): bulk/ring_shear.hpp.");
   m.def("check", &check, "setup"_a,
         "Refuse (ValueError naming the field and the rule) a set-up that run() would refuse; fills it, steps nothing.");
 
@@ -366,10 +382,12 @@ max_impact_speed [m/s]: the fastest impact expected, which a Hertz law's time-st
       .def("write_snapshot", &Simulation::write_snapshot, "path"_a)
       .def("write_vtu", &Simulation::write_vtu, "path"_a);
 
-  m.def("run", [](const RingShear& s, const std::string& out, double run_time, int threads, bool vtk, const std::string& resume,
-                  bool quiet) {
+  m.def("run", [](const RingShear& s, const std::string& out, std::optional<double> run_time, int threads, bool vtk,
+                  const std::string& resume, bool quiet, bool overwrite, const std::map<std::string, std::string>& records) {
           RunOptions o;
           o.output_dir = out, o.run_time = run_time, o.threads = threads, o.vtk = vtk, o.resume = resume, o.quiet = quiet;
+          o.overwrite = overwrite;
+          o.records.assign(records.begin(), records.end());
           RunSummary r;
           {
             py::gil_scoped_release release;
@@ -379,9 +397,16 @@ max_impact_speed [m/s]: the fastest impact expected, which a Hertz law's time-st
                           "particle_steps_per_second"_a = r.particle_steps_per_second, "interrupted"_a = r.interrupted,
                           "checkpoint"_a = r.checkpoint, "r"_a = scalars(r.r), "omega"_a = scalars(r.omega));
         },
-        "setup"_a, "output_dir"_a = "ringshear-out", "run_time"_a = -1.0, "threads"_a = 0, "vtk"_a = true, "resume"_a = "",
-        "quiet"_a = false, R"doc(
-Settle the set-up's filling, then shear it; snapshots, VTK files, profile.csv and checkpoint.bin
-go to output_dir. SIGINT/SIGTERM stop it cleanly with a checkpoint (continue with resume=...).
+        "setup"_a, "output_dir"_a = "ringshear-out", "run_time"_a = py::none(), "threads"_a = 0, "vtk"_a = true,
+        "resume"_a = "", "quiet"_a = false, "overwrite"_a = false, "records"_a = std::map<std::string, std::string>{},
+        R"doc(
+Settle the set-up's filling, then shear it, in the run folder output_dir (bulk/README.md, "Run
+folders"): setup.json, snapshots/, vtk/ (with snapshots.pvd for ParaView), timeseries.csv
+(energies, coordination, forces and torques on the standing and rotating parts, the band's
+surface centre), run.log, profile.csv and checkpoint.bin, each written whole. A folder holds one
+run: a non-empty one is refused (ValueError) unless resume= continues its run from a checkpoint
+(the same set-up; run_time may grow) or overwrite=True clears it. run_time [s] >= 0 replaces
+the set-up's; threads >= 0 (0: all cores); records: {file name: text} written into the folder
+too (the command line's config.toml). SIGINT/SIGTERM stop it cleanly with a checkpoint.
 Returns a dict with the scaled angular velocity profile omega(r) of the second half of the run.)doc");
 }

@@ -40,15 +40,20 @@ namespace {
 
 contact::Luding::Interpolation interpolation_of(const std::string& name) {
   const auto i = contact::interpolation_names.parse(name);
-  if (!i || *i == contact::Luding::Interpolation::constant)  // constant k2 is the WaltonBraun law
-    value_error("interpolation must be \"linear\" or \"sqrt\", got \"" + name + "\"");
+  if (!i) value_error("interpolation must be " + contact::interpolation_names.choices() + ", got \"" + name + "\"");
   return *i;
 }
 collision::Method method_of(const std::string& name) {
   if (name == "cvode") return collision::Method::cvode;
   if (name == "exact") return collision::Method::exact;
   if (name == "verlet") return collision::Method::verlet;
-  value_error("method must be \"cvode\", \"exact\" or \"verlet\", got \"" + name + "\"");
+  value_error("method must be \"auto\", \"cvode\", \"exact\" or \"verlet\", got \"" + name + "\"");
+}
+
+// "auto": the best method the law allows, exact for the piecewise-linear laws, CVODE otherwise.
+std::string resolved_method(const std::string& method, const Law& law) {
+  if (method != "auto") return method;
+  return law.piecewise_linear() ? "exact" : "cvode";
 }
 
 collision::Options options_of(const std::string& method, double rtol, double atol, std::optional<double> dt,
@@ -56,6 +61,9 @@ collision::Options options_of(const std::string& method, double rtol, double ato
   collision::Options o;
   o.max_steps = max_steps;
   o.method = method_of(method);
+  // checked whichever method runs: a tolerance the method ignores is still a caller's mistake when invalid
+  if (!(std::isfinite(rtol) && rtol > 0.0)) value_error("rtol must be finite and > 0 (CVODE's relative tolerance), got " + std::to_string(rtol));
+  if (!(std::isfinite(atol) && atol > 0.0)) value_error("atol must be finite and > 0 (CVODE's absolute tolerance [m, m/s]), got " + std::to_string(atol));
   o.rtol = rtol;
   o.atol = atol;
   o.phase = phase;
@@ -155,7 +163,7 @@ py::list field_list(const std::vector<contact::ParameterInfo>& table) {
   py::list out;
   for (const auto& p : table)
     out.append(py::dict("name"_a = p.field.name, "unit"_a = p.field.unit, "meaning"_a = p.field.meaning,
-                        "equation"_a = p.field.equation));
+                        "equation"_a = p.field.equation, "range"_a = p.option ? "one of " + p.choices : p.range.text()));
   return out;
 }
 // One read-only property per table row, its value got by value_of(object, name).
@@ -219,24 +227,18 @@ contact::ParameterValues values_from_arguments(const std::string& cls, const std
 }
 
 // The numpy-style docstring and the inspect.Signature of a constructor, from its table.
-std::string table_docstring(const char* class_name, const char* doc, const std::vector<contact::ParameterInfo>& table,
+std::string table_docstring(const char* doc, const std::vector<contact::ParameterInfo>& table,
                             const std::string& footer) {
   std::ostringstream s;
-  s << class_name << "(";
-  bool first = true;
-  for (const auto& p : table) {
-    s << (first ? "" : ", ") << p.field.name;
-    first = false;
-    if (p.same_as) s << "=None";
-    else if (!p.required) s << "=" << std::string(py::str(py::repr(to_python(p.default_value))));
-  }
-  s << ")\n\n" << doc << "\n\nParameters\n----------\n";
+  // (no "Luding(k1, ...)" line: help() shows the signature from __signature__ already)
+  s << doc << "\n\nParameters\n----------\n";
   for (const auto& p : table) {
     s << p.field.name << " : " << (p.option ? "str" : "float") << (p.required ? "" : ", optional") << "\n    "
       << p.field.meaning;
     if (*p.field.unit && std::string(p.field.unit) != "1") s << " [" << p.field.unit << "]";
     s << " (" << p.field.equation << ").";
     if (p.option) s << " One of " << p.choices << ".";
+    else if (p.range.text() != "finite") s << " Valid: " << p.range.text() << ".";
     if (p.same_as) s << " Default: the value of " << p.same_as << ".";
     else if (!p.required) s << " Default: " << std::string(py::str(py::repr(to_python(p.default_value)))) << ".";
     s << "\n";
@@ -260,7 +262,7 @@ py::class_<LawOf<E>, Law> bind_law(py::module_& m) {
   const Law unset = Law::unset(E::name);
   const std::string footer = std::string("The law is a value: collide, sweep and a bulk run (mesocontact.Contact) take it; its\n"
                                          "registry name '") + E::name + "' is how config and restart files name it.";
-  py::class_<LawOf<E>, Law> c(m, E::class_name, table_docstring(E::class_name, E::doc, unset.parameters(), footer).c_str());
+  py::class_<LawOf<E>, Law> c(m, E::class_name, table_docstring(E::doc, unset.parameters(), footer).c_str());
   c.def(py::init([](const py::args& args, const py::kwargs& kwargs) {
     LawOf<E> l;
     static_cast<Law&>(l) = Law::build(E::name, values_from_arguments(E::class_name, contact::table::infos<E>(), args, kwargs));
@@ -277,7 +279,7 @@ template <class E>
 void bind_part(py::module_& m) {
   const auto table = contact::table::infos<E>();
   py::class_<E> c(m, E::class_name,
-                  table_docstring(E::class_name, E::doc, table, "mc.Contact(normal=..., tangential=...) takes it.").c_str());
+                  table_docstring(E::doc, table, "mc.Contact(normal=..., tangential=...) takes it.").c_str());
   auto make = [](const contact::ParameterValues& given) {
     E e = contact::table::build<E>(given);
     e.validate();
@@ -462,8 +464,15 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
   auto classes = bind_laws(m, static_cast<Law::Laws*>(nullptr));
   {
     py::list all;
-    contact::NormalLaws::for_each([&]<class E>() { all.append(m.attr(E::class_name)); });
+    py::dict names, fields;
+    contact::NormalLaws::for_each([&]<class E>() {
+      all.append(m.attr(E::class_name));
+      names[py::str(E::name)] = m.attr(E::class_name);
+      fields[py::str(E::class_name)] = field_list(contact::table::infos<E>());
+    });
     m.attr("law_classes") = py::tuple(all);
+    m.attr("law_names") = names;    // registry name ("luding", config and restart files) -> class
+    m.attr("law_fields") = fields;  // class name -> its field table (name, unit, meaning, equation, range)
   }
   bind_part<contact::CoulombSpring>(m);  // mesocontact.Coulomb
   bind_part<contact::MindlinSpring>(m);  // mesocontact.Mindlin
@@ -577,9 +586,43 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
         return s.str();
       });
 
+  py::class_<SweepResult>(m, "SweepResult", "Sweep outcome: numpy arrays, one entry per impact velocity.")
+      .def_readonly("v", &SweepResult::v, "impact velocities [m/s]")
+      .def_readonly("e", &SweepResult::e)
+      .def_readonly("e_i", &SweepResult::e_i)
+      .def_readonly("e_n", &SweepResult::e_n)
+      .def_readonly("e_o", &SweepResult::e_o)
+      .def_readonly("stuck", &SweepResult::stuck)
+      .def_readonly("delta_max", &SweepResult::delta_max, "[m]")
+      .def_readonly("delta_stick", &SweepResult::delta_stick, "[m]")
+      .def_readonly("contact_time", &SweepResult::contact_time, "[s]")
+      .def_readonly("switches", &SweepResult::switches)
+      .def("__len__", [](const SweepResult& s) { return s.v.size(); })
+      .def("__repr__", [](const SweepResult& s) {
+        const auto n = s.v.size();
+        if (n == 0) return std::string("SweepResult(0 impact velocities)");
+        const auto v = s.v.unchecked<1>();
+        const auto e = s.e.unchecked<1>();
+        const auto st = s.stuck.unchecked<1>();
+        double lo = v(0), hi = v(0), elo = e(0), ehi = e(0);
+        long stuck = 0;
+        for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(n); ++i)
+          lo = std::min(lo, v(i)), hi = std::max(hi, v(i)), elo = std::min(elo, e(i)), ehi = std::max(ehi, e(i)),
+          stuck += st(i);
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "SweepResult(%zu impact velocities %.4g-%.4g m/s, e in [%.4g, %.4g], %ld stuck)", n,
+                      lo, hi, elo, ehi, stuck);
+        return std::string(buf);
+      })
+      .def("as_dict", [](const SweepResult& s) {
+        return py::dict("v"_a = s.v, "e"_a = s.e, "e_i"_a = s.e_i, "e_n"_a = s.e_n, "e_o"_a = s.e_o, "stuck"_a = s.stuck,
+                        "delta_max"_a = s.delta_max, "delta_stick"_a = s.delta_stick, "contact_time"_a = s.contact_time,
+                        "switches"_a = s.switches);
+      });
+
   m.def("collide", [](const Law& l, const Pair& p, double v, const std::string& method, double rtol, double atol,
                       std::optional<double> dt, double phase, bool record, long max_steps) {
-          auto o = options_of(method, rtol, atol, dt, phase, record, max_steps);
+          auto o = options_of(resolved_method(method, l), rtol, atol, dt, phase, record, max_steps);
           const Model mod = l.model(p);
           auto run = [&] { return collision::collide(mod, p, v, o); };
           // Only a long Verlet collision (over 1e5 steps per oscillation) runs where Ctrl-C can stop
@@ -594,11 +637,12 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
           o.cancel = &cancel;
           return bindings::interruptible(run, [&] { cancel = true; });
         },
-        "law"_a, "pair"_a, "v"_a, "method"_a = "cvode", "rtol"_a = 2e-13, "atol"_a = 1e-15, "dt"_a = py::none(),
+        "law"_a, "pair"_a, "v"_a, "method"_a = "auto", "rtol"_a = 2e-13, "atol"_a = 1e-15, "dt"_a = py::none(),
         "phase"_a = 0.0, "record"_a = false, "max_steps"_a = 100'000'000, R"doc(
 One head-on collision at impact velocity v [m/s] (relative, from infinite separation).
 
-method "cvode"  SUNDIALS CVODE with root finding at every branch switch (rtol, atol)
+method "auto"   the best the law allows: "exact" for the piecewise-linear laws, "cvode" for Hertz
+       "cvode"  SUNDIALS CVODE with root finding at every branch switch (rtol, atol)
        "exact"  the piecewise-linear branch motion in closed form (machine precision, fastest)
        "verlet" explicit velocity Verlet with time step dt [s], as a bulk DEM steps;
                 phase in [0, 1) shifts where in a step the first force acts; a collision
@@ -609,41 +653,27 @@ Impact velocities below 1e-150 m/s, and for the Luding law overlaps below 1e-14 
 (chi < ~1e-14), are refused: there the arithmetic cannot resolve the collision.)doc");
 
   m.def("sweep", [](const Law& l, const Pair& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& v,
-                    unsigned threads, const std::string& method, double rtol, double atol, std::optional<double> dt,
+                    long threads, const std::string& method, double rtol, double atol, std::optional<double> dt,
                     double phase, long max_steps) {
-          auto o = options_of(method, rtol, atol, dt, phase, false, max_steps);
+          if (threads < 0 || threads > 4096)
+            value_error("threads must be in [0, 4096] (0: all cores), got " + std::to_string(threads));
+          auto o = options_of(resolved_method(method, l), rtol, atol, dt, phase, false, max_steps);
           const std::vector<double> vs = velocities_of(v);
           const Model mod = l.model(p);
           std::atomic<bool> cancel{false};
           o.cancel = &cancel;
           const auto r = bindings::interruptible(
-              [&] { return collision::sweep(mod, p, std::span<const double>(vs), o, threads); },
+              [&] { return collision::sweep(mod, p, std::span<const double>(vs), o, static_cast<unsigned>(threads)); },
               [&] { cancel = true; });
           return sweep_result_of(vs, r);
         },
-        "law"_a, "pair"_a, "v"_a, "threads"_a = 0, "method"_a = "cvode", "rtol"_a = 2e-13, "atol"_a = 1e-15,
+        "law"_a, "pair"_a, "v"_a, "threads"_a = 0, "method"_a = "auto", "rtol"_a = 2e-13, "atol"_a = 1e-15,
         "dt"_a = py::none(), "phase"_a = 0.0, "max_steps"_a = 100'000'000, R"doc(
 Collisions at every impact velocity of the array v [m/s] on `threads` threads
-(0: all cores). Returns a SweepResult of numpy arrays in input order, identical
+(0: all cores; ValueError outside [0, 4096]); method as in collide (default "auto": exact for
+the piecewise-linear laws, CVODE for Hertz). Returns a SweepResult of numpy arrays in input order, identical
 for any thread count. Ctrl-C stops it (KeyboardInterrupt); max_steps as in collide.)doc");
 
-  py::class_<SweepResult>(m, "SweepResult", "Sweep outcome: numpy arrays, one entry per impact velocity.")
-      .def_readonly("v", &SweepResult::v, "impact velocities [m/s]")
-      .def_readonly("e", &SweepResult::e)
-      .def_readonly("e_i", &SweepResult::e_i)
-      .def_readonly("e_n", &SweepResult::e_n)
-      .def_readonly("e_o", &SweepResult::e_o)
-      .def_readonly("stuck", &SweepResult::stuck)
-      .def_readonly("delta_max", &SweepResult::delta_max, "[m]")
-      .def_readonly("delta_stick", &SweepResult::delta_stick, "[m]")
-      .def_readonly("contact_time", &SweepResult::contact_time, "[s]")
-      .def_readonly("switches", &SweepResult::switches)
-      .def("__len__", [](const SweepResult& s) { return s.v.size(); })
-      .def("as_dict", [](const SweepResult& s) {
-        return py::dict("v"_a = s.v, "e"_a = s.e, "e_i"_a = s.e_i, "e_n"_a = s.e_n, "e_o"_a = s.e_o, "stuck"_a = s.stuck,
-                        "delta_max"_a = s.delta_max, "delta_stick"_a = s.delta_stick, "contact_time"_a = s.contact_time,
-                        "switches"_a = s.switches);
-      });
 
   // ---- closed forms ----
   auto a = m.def_submodule("analytics", R"doc(

@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <system_error>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -34,6 +36,22 @@ inline std::uint32_t crc32(const unsigned char* p, std::size_t n, std::uint32_t 
   crc = ~crc;
   for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
   return ~crc;
+}
+
+// text written to path + ".part", then renamed onto path: an interruption never leaves half a
+// file (std::runtime_error naming the file).
+inline void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".part";
+  {
+    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+    if (!o) throw std::runtime_error("bulk: cannot write " + tmp);
+    o << text;
+    o.flush();
+    if (!o) throw std::runtime_error("bulk: write failed: " + tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("bulk: cannot write " + path + ": " + ec.message());
 }
 
 inline std::vector<unsigned char> read_all(const std::string& path) {

@@ -2,6 +2,7 @@
 #include "mesocontact/bulk/ring_shear.hpp"
 
 #include "mesocontact/bulk/coarse_graining.hpp"
+#include "run_folder.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -34,6 +36,48 @@ ContactLaw thesis_law(double kn) {
 }  // namespace
 
 std::vector<std::string> preset_names() { return {"ci", "demo", "thesis", "quarter"}; }
+
+const std::vector<SetupField>& setup_fields() {
+  using T = SetupField::Type;
+  using contact::interval, contact::positive, contact::non_negative, contact::finite;
+  static const std::vector<SetupField> fields{
+      {"name", "", "the set-up's name (the preset's by default)", T::text},
+      {"why", "", "the reasons for the set-up's numbers, printed with the run", T::text},
+      {"mean_radius", "m", "a; radii uniform in [a/sqrt 2, sqrt 2 a]", T::number, positive,
+       [](const RingShear& s) { return s.mean_radius; }},
+      {"density", "kg/m^3", "particle density", T::number, positive, [](const RingShear& s) { return s.density; }},
+      {"fill_height", "m", "H, the settled height aimed at", T::number, positive,
+       [](const RingShear& s) { return s.fill_height; }},
+      {"solid_fraction", "", "of the settled packing; sets the particle count for H", T::number, interval(0.1, 0.74),
+       [](const RingShear& s) { return s.solid_fraction; }},
+      {"glued_coverage", "", "area fraction of the walls covered by glued particles", T::number,
+       interval(0.0, 0.9, true, false), [](const RingShear& s) { return s.glued_coverage; }},
+      {"time_step", "s", "dt (the engine refuses one above t_c/10 of the shortest contact)", T::number, positive,
+       [](const RingShear& s) { return s.time_step; }},
+      {"settle_time", "s", "settling under gravity before the rotation starts", T::number, non_negative,
+       [](const RingShear& s) { return s.settle_time; }},
+      {"run_time", "s", "shearing", T::number, non_negative, [](const RingShear& s) { return s.run_time; }},
+      {"output_interval", "s", "between snapshots (and VTK files, time-series rows)", T::number, positive,
+       [](const RingShear& s) { return s.output_interval; }},
+      {"checkpoint_interval", "s", "of wall-clock time between checkpoints", T::number, positive,
+       [](const RingShear& s) { return s.checkpoint_interval; }},
+      {"gravity", "m/s^2", "g, downwards", T::number, non_negative, [](const RingShear& s) { return s.gravity; }},
+      {"seed", "", "of the filling's random numbers", T::integer, interval(0.0, 18446744073709551615.0, true, true),
+       [](const RingShear& s) { return static_cast<double>(s.seed); }},
+      {"max_impact_speed", "m/s", "the fastest impact expected, for a Hertz law's time-step check (0: none)", T::number,
+       non_negative, [](const RingShear& s) { return s.max_impact_speed; }},
+      {"geometry.inner_radius", "m", "R_i", T::number, positive, [](const RingShear& s) { return s.geometry.inner_radius; }},
+      {"geometry.outer_radius", "m", "R_o, > R_i", T::number, positive,
+       [](const RingShear& s) { return s.geometry.outer_radius; }},
+      {"geometry.split_radius", "m", "R_s, where the bottom is split, R_i < R_s < R_o", T::number, positive,
+       [](const RingShear& s) { return s.geometry.split_radius; }},
+      {"geometry.wedge_angle", "rad", "of the periodic wedge simulated", T::number,
+       interval(0.0, 2 * kPi, false, true), [](const RingShear& s) { return s.geometry.wedge_angle; }},
+      {"geometry.rotation_rate", "rad/s", "Omega of the outer cylinder and bottom ring while shearing", T::number, finite,
+       [](const RingShear& s) { return s.geometry.rotation_rate; }},
+  };
+  return fields;
+}
 
 RingShear preset(const std::string& name) {
   RingShear s;
@@ -113,19 +157,16 @@ struct RadiusDistribution {
 };
 
 void validate_setup(const RingShear& s) {
-  auto positive = [](double x, const char* what) {
-    if (!(x > 0.0 && std::isfinite(x))) throw std::invalid_argument(std::string("bulk: ") + what + " must be finite and > 0");
-  };
-  positive(s.mean_radius, "mean_radius");
-  positive(s.density, "density");
-  positive(s.fill_height, "fill_height");
-  positive(s.time_step, "time_step");
-  positive(s.output_interval, "output_interval");
-  if (!(s.solid_fraction > 0.1 && s.solid_fraction < 0.74)) throw std::invalid_argument("bulk: solid_fraction must be in (0.1, 0.74)");
-  if (!(s.glued_coverage >= 0.0 && s.glued_coverage < 0.9)) throw std::invalid_argument("bulk: glued_coverage must be in [0, 0.9)");
-  if (!(s.settle_time >= 0.0 && std::isfinite(s.settle_time)) || !(s.run_time >= 0.0 && std::isfinite(s.run_time)))
-    throw std::invalid_argument("bulk: settle_time and run_time must be finite and >= 0");
-  if (!(s.checkpoint_interval > 0.0)) throw std::invalid_argument("bulk: checkpoint_interval must be > 0");
+  for (const SetupField& f : setup_fields()) {
+    if (!f.get) continue;
+    const double x = f.get(s);
+    if (!f.range.contains(x)) {
+      char got[40];
+      std::snprintf(got, sizeof got, "%.10g", x);
+      throw std::invalid_argument(std::string("bulk: ") + f.name + (*f.unit ? std::string(" [") + f.unit + "]" : "") +
+                                  " must be " + f.range.rule() + " (" + f.meaning + "), got " + got);
+    }
+  }
 }
 
 }  // namespace
@@ -310,18 +351,22 @@ std::string to_json(const RingShear& s) {
 RunSummary run(const RingShear& s, const RunOptions& o) {
   validate_setup(s);
   namespace fs = std::filesystem;
-  fs::create_directories(fs::path(o.output_dir) / "snapshots");
-  if (o.vtk) fs::create_directories(fs::path(o.output_dir) / "vtk");
-  if (!std::isfinite(o.run_time)) throw std::invalid_argument("bulk: the run time must be finite");
-  const double run_time = o.run_time >= 0 ? o.run_time : s.run_time;
-  {
-    RingShear effective = s;
-    effective.run_time = run_time;
-    std::ofstream setup_file(fs::path(o.output_dir) / "setup.json");
-    setup_file << to_json(effective);
-  }
+  if (o.run_time && !(std::isfinite(*o.run_time) && *o.run_time >= 0.0))
+    throw std::invalid_argument("bulk: the run time must be finite and >= 0 [s], got " + json_number(*o.run_time));
+  if (o.threads < 0) throw std::invalid_argument("bulk: threads must be >= 0 (0: all cores), got " + std::to_string(o.threads));
+  const double run_time = o.run_time ? *o.run_time : s.run_time;
+  RingShear effective = s;
+  effective.run_time = run_time;
+  const std::string setup_json = to_json(effective);
+  const fs::path dir(o.output_dir);
+  detail::prepare_run_folder(o.output_dir, !o.resume.empty(), o.overwrite, setup_json);
+  fs::create_directories(dir / "snapshots");
+  if (o.vtk) fs::create_directories(dir / "vtk");
+  detail::write_file_atomically((dir / "setup.json").string(), setup_json);
+  for (const auto& [name, text] : o.records) detail::write_file_atomically((dir / name).string(), text);
   const double t_shear = s.settle_time, t_end = s.settle_time + run_time;
-  const std::string checkpoint = (fs::path(o.output_dir) / "checkpoint.bin").string();
+  const std::string checkpoint = (dir / "checkpoint.bin").string();
+  detail::RunLog log((dir / "run.log").string(), !o.quiet);
 
   auto make = [&]() {
     if (!o.resume.empty()) return Simulation::load(o.resume, o.threads);
@@ -330,10 +375,12 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
     return Simulation(c, fill(s));
   };
   Simulation sim = make();
-  if (!o.quiet) {
-    std::fprintf(stderr, "ringshear preset %s: %zu particles (%s)\n  why: %s\n", s.name.c_str(), sim.particles().size(),
-                 o.resume.empty() ? "fresh fill" : ("resumed from " + o.resume).c_str(), s.why.c_str());
-  }
+  if (!o.resume.empty()) detail::check_resumable(sim, s);
+  using contact::table::shortest;
+  log.line("ringshear " + s.name + ": " + std::to_string(sim.particles().size()) + " particles (" +
+           (o.resume.empty() ? std::string("fresh fill") : "resumed from " + o.resume + " at t = " + shortest(sim.time()) + " s") +
+           "), " + shortest(run_time) + " s of shearing after " + shortest(t_shear) + " s of settling, in " + o.output_dir);
+  log.line("  why: " + s.why);
   std::size_t mobile = 0;
   for (auto k : sim.particles().kind) mobile += k == Kind::mobile;
 
@@ -355,12 +402,34 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   RunSummary out;
   out.checkpoint = checkpoint;
   const auto wall0 = std::chrono::steady_clock::now();
-  auto last_progress = wall0, last_checkpoint = wall0;
+  auto last_progress = wall0, last_checkpoint = wall0, last_logged = wall0;
   const long steps0 = sim.steps();
   const double t0 = sim.time();
   const double dt = s.time_step;
-  double next_output = t_shear + s.output_interval * std::ceil((std::max(sim.time(), t_shear) - t_shear) / s.output_interval + 1e-9);
-  int snapshot = static_cast<int>(std::lround((next_output - t_shear) / s.output_interval));
+  const double interval = s.output_interval;
+  double next_output = t_shear + interval * std::ceil((std::max(sim.time(), t_shear) - t_shear) / interval + 1e-9);
+  int snapshot = static_cast<int>(std::lround((next_output - t_shear) / interval));
+  // the time series: every output interval, settling included; a resumed run keeps the rows up to its checkpoint
+  const std::string series = (dir / "timeseries.csv").string();
+  std::vector<std::string> rows = detail::timeseries_rows_until(series, sim.time() + 0.5 * dt);
+  double next_sample = interval * (std::floor(sim.time() / interval + 1e-9) + 1);
+  if (next_sample > t_shear + 0.5 * dt) next_sample = next_output;
+  auto sample = [&] {
+    rows.push_back(detail::timeseries_row(sim, s));
+    std::string text = detail::timeseries_header();
+    for (const auto& r : rows) text += r;
+    detail::write_file_atomically(series, text);
+  };
+  if (rows.empty()) sample();  // t = 0 (or the checkpoint's time)
+  // the VTK series (ParaView opens vtk/snapshots.pvd as one), rebuilt from the files kept
+  std::vector<std::pair<double, std::string>> vtk_files;
+  if (!o.resume.empty()) detail::remove_snapshots_from(o.output_dir, snapshot);
+  if (o.vtk)
+    for (int k = 1; k < snapshot; ++k) {
+      char name[64];
+      std::snprintf(name, sizeof name, "snap_%06d.vtu", k);
+      if (fs::exists(dir / "vtk" / name)) vtk_files.emplace_back(t_shear + k * interval, name);
+    }
   if (sim.time() >= t_shear && sim.config().geometry.rotation_rate == 0.0) sim.set_rotation_rate(s.geometry.rotation_rate);
   try {
     while (sim.time() + 0.5 * dt < t_end) {
@@ -370,40 +439,59 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
       }
       if (sim.time() + 0.5 * dt >= t_shear && sim.config().geometry.rotation_rate == 0.0 && s.geometry.rotation_rate != 0.0)
         sim.set_rotation_rate(s.geometry.rotation_rate);
-      const double target = sim.time() < t_shear ? std::min(t_shear, next_output) : next_output;
+      const double target = sim.time() < t_shear ? std::min({t_shear, next_output, next_sample}) : next_output;
       const long chunk = std::clamp(static_cast<long>(std::ceil((target - sim.time()) / dt - 0.5)), 1L, 200L);
       sim.step(chunk);
       const auto now = std::chrono::steady_clock::now();
       if (sim.time() + 0.5 * dt >= next_output) {
         char name[64];
         std::snprintf(name, sizeof name, "snap_%06d", snapshot);
-        sim.write_snapshot((fs::path(o.output_dir) / "snapshots" / (std::string(name) + ".bin")).string());
-        if (o.vtk) sim.write_vtu((fs::path(o.output_dir) / "vtk" / (std::string(name) + ".vtu")).string());
+        sim.write_snapshot((dir / "snapshots" / (std::string(name) + ".bin")).string());
+        if (o.vtk) {
+          sim.write_vtu((dir / "vtk" / (std::string(name) + ".vtu")).string());
+          vtk_files.emplace_back(t_shear + snapshot * interval, std::string(name) + ".vtu");
+          detail::write_file_atomically((dir / "vtk" / "snapshots.pvd").string(), detail::pvd_collection(vtk_files));
+        }
         if (sim.time() >= t_shear + 0.5 * run_time)  // steady state: second half
           profile.add(cg::coarse_grain(cg::Snapshot{sim.time(), sim.particles(), {}}, band));
+        sample();
         ++snapshot;
-        next_output += s.output_interval;
+        next_output += interval;
+        next_sample = next_output;
         if (o.on_snapshot && !o.on_snapshot(sim)) {
           out.interrupted = true;
           break;
         }
+      } else if (sim.time() + 0.5 * dt >= next_sample) {  // a sample while settling
+        sample();
+        next_sample = std::min(next_sample + interval, t_shear);  // the last one as the shearing starts
+        if (next_sample <= sim.time() + 0.5 * dt) next_sample = next_output;
       }
       const double wall = std::chrono::duration<double>(now - wall0).count();
+      const double rate = static_cast<double>(sim.steps() - steps0) * static_cast<double>(sim.particles().size()) / wall;
+      const double eta = (t_end - sim.time()) / (sim.time() - t0) * wall;
       if (!o.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
         last_progress = now;
-        const double rate = static_cast<double>(sim.steps() - steps0) * static_cast<double>(sim.particles().size()) / wall;
-        const double eta = (t_end - sim.time()) / (sim.time() - t0) * wall;
         std::fprintf(stderr, "\r  t = %.4f / %.4f s (%s)  ETA %s  %.3g particle-steps/s   ", sim.time(), t_end,
                      sim.time() < t_shear ? "settling" : "shearing", duration(eta).c_str(), rate);
         std::fflush(stderr);
+      }
+      if (std::chrono::duration<double>(now - last_logged).count() > 60.0) {  // the log: a line a minute
+        last_logged = now;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "  t = %.4f / %.4f s (%s), ETA %s, %.3g particle-steps/s", sim.time(), t_end,
+                      sim.time() < t_shear ? "settling" : "shearing", duration(eta).c_str(), rate);
+        log.note(buf);
       }
       if (std::chrono::duration<double>(now - last_checkpoint).count() > s.checkpoint_interval) {
         last_checkpoint = now;
         sim.save(checkpoint);
       }
     }
-  } catch (...) {
+  } catch (const std::exception& e) {
     if (o.handle_signals) std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
+    if (!o.quiet) std::fprintf(stderr, "\n");
+    log.line("failed at t = " + shortest(sim.time()) + " s: " + e.what());
     throw;
   }
   if (o.handle_signals) std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
@@ -416,14 +504,17 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   for (int k = 0; k < band.axes[0].n; ++k) out.r.push_back(band.axes[0].point(k));
   out.omega = profile.weight > 0 ? cg::derive(profile, band).omega : std::vector<double>(out.r.size(), NAN);
   {
-    std::ofstream csv(fs::path(o.output_dir) / "profile.csv");
+    std::ostringstream csv;
     csv << "# scaled angular velocity omega = w/Omega, w = sum m v_phi/r / sum m, all heights, second half of the shearing\nr,omega\n";
     for (std::size_t k = 0; k < out.r.size(); ++k) csv << out.r[k] << ',' << out.omega[k] << '\n';
+    detail::write_file_atomically((dir / "profile.csv").string(), csv.str());
   }
-  if (!o.quiet)
-    std::fprintf(stderr, "\n  %s at t = %.4f s: %ld steps, %zu mobile particles, %.3g particle-steps/s, checkpoint %s\n",
-                 out.interrupted ? "stopped" : "done", sim.time(), sim.steps(), mobile, out.particle_steps_per_second,
-                 checkpoint.c_str());
+  char done[200];
+  std::snprintf(done, sizeof done, "%s at t = %.4f s: %ld steps, %zu mobile particles, %.3g particle-steps/s, checkpoint %s",
+                out.interrupted ? "stopped" : "done", sim.time(), sim.steps(), mobile, out.particle_steps_per_second,
+                checkpoint.c_str());
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  log.line(done);
   return out;
 }
 

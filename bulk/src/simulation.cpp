@@ -332,8 +332,7 @@ cg::Snapshot cg::read_snapshot(const std::string& path) {
 
 void Simulation::write_vtu(const std::string& path) const {
   const auto& p = impl_->engine->p;
-  std::ofstream o(path);
-  if (!o) throw std::runtime_error("bulk: cannot write " + path);
+  std::ostringstream o;  // written whole (binary_io.hpp)
   o.precision(9);
   const std::size_t n = p.size();
   o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -363,7 +362,7 @@ void Simulation::write_vtu(const std::string& path) const {
   o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) o << "1\n";
   o << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-  if (!o) throw std::runtime_error("bulk: write failed: " + path);
+  detail::write_file_atomically(path, o.str());
 }
 
 void Simulation::save(const std::string& path) const {

@@ -104,7 +104,10 @@ def test_cli_runs_and_resumes(tmp_path):
     for f in ("checkpoint.bin", "profile.csv", "profile.png"):
         assert os.path.exists(os.path.join(out, f)), f
     snaps = sorted(os.listdir(os.path.join(out, "snapshots")))
-    assert len(snaps) == 2 and len(os.listdir(os.path.join(out, "vtk"))) == 2
+    vtu = sorted(f for f in os.listdir(os.path.join(out, "vtk")) if f.endswith(".vtu"))
+    assert len(snaps) == 2 and len(vtu) == 2
+    pvd = open(os.path.join(out, "vtk", "snapshots.pvd")).read()  # ParaView's collection of the series
+    assert all(f'file="{f}"' in pvd for f in vtu) and 'timestep="0.35"' in pvd and 'timestep="0.4"' in pvd
     first = bulk.Simulation.load(os.path.join(out, "checkpoint.bin"))
     assert first.time == pytest.approx(0.4, abs=1e-9)  # 0.3 s settling + 0.1 s shearing
     assert main(["ringshear", "--preset", "ci", "--out", out, "--time", "0.2", "--quiet", "--no-vtk",
@@ -276,7 +279,8 @@ def test_a_mindlin_spring_has_mindlin_s_stiffness_at_the_contact_s_overlap(case)
 
 def test_mindlin_springs_are_stored_and_refused_where_they_do_not_fit(tmp_path):
     law = mc.Contact(mc.Hertz(E_star=1e7, A=1e-5), mc.Mindlin(G_star=4e6, gamma_t=1e-4, mu=0.3))
-    assert law.G_star_t == 4e6 and law.kt == 0.0 and "G_star_t=4e+06" in repr(law)
+    assert law.G_star_t == 4e6 and law.kt == 0.0 and "tangential=Mindlin(G_star=4e+06" in repr(law)
+    assert repr(eval(repr(law), vars(mc))) == repr(law)  # the repr is the mc.Contact call that rebuilds it
     assert pickle.loads(pickle.dumps(law)).G_star_t == 4e6
     sim = bulk.Simulation(law, bulk.Geometry("box", length_x=0.02, length_y=0.02), 1e-7,
                           np.array([[0.01, 0.01, 0.99e-3]]), np.array([1e-3]), gravity=(0.0, 0.0, 0.0),

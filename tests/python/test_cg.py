@@ -160,8 +160,12 @@ def test_bad_input():
         cg.options(bulk.preset("ci"), kernel="box")
     with pytest.raises(ValueError, match="axis r"):
         cg.options(None, r=(0, 1), z=(0, 1, 3), width=1e-3)
-    with pytest.raises(ValueError, match="area"):
-        cg.options(bulk.preset("ci"), coordinates="z")
+    with pytest.raises(ValueError, match="area"):  # z without a set-up has no x-y area
+        cg.options(None, coordinates="z", z=(0, 0.02, 10), width=1e-3)
+    # in the ring, z coordinates take the wedge's floor as their area (cg --coordinates z ran nowhere before)
+    ci = bulk.preset("ci")
+    g = ci.geometry
+    assert cg.options(ci, coordinates="z").area == pytest.approx(0.5 * g.wedge_angle * (g.outer_radius ** 2 - g.inner_radius ** 2))
     with pytest.raises(FileNotFoundError):
         cg.coarse_grain("/nonexistent/run", cg.options(bulk.preset("ci")), quiet=True)
     with pytest.raises(ValueError, match="mean diameter"):

@@ -61,7 +61,7 @@ def test_a_killed_study_resumes_and_gives_the_uninterrupted_table(tmp_path):
     p = _run(killed)
     log = p.communicate(timeout=300)[0]
     assert p.returncode == 0, log
-    assert "done before, skipped" in log and "resuming" in log, log
+    assert "done before with this configuration, skipped" in log and "resuming" in log, log
     # the same study uninterrupted
     p = _run(_write(tmp_path, "whole"))
     assert p.communicate(timeout=300)[0] is not None and p.returncode == 0

@@ -432,6 +432,7 @@ BOOST_AUTO_TEST_CASE(the_ci_preset_shears_at_the_split) {
   const auto s = bulk::preset("ci");
   bulk::RunOptions o;
   o.output_dir = (std::filesystem::temp_directory_path() / "mesocontact_ci_preset").string();
+  o.overwrite = true;  // the test's own folder (a failed earlier run may have left it)
   o.quiet = true;
   o.vtk = false;
   o.handle_signals = false;

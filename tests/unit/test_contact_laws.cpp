@@ -228,7 +228,24 @@ BOOST_AUTO_TEST_CASE(the_registry_builds_every_law_from_its_names_and_values) {
     for (const auto& p : table) {
       BOOST_TEST(std::isnan(std::get_if<double>(&p.default_value) ? *std::get_if<double>(&p.default_value) : 0.0) == p.required,
                  E::name << "." << p.field.name << ": a required number starts as NaN, and only it");
-      if (p.required) given.emplace_back(p.field.name, std::string(p.field.name) == "k2" ? 300.0 : std::string(p.field.name) == "kp" ? 500.0 : 100.0);
+      if (!p.required) continue;
+      const double inside = std::isfinite(p.range.hi) ? 0.5 * (p.range.lo + p.range.hi)  // phi_f
+                            : std::string(p.field.name) == "k2" ? 300.0 : std::string(p.field.name) == "kp" ? 500.0 : 100.0;
+      given.emplace_back(p.field.name, inside);
+    }
+    // every number refuses NaN and a value just outside its stated range, naming the range
+    for (const auto& p : table) {
+      if (p.option || p.same_as) continue;
+      std::vector<double> outside{std::numeric_limits<double>::quiet_NaN()};
+      if (std::isfinite(p.range.lo)) outside.push_back(p.range.lo_closed ? std::nextafter(p.range.lo, -1e300) : p.range.lo);
+      if (std::isfinite(p.range.hi)) outside.push_back(p.range.hi_closed ? std::nextafter(p.range.hi, 1e300) : p.range.hi);
+      for (double x : outside) {
+        auto bad = given;
+        std::erase_if(bad, [&](const auto& g) { return g.first == p.field.name; });
+        bad.emplace_back(p.field.name, x);
+        expect_invalid([&] { (void)NormalLaw::build(E::name, bad); }, std::string(p.field.name) + " [" + p.field.unit +
+                                                                          "] must be finite and " + p.range.text());
+      }
     }
     const NormalLaw law = NormalLaw::build(E::name, given);
     BOOST_TEST(NormalLaw::build(law.name(), law.values()).describe() == law.describe());

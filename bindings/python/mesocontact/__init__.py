@@ -23,6 +23,8 @@ from ._core import (  # noqa: F401
     __version__,
     collide,
     law_classes,
+    law_fields,
+    law_names,
     sweep,
 )
 
@@ -30,6 +32,21 @@ from ._core import (  # noqa: F401
 # LinearSpringDashpot, WaltonBraun, Luding, Hertz, ...
 LAWS = tuple(cls.__name__ for cls in law_classes)
 globals().update({cls.__name__: cls for cls in law_classes})
+
+
+def law_class(name):
+    """The law class of a name as the class spells it ("Luding") or as config and restart files
+    do (the registry name, "luding"); ValueError listing both spellings otherwise."""
+    for cls in law_classes:
+        if name == cls.__name__:
+            return cls
+    if isinstance(name, str) and name in law_names:
+        return law_names[name]
+    spelled = ", ".join(f"{cls.__name__} ({reg})" for reg, cls in law_names.items())
+    raise ValueError(f"a law type is one of {spelled}, got {name!r}")
+
+
+
 from . import analytics  # noqa: F401
 from .contact import Contact, Coulomb, Mindlin  # noqa: F401
 from .calibration import CalibrationResult, calibrate  # noqa: F401
@@ -37,7 +54,7 @@ from .tuning import retune_law  # noqa: F401
 
 __all__ = [
     "CollisionResult", "Contact", "Coulomb", "LAWS", "Mindlin", "Law", "Pair", "SweepResult", "Trajectory",
-    "analytics", "calibrate", "CalibrationResult", "collide", "replace", "retune_law", "sweep", *LAWS,
+    "analytics", "calibrate", "CalibrationResult", "collide", "law_class", "replace", "retune_law", "sweep", *LAWS,
 ]
 
 

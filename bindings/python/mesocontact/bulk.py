@@ -15,6 +15,8 @@ import sys
 
 import numpy as np
 
+from . import _files
+
 from ._core.bulk import ContactLaw, Geometry, RingShear, Simulation, check, preset, preset_names, run  # noqa: F401
 
 __all__ = ["ContactLaw", "Geometry", "RingShear", "Simulation", "check", "preset", "preset_names", "run", "read_snapshot",
@@ -202,7 +204,7 @@ def plot_profile(r, omega, split_radius, path=None, title="", ax=None):
     ax.legend(fontsize=8)
     if path is not None:
         ax.figure.tight_layout()
-        ax.figure.savefig(path, dpi=110)
+        _files.save_figure(ax.figure, path, dpi=110)
     return ax
 
 
@@ -211,43 +213,70 @@ def main(argv=None):
 
     ap = argparse.ArgumentParser(prog="mesocontact ringshear",
                                  description="Split-bottom ring shear: settle a preset's filling, then shear it. "
-                                             "Any field can be changed from a config file or --set (see "
-                                             "python3 -c 'import mesocontact.config as c; help(c)').")
-    ap.add_argument("config", nargs="?", help="TOML or JSON config: a preset and the fields it changes")
+                                             "Any field can be changed from a config file or --set (--keys lists "
+                                             "them with units and ranges). The run folder holds one run: setup.json, "
+                                             "config.toml (the resolved configuration, every flag included), "
+                                             "snapshots/, vtk/ (snapshots.pvd for ParaView), timeseries.csv, "
+                                             "run.log, profile.csv and .png, checkpoint.bin.")
+    ap.add_argument("config", nargs="?", help="TOML or JSON config: a preset and the fields it changes (default: the "
+                                              "preset alone; with --resume, the run folder's config.toml)")
     ap.add_argument("--preset", choices=preset_names(), help="the preset to start from (default: the config's, "
                                                              "else demo)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="change a field, e.g. --set law.mu=0.3 --set fill_height=0.03 (dotted for geometry.*, "
-                         "law.*)")
-    ap.add_argument("--out", help="output folder (default ringshear-<preset>)")
-    ap.add_argument("--time", type=float, default=-1.0, help="seconds of shearing (default: the config's)")
-    ap.add_argument("--threads", type=int, help="threads (default: the config's, 0: all cores)")
-    ap.add_argument("--resume", default="", help="continue from a checkpoint")
-    ap.add_argument("--no-vtk", action="store_true")
-    ap.add_argument("--quiet", action="store_true")
+                    help="change a field, e.g. --set law.mu=0.3 --set fill_height=0.03 --set geometry.wedge_angle=30deg "
+                         "(dotted for geometry.*, law.*; --keys lists them)")
+    ap.add_argument("--out", help="the run folder (default ringshear-<preset>)")
+    ap.add_argument("--time", type=float, metavar="SECONDS",
+                    help="seconds of shearing, >= 0: the same as --set run_time=SECONDS (default: the config's)")
+    ap.add_argument("--threads", type=int, metavar="N",
+                    help="threads, >= 0 (0: all cores): the same as --set threads=N (default: the config's, else 0)")
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--resume", nargs="?", const="", default=None, metavar="CHECKPOINT",
+                   help="continue the folder's run from its checkpoint (default OUT/checkpoint.bin); the same set-up, "
+                        "--time may extend it")
+    g.add_argument("--overwrite", action="store_true", help="clear a non-empty run folder first (default: refused)")
+    ap.add_argument("--no-vtk", action="store_true", help="no VTK files: the same as --set vtk=false")
+    ap.add_argument("--quiet", action="store_true", help="no progress line or log on the terminal (run.log still is "
+                                                         "written)")
     ap.add_argument("--list", action="store_true", help="print the presets and their reasons")
-    ap.add_argument("--print-config", action="store_true", help="print the resolved configuration (TOML) and stop")
+    ap.add_argument("--keys", action="store_true", help="print every config key with its unit, meaning and valid "
+                                                        "range, and stop")
+    ap.add_argument("--print-config", action="store_true", help="print the resolved configuration (TOML, units as "
+                                                                "comments) and stop")
     a = ap.parse_args(argv)
     if a.list:
         for n in preset_names():
             print(f"{n}: {preset(n).why}\n")
         return 0
+    if a.keys:
+        print(config.describe_keys(), end="")
+        return 0
+    source = a.config
+    if a.resume is not None and source is None and not a.preset and a.out:
+        recorded = os.path.join(a.out, "config.toml")
+        if os.path.exists(recorded):
+            source = recorded  # the folder's own run
+    # the flags are --set keys: one validation, and the recorded configuration holds them
     sets = list(a.set) + ([f"preset={a.preset}"] if a.preset else [])
-    rc = config.resolve(a.config, sets)
+    if a.time is not None:
+        sets.append(f"run_time={a.time!r}")
     if a.threads is not None:
-        rc.threads = a.threads
+        sets.append(f"threads={a.threads}")
     if a.no_vtk:
-        rc.vtk = False
+        sets.append("vtk=false")
+    rc = config.resolve(source, sets)
     if a.print_config:
-        print(rc.to_toml(), end="")
+        print(rc.to_toml(units=True), end="")
         return 0
     setup = rc.setup
     out = a.out or f"ringshear-{rc.preset}"
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "config.toml"), "w") as f:  # reads back into this run: ringshear out/config.toml
-        f.write(f"# the resolved configuration of this run; rerun with: mesocontact ringshear {out}/config.toml\n")
-        f.write(rc.to_toml())
-    s = run(setup, out, run_time=a.time, threads=rc.threads, vtk=rc.vtk, resume=a.resume, quiet=a.quiet)
+    resume = "" if a.resume is None else (a.resume or os.path.join(out, "checkpoint.bin"))
+    if resume and not os.path.exists(resume):
+        raise FileNotFoundError(f"--resume: no checkpoint {resume} to continue from")
+    record = (f"# the resolved configuration of this run (every flag included); rerun with: mesocontact ringshear "
+              f"{os.path.join(out, 'config.toml')} --out NEW_FOLDER\n" + rc.to_toml(units=True))
+    s = run(setup, out, threads=rc.threads, vtk=rc.vtk, resume=resume, quiet=a.quiet, overwrite=a.overwrite,
+            records={"config.toml": record})
     import matplotlib
     matplotlib.use("Agg")  # the command line draws to files
     import matplotlib.pyplot as plt
@@ -257,7 +286,7 @@ def main(argv=None):
     plt.close(ax.figure)
     print(f"{'stopped' if s['interrupted'] else 'done'}: t = {s['simulated_time']:.4g} s, {s['steps']} steps, "
           f"{s['particle_steps_per_second']:.3g} particle-steps/s; {out}/profile.png, {out}/profile.csv, "
-          f"{out}/config.toml, checkpoint {s['checkpoint']}")
+          f"{out}/timeseries.csv, {out}/config.toml, checkpoint {s['checkpoint']}")
     return 130 if s["interrupted"] else 0
 
 
@@ -303,5 +332,5 @@ def plot_snapshot(snapshot, path=None, title="", axes=None):
     fig.colorbar(sc, ax=[a, b], label="v_phi / (r Omega)")
     fig.suptitle(title or f"t = {snapshot['time']:.3f} s", fontsize=10)
     if path is not None:
-        fig.savefig(path, dpi=110)
+        _files.save_figure(fig, path, dpi=110)
     return a, b

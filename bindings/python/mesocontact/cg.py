@@ -30,10 +30,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import _files
+
 from ._core import cg as _cg
 
 __all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile", "erf_profile",
-           "SteadyWindow", "steady_start", "StretchedExponentialFit",
+           "SteadyWindow", "steady_start", "drift_threshold", "StretchedExponentialFit", "band_is_resolved",
+           "surface_height", "snapshot_time", "PLATEAU_RANGE",
            "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
            "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
            "sphere_volume_in_ring_cell", "sphere_volume_in_slab", "UNITS", "main"]
@@ -191,8 +194,9 @@ def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=
     Parameters
     ----------
     setup : bulk.RingShear, dict or path to setup.json, optional
-        Supplies the wedge angle, Omega, kn, <d>, rho_p and the default grid: r over [R_i, R_o],
-        z over [0, 1.3 H], points ``spacing`` apart.
+        Supplies the wedge angle, Omega, kn, <d>, rho_p, the x-y area of "z" coordinates (the
+        wedge's floor) and the default grid: r over [R_i, R_o], z over [0, 1.3 H], points
+        ``spacing`` apart.
     width : float or str
         Kernel width [m], or "2d" for two mean diameters (default one).
     r, z, x, y : (min, max, n), optional
@@ -236,7 +240,9 @@ def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=
     o = Options(coordinates=coordinates, kernel=kernel, width=w if kernel != "heaviside" else 0.0, axes=axes,
                 cutoff=cutoff,
                 wedge_angle=wedge_angle if wedge_angle is not None else (g.get("wedge_angle") or 2 * math.pi),
-                area=area if area is not None else 0.0,
+                # z in the ring: the wedge's annular floor, Theta/2 (R_o^2 - R_i^2), is the x-y area
+                area=area if area is not None else (0.5 * g["wedge_angle"] * (g["outer_radius"] ** 2 - g["inner_radius"] ** 2)
+                                                    if coordinates == "z" and g.get("wedge_angle") else 0.0),
                 rotation_rate=rotation_rate if rotation_rate is not None else g.get("rotation_rate", 0.0),
                 min_samples=min_samples,
                 normal_stiffness=normal_stiffness if normal_stiffness is not None else (_loading_stiffness(s["law"]) if s else 0.0),
@@ -272,6 +278,20 @@ def snapshots_of(source):
             raise FileNotFoundError(p)
         return [p]
     return [source]
+
+
+def snapshot_time(item):
+    """The time [s] of a snapshot (a file: read from its header alone), a snapshot dict or a live
+    Simulation."""
+    if isinstance(item, (str, os.PathLike)):
+        with open(item, "rb") as f:
+            head = f.read(20)
+        if len(head) < 20 or head[:8] != b"MESOSNAP":
+            raise ValueError(f"{os.fspath(item)} is not a mesocontact snapshot")
+        return float(np.frombuffer(head[12:20], "<f8")[0])
+    if isinstance(item, dict):
+        return float(item["time"])
+    return float(item.time)
 
 
 def _setup_of(source):
@@ -388,17 +408,20 @@ def coarse_grain(source, opts=None, *, time="average", window=None, time_width=N
     items = snapshots_of(source)
     if window == "steady":
         window = steady_window(items, opts, quiet=quiet).window
+    if window is not None:  # chosen by the snapshots' times, before any is coarse-grained
+        stamps = [snapshot_time(it) for it in items]
+        chosen = [it for it, t in zip(items, stamps) if window[0] <= t <= window[1]]
+        if not chosen:
+            raise ValueError(f"no snapshot lies in the window {tuple(window)} s: the snapshots span "
+                             f"{min(stamps):.4g}-{max(stamps):.4g} s")
+        items = chosen
     prog = _Progress(len(items), "coarse-graining", quiet)
     times, per = [], []
     for it in items:
         t, s = sums(it, core)
         prog.step()
-        if window is not None and not (window[0] <= t <= window[1]):
-            continue
         times.append(t)
         per.append(s)
-    if not per:
-        raise ValueError(f"no snapshot lies in the window {window}")
     attrs = {"times": np.asarray(times), "snapshots": len(times)}
     if time == "average":
         total = _cg.Sums(per[0].points)
@@ -430,8 +453,11 @@ class BandFit:
     """omega(r) = A1 + A2 erf((r - R_c)/W) fitted at each height (eq. 2.1, 5.4).
 
     Attributes (arrays over ``z`` [m]): ``centre`` R_c [m], ``width`` W [m], ``a1``, ``a2`` and
-    their one-sigma errors ``centre_err``, ``width_err``, ...; ``ok`` where the fit converged
-    with the centre inside the data's range. NaN where no fit was possible.
+    their one-sigma errors ``centre_err``, ``width_err``, ...; ``ok`` where the fit is a band: it
+    converged, lies below the free surface, has its centre inside the data's range, a resolved
+    width and plateaus A1 -+ A2 of a scaled angular velocity (`band_is_resolved`). NaN where no
+    fit was possible. ``surface`` [m]: the free surface's height (`surface_height`), NaN when
+    not known.
     """
     z: np.ndarray
     centre: np.ndarray
@@ -443,11 +469,50 @@ class BandFit:
     a1_err: np.ndarray
     a2_err: np.ndarray
     ok: np.ndarray
+    surface: float = float("nan")
 
     def __repr__(self):
         k = np.flatnonzero(self.ok)
-        top = f"top fitted height z = {self.z[k[-1]]:.4g} m: R_c = {self.centre[k[-1]]:.4g} m, W = {self.width[k[-1]]:.3g} m" if k.size else "no height fitted"
-        return f"BandFit({k.size} of {self.z.size} heights; {top})"
+        top = (f"top fitted height z = {self.z[k[-1]]:.4g} m: R_c = {self.centre[k[-1]]:.4g} m, "
+               f"W = {self.width[k[-1]]:.3g} m" if k.size else "no height fitted")
+        surf = f"; surface at {self.surface:.4g} m" if np.isfinite(self.surface) else ""
+        return f"BandFit({k.size} of {self.z.size} heights; {top}{surf})"
+
+
+# The plateaus of a band's erf fit, A1 - A2 inside and A1 + A2 outside, are scaled angular
+# velocities: 0 standing, 1 rotating with the outer wall. A fit whose plateau lies beyond
+# this margin of [0, 1] extrapolates an erf through noise (a cell above the surface); its step
+# 2 A2 must be at least 0.2.
+PLATEAU_RANGE = (-0.2, 1.2)
+MIN_STEP = 0.2
+
+
+def band_is_resolved(params, errors, r_min, r_max):
+    """Whether an erf fit (A1, A2, R_c, W) and its errors describe a band: finite errors, the
+    centre inside [r_min, r_max], a width below that range with errors below the width, and the
+    plateaus A1 -+ A2 inside `PLATEAU_RANGE` with a step 2 A2 of at least `MIN_STEP`."""
+    a1, a2, rc, w = params
+    lo, hi = PLATEAU_RANGE
+    return bool(np.all(np.isfinite(errors)) and r_min < rc < r_max and w < r_max - r_min and errors[2] < w
+                and errors[3] < w and 2 * a2 >= MIN_STEP and lo <= a1 - a2 <= hi and lo <= a1 + a2 <= hi)
+
+
+def surface_height(ds):
+    """The free surface's height H_s [m] from a coarse-grained volume fraction: the highest z
+    where the r-averaged volume fraction is above half its median over the lower half of the
+    packing. ``ds``: an (r, z) or z Dataset with ``volume_fraction``, time-averaged."""
+    nu = np.asarray(ds["volume_fraction"].values, float)
+    if nu.ndim == 2:
+        with np.errstate(all="ignore"):
+            nu = np.array([np.nanmean(c) if np.isfinite(c).any() else np.nan for c in nu.T])
+    elif nu.ndim != 1:
+        raise ValueError(f"surface_height needs a time-averaged (r, z) or z field, got dims {ds['volume_fraction'].dims}")
+    z = ds["z"].values
+    fin = np.flatnonzero(np.isfinite(nu) & (nu > 0))
+    if not fin.size:
+        raise ValueError("surface_height: the volume fraction is empty everywhere")
+    bulk = np.nanmedian(nu[fin[: max(1, fin.size // 2)]])
+    return float(z[np.flatnonzero(np.nan_to_num(nu) > 0.5 * bulk).max()])
 
 
 def erf_profile(r, a1, a2, rc, w):
@@ -503,7 +568,7 @@ def fit_profile(r, omega, sigma=None, p0=None, fix_amplitudes=False):
     return popt, err
 
 
-def fit_band(ds, fix_amplitudes=False, min_points=6):
+def fit_band(ds, fix_amplitudes=False, min_points=6, surface=None):
     """The band's centre R_c(z) and width W(z) from the omega field of an (r, z) Dataset.
 
     Parameters
@@ -512,6 +577,9 @@ def fit_band(ds, fix_amplitudes=False, min_points=6):
         From `coarse_grain` in "rz" coordinates, time-averaged.
     fix_amplitudes : bool
         A1 = A2 = 1/2 (eq. 2.1) instead of free amplitudes (eq. 5.4).
+    surface : float, optional
+        The free surface's height [m]; heights above it are not fitted. Default: `surface_height`
+        of the Dataset's volume fraction.
 
     Returns
     -------
@@ -521,12 +589,14 @@ def fit_band(ds, fix_amplitudes=False, min_points=6):
     r, z = np.asarray(ds["r"].values), np.asarray(ds["z"].values)
     if om.ndim != 2:
         raise ValueError("fit_band needs a time-averaged (r, z) field")
+    if surface is None:
+        surface = surface_height(ds) if "volume_fraction" in ds else float("inf")
     n = z.size
     out = {k: np.full(n, np.nan) for k in ("centre", "width", "a1", "a2", "centre_err", "width_err", "a1_err", "a2_err")}
     okm = np.zeros(n, bool)
     for k in range(n):
         prof = om[:, k]
-        if np.isfinite(prof).sum() < min_points:
+        if np.isfinite(prof).sum() < min_points or not z[k] <= surface:
             continue
         try:
             p, e = fit_profile(r, prof, fix_amplitudes=fix_amplitudes)
@@ -535,17 +605,17 @@ def fit_band(ds, fix_amplitudes=False, min_points=6):
         out["a1"][k], out["a2"][k], out["centre"][k], out["width"][k] = p
         out["a1_err"][k], out["a2_err"][k], out["centre_err"][k], out["width_err"][k] = e
         rr = r[np.isfinite(prof)]
-        # a band: converged, centre inside the data, resolved width, a step of at least 0.2 in omega
-        okm[k] = bool(np.all(np.isfinite(e)) and rr.min() < p[2] < rr.max() and p[3] < rr.max() - rr.min()
-                      and e[2] < p[3] and e[3] < p[3] and abs(p[1]) > 0.1)
-    return BandFit(z=z, ok=okm, **out)
+        okm[k] = band_is_resolved(p, e, rr.min(), rr.max())
+    return BandFit(z=z, ok=okm, surface=float(surface) if np.isfinite(surface) else float("nan"), **out)
 
 
 @dataclass
 class SteadyWindow:
-    """The snapshots over which the band no longer moves: ``window`` (t0, t1) [s], and the
-    band centre and width of each block of snapshots (``times``, ``centre``, ``width`` and
-    their errors) from which it was chosen."""
+    """The snapshots over which the band no longer moves: ``window`` (t0, t1) [s], and the band
+    centre and width in each height slab and block of snapshots (``centre``, ``width`` and their
+    errors, arrays (slab, block) [m]; ``times`` the blocks' mid times [s], ``heights`` the
+    slabs' mid heights [m]) from which it was chosen; ``surface`` [m] the packing's height;
+    ``threshold`` the drift test's number of standard errors."""
     window: tuple
     times: np.ndarray
     centre: np.ndarray
@@ -553,66 +623,107 @@ class SteadyWindow:
     centre_err: np.ndarray
     width_err: np.ndarray
     steady: bool
+    heights: np.ndarray = None
+    surface: float = float("nan")
+    threshold: float = float("nan")
 
     def __repr__(self):
         return (f"SteadyWindow(window=({self.window[0]:.4g}, {self.window[1]:.4g}) s, steady={self.steady}, "
-                f"{self.times.size} blocks)")
+                f"{self.times.size} blocks, {1 if self.centre.ndim == 1 else self.centre.shape[0]} height slab(s))")
 
 
-def _drifts(t, y, err):
-    """Whether y(t) has a linear trend: the least-squares slope beyond 2 sigma, sigma from the
-    scatter about the line (or the fit errors, when those are larger)."""
+def drift_threshold(series, false_alarm=0.05):
+    """The number of standard errors beyond which a slope (or an outlying block) counts, so that
+    ``series`` steady series together raise a false alarm with probability ``false_alarm``
+    (two-sided normal quantile with Bonferroni's correction: 2.24 for 2 series, 2.64 for 6)."""
+    from scipy.stats import norm
+
+    return float(norm.isf(false_alarm / (2 * series)))
+
+
+def _drifts(t, y, err, threshold):
+    """Whether y(t) has a linear trend: the least-squares slope beyond ``threshold`` sigma,
+    sigma from the scatter about the line (or the fit errors, when those are larger)."""
     tc = t - t.mean()
     slope = (tc @ (y - y.mean())) / (tc @ tc)
     resid = y - y.mean() - slope * tc
-    var = max(resid @ resid / (len(t) - 2), float(np.mean(np.asarray(err) ** 2)))
-    return abs(slope) > 2.0 * math.sqrt(var / (tc @ tc))
+    var = max(resid @ resid / max(len(t) - 2, 1), float(np.mean(np.asarray(err) ** 2)))
+    return abs(slope) > threshold * math.sqrt(var / (tc @ tc))
 
 
-def _outlier(y, err, later):
-    """Whether y lies more than 2 sigma from the mean of the later blocks, sigma from the scatter
-    of y and the later blocks together and y's own error (a transient first block that a trend
-    test over many blocks misses)."""
+def _outlier(y, err, later, threshold):
+    """Whether y lies more than ``threshold`` sigma from the mean of the later blocks, sigma from
+    the scatter of y and the later blocks together and y's own error (a transient first block
+    that a trend test over many blocks misses)."""
     spread = float(np.std(np.r_[y, later], ddof=1))
-    return abs(y - float(np.mean(later))) > 2.0 * math.hypot(spread, err)
+    return abs(y - float(np.mean(later))) > threshold * math.hypot(spread, err)
 
 
-def steady_start(times, centre, centre_err, width, width_err, min_blocks=3):
-    """The earliest block from which on the band no longer drifts: neither its centre nor its
-    width has a linear trend (2 sigma) over that block and all later ones, at least ``min_blocks``
-    of them, the block itself lies within 2 sigma of the later blocks' mean (sigma: the scatter of the
-    window and its error), and each of those blocks has a resolved band (errors below half its width). None
-    when no such window exists.
+def steady_start(times, centre, centre_err, width, width_err, min_blocks=3, threshold=None):
+    """The earliest block from which on the band no longer drifts: at every height, neither its
+    centre nor its width has a linear trend over that block and all later ones (at least
+    ``min_blocks`` of them), the block itself lies within the threshold of the later blocks'
+    mean, and each of those blocks has a resolved band (errors below half its width). None when
+    no such window exists.
 
     Parameters
     ----------
     times : array_like
         Block mid times [s].
     centre, centre_err, width, width_err : array_like
-        Fitted band centre and width per block and their errors [m].
+        Fitted band centre and width per block and their errors [m]: arrays (block,) for one
+        height or (height, block).
+    threshold : float, optional
+        Standard errors of a drift (default `drift_threshold` of the 2 x heights series: a 5%
+        false alarm over all of them).
     """
-    t, c, ce, w, we = (np.asarray(v, float) for v in (times, centre, centre_err, width, width_err))
+    t = np.asarray(times, float)
+    c, ce, w, we = (np.atleast_2d(np.asarray(v, float)) for v in (centre, centre_err, width, width_err))
+    if threshold is None:
+        threshold = drift_threshold(2 * c.shape[0])
     for b in range(0, len(t) - min_blocks + 1):  # the earliest start whose window passes
         k = slice(b, None)
         # every block's band resolved: finite fit, errors below half the width
-        if not (np.all(np.isfinite(np.r_[c[k], w[k], ce[k], we[k]])) and np.all(ce[k] < 0.5 * w[k])
-                and np.all(we[k] < 0.5 * w[k])):
+        if not (np.all(np.isfinite(np.c_[c[:, k], w[:, k], ce[:, k], we[:, k]])) and np.all(ce[:, k] < 0.5 * w[:, k])
+                and np.all(we[:, k] < 0.5 * w[:, k])):
             continue
-        if _drifts(t[k], c[k], ce[k]) or _drifts(t[k], w[k], we[k]):
-            continue
-        if _outlier(c[b], ce[b], c[b + 1:]) or _outlier(w[b], we[b], w[b + 1:]):
+        if any(_drifts(t[k], y[h, k], e[h, k], threshold) or _outlier(y[h, b], e[h, b], y[h, b + 1:], threshold)
+               for y, e in ((c, ce), (w, we)) for h in range(c.shape[0])):
             continue
         return b
     return None
 
 
-def steady_window(source, opts=None, blocks=8, quiet=True, **kw):
-    """Choose the steady window from the data: the band's centre and width (fitted over all
-    heights) in consecutive blocks of snapshots; the window starts at the first block from which
-    on neither drifts (`steady_start`: no linear trend beyond 2 sigma over at least three blocks,
-    and no block of the window outside the scatter of the later ones). Fluctuations of the band
-    about a fixed place do not count as drift. ``steady`` is False, and
-    the window is the last block, when even the last three blocks drift.
+def _surface_of(items, opts):
+    """The packing's height [m] over the snapshots ``items`` (`surface_height` of the volume
+    fraction in z, exact sphere volumes in slabs half a diameter thick, all radii together)."""
+    (r0, r1, _), (z0, z1, _) = opts.axes
+    d = opts.mean_diameter or (z1 - z0) / 40
+    nz = max(8, int(round((z1 - z0) / (0.5 * d))))
+    prof = Options(**{**opts.__dict__, "axes": ((r0, r1, 1), (z0, z1, nz)), "kernel": "heaviside", "width": 0.0})
+    core = prof.core()
+    total = _cg.Sums(nz)
+    for it in items:
+        total.add(sums(it, core)[1])
+    nu = np.asarray(derive(total, core)["volume_fraction"]).reshape(-1)
+    return surface_height({"volume_fraction": _Values(nu), "z": _Values(prof.grid()["z"])})
+
+
+class _Values:
+    """A bare array where a Dataset's variable is read (``.values``, ``.dims``)."""
+
+    def __init__(self, a):
+        self.values, self.dims = np.asarray(a), ("z",)
+
+
+def steady_window(source, opts=None, blocks=8, slabs=3, quiet=True, **kw):
+    """Choose the steady window from the data: the band's centre and width in ``slabs`` height
+    slabs between 0.15 and 0.95 of the packing's height (the bulk's band and the surface's are
+    told apart: the surface's settles last), fitted in consecutive blocks of snapshots; the
+    window starts at the first block from which on none of them drifts (`steady_start`: no
+    linear trend and no outlying first block beyond `drift_threshold` over at least three
+    blocks). Fluctuations of the band about a fixed place do not count as drift. ``steady`` is
+    False, and the window is the last block, when even the last three blocks drift.
 
     Returns
     -------
@@ -623,33 +734,39 @@ def steady_window(source, opts=None, blocks=8, quiet=True, **kw):
         raise ValueError(f"a steady window needs at least 2 snapshots, got {len(items)}")
     if opts is None:
         opts = options(_setup_of(source), **kw)
-    # all heights in one z cell: the height-averaged profile (as the ring-shear driver's profile.csv)
-    (r0, r1, nr), (z0, z1, _) = opts.axes
-    one = Options(**{**opts.__dict__, "axes": ((r0, r1, nr), (z0, z1, 1)), "kernel": "heaviside", "width": 0.0})
+    if opts.coordinates != "rz":
+        raise ValueError(f"steady_window needs (r, z) options, got coordinates={opts.coordinates!r}")
+    surface = _surface_of(items[-max(1, len(items) // 4):], opts)
+    (r0, r1, nr), _ = opts.axes
+    one = Options(**{**opts.__dict__, "axes": ((r0, r1, nr), (0.15 * surface, 0.95 * surface, slabs)),
+                     "kernel": "heaviside", "width": 0.0})
     core = one.core()
+    r = one.grid()["r"]
     nb = max(2, min(blocks, len(items)))
     edges = np.linspace(0, len(items), nb + 1).astype(int)
-    t, rc, w, rce, we = [], [], [], [], []
+    t = []
+    fits = np.full((4, slabs, nb), np.nan)  # centre, width, their errors
     for b in range(nb):
-        total, tt = _cg.Sums(int(nr)), []
+        total, tt = _cg.Sums(int(nr) * slabs), []
         for it in items[edges[b]:edges[b + 1]]:
             ti, s = sums(it, core)
             total.add(s)
             tt.append(ti)
-        f = derive(total, core)
-        try:
-            p, e = fit_profile(one.grid()["r"], f["omega"])
-        except (RuntimeError, ValueError):
-            p, e = [np.nan] * 4, [np.inf] * 4
+        om = np.asarray(derive(total, core)["omega"]).reshape(int(nr), slabs)
+        for h in range(slabs):
+            try:
+                p, e = fit_profile(r, om[:, h])
+            except (RuntimeError, ValueError):
+                p, e = [np.nan] * 4, [np.inf] * 4
+            fits[:, h, b] = p[2], p[3], e[2], e[3]
         t.append((tt[0], tt[-1]))
-        rc.append(p[2]), w.append(p[3]), rce.append(e[2]), we.append(e[3])
-    rc, w, rce, we = map(np.asarray, (rc, w, rce, we))
     mid = np.asarray([0.5 * (a + b) for a, b in t])
-    start = steady_start(mid, rc, rce, w, we, min_blocks=min(3, nb))
+    threshold = drift_threshold(2 * slabs)
+    start = steady_start(mid, fits[0], fits[2], fits[1], fits[3], min_blocks=min(3, nb), threshold=threshold)
     steady = start is not None
     start = start if steady else nb - 1
-    return SteadyWindow(window=(t[start][0], t[-1][1]), times=mid, centre=rc, width=w, centre_err=rce, width_err=we,
-                        steady=steady)
+    return SteadyWindow(window=(t[start][0], t[-1][1]), times=mid, centre=fits[0], width=fits[1], centre_err=fits[2],
+                        width_err=fits[3], steady=steady, heights=one.grid()["z"], surface=surface, threshold=threshold)
 
 
 @dataclass
@@ -1033,7 +1150,8 @@ def write_csv(ds, path):
     cols = _scalar_columns(ds)
     header = names + list(cols)
     data = np.column_stack([g.ravel() for g in grids] + [np.asarray(c).ravel() for c in cols.values()])
-    np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
+    with _files.written(path, "w") as f:
+        np.savetxt(f, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
     return path
 
 
@@ -1055,7 +1173,7 @@ def write_vtk(ds, path):
         for k in range(3):
             pts[:, k] = g[k].ravel(order="F")
         dims = tuple(shape)
-    with open(path, "w") as f:
+    with _files.written(path, "w") as f:
         f.write("# vtk DataFile Version 3.0\nmesocontact coarse-grained fields\nASCII\nDATASET STRUCTURED_GRID\n")
         f.write(f"DIMENSIONS {dims[0]} {dims[1]} {dims[2]}\nPOINTS {len(pts)} double\n")
         np.savetxt(f, pts, fmt="%.9g")
@@ -1122,14 +1240,15 @@ def main(argv=None):
     write_csv(ds, os.path.join(out, "fields.csv"))
     write_vtk(ds, os.path.join(out, "fields.vtk"))
     if a.netcdf:
-        ds.to_netcdf(os.path.join(out, "fields.nc"))
+        with _files.written_path(os.path.join(out, "fields.nc")) as tmp:
+            ds.to_netcdf(tmp)
     if a.coordinates == "rz":
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
         band = fit_band(ds)
-        with open(os.path.join(out, "band.csv"), "w") as f:
+        with _files.written(os.path.join(out, "band.csv"), "w") as f:
             f.write("z,R_c,R_c_err,W,W_err,A1,A2,ok\n")
             for k in range(band.z.size):
                 f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
@@ -1140,7 +1259,7 @@ def main(argv=None):
             plot_field(ds, nm, comp, ax=ax, band=band)
             ax.set_title(nm, fontsize=9)
         fig.tight_layout()
-        fig.savefig(os.path.join(out, "fields.png"), dpi=100)
+        _files.save_figure(fig, os.path.join(out, "fields.png"), dpi=100)
         plt.close(fig)
         if not a.quiet:
             print(band)

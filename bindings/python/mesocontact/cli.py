@@ -40,6 +40,8 @@ import time
 
 import numpy as np
 
+from . import _files
+
 from . import LAWS  # noqa: E402  (the C++ registry's law classes, contact/normal_law.hpp)
 
 
@@ -181,7 +183,7 @@ def run_sweep(cfg, out=None, plot=None, quiet=False):
     plot = plot or s.get("plot")
     d = r.as_dict()
     has_vp = isinstance(law, mc.Luding)
-    with open(out, "w", newline="") as f:
+    with _files.written(out, "w", newline="") as f:
         w = csv.writer(f)
         f.write(f"# {law!r}, {pair!r}, method={method}\n")
         cols = ["v"] + (["chi"] if has_vp else []) + ["e", "e_i", "e_n", "e_o", "stuck", "delta_max", "delta_stick",
@@ -204,7 +206,7 @@ def run_sweep(cfg, out=None, plot=None, quiet=False):
         ax.set_title(repr(law), fontsize=7)
         ax.legend()
         fig.tight_layout()
-        fig.savefig(plot, dpi=110)
+        _files.save_figure(fig, plot, dpi=110)
         plt.close(fig)
     if not quiet:
         print(f"{len(v)} collisions ({method}) in {elapsed:.3g} s -> {out}" + (f", {plot}" if plot else ""))

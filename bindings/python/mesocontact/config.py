@@ -34,45 +34,44 @@ import math
 import os
 from dataclasses import dataclass
 
-# The set-up's fields (bulk.RingShear, bulk/include/mesocontact/bulk/ring_shear.hpp), as config keys:
-# key -> (type, unit, meaning). tests/python/test_config.py checks this against the binding.
-SETUP_KEYS = {
-    "name": (str, "", "the set-up's name (the preset's by default)"),
-    "why": (str, "", "the reasons for the set-up's numbers, printed with the run"),
-    "mean_radius": (float, "m", "a; radii uniform in [a/sqrt 2, sqrt 2 a]"),
-    "density": (float, "kg/m^3", "particle density"),
-    "fill_height": (float, "m", "H, the settled height aimed at"),
-    "solid_fraction": (float, "", "of the settled packing; sets the particle count for H"),
-    "glued_coverage": (float, "", "area fraction of the walls covered by glued particles"),
-    "time_step": (float, "s", "dt"),
-    "settle_time": (float, "s", "settling under gravity before the rotation starts"),
-    "run_time": (float, "s", "shearing"),
-    "output_interval": (float, "s", "between snapshots (and VTK files)"),
-    "checkpoint_interval": (float, "s", "of wall-clock time between checkpoints"),
-    "gravity": (float, "m/s^2", "g"),
-    "seed": (int, "", "of the filling's random numbers"),
-    "max_impact_speed": (float, "m/s", "the fastest impact expected, for a Hertz law's time-step check (0: none)"),
-}
-GEOMETRY_KEYS = {
-    "inner_radius": (float, "m", "R_i"),
-    "outer_radius": (float, "m", "R_o"),
-    "split_radius": (float, "m", "R_s, where the bottom is split"),
-    "wedge_angle": (float, "rad", "of the periodic wedge simulated"),
-    "rotation_rate": (float, "rad/s", "Omega of the outer cylinder and bottom ring while shearing"),
-}
+# The set-up's fields (bulk.RingShear, bulk/include/mesocontact/bulk/ring_shear.hpp), as config keys,
+# from the C++ field table that also validates them: key -> (type, unit, meaning, valid range).
+def _setup_keys():
+    from ._core.bulk import setup_fields
+
+    kinds = {"number": float, "integer": int, "text": str}
+    top, geometry = {}, {}
+    for f in setup_fields():
+        entry = (kinds[f["type"]], f["unit"], f["meaning"], f["range"])
+        if f["name"].startswith("geometry."):
+            geometry[f["name"][len("geometry."):]] = entry
+        else:
+            top[f["name"]] = entry
+    return top, geometry
+
+
 def _tangential_keys():
     from ._core.bulk import tangential_fields  # the C++ field table of contact/tangential.hpp
 
-    return {f["name"]: (float, f["unit"], f["meaning"]) for f in tangential_fields()}
+    return {f["name"]: (float, f["unit"], f["meaning"], f["range"]) for f in tangential_fields()}
 
 
+SETUP_KEYS, GEOMETRY_KEYS = _setup_keys()
 TANGENTIAL_KEYS = _tangential_keys()
 RUN_KEYS = {
-    "preset": (str, "", "the preset the config starts from"),
-    "threads": (int, "", "threads of the run (0: all cores)"),
-    "vtk": (bool, "", "write VTK files beside the snapshots"),
+    "preset": (str, "", "the preset the config starts from", "ci, demo, thesis or quarter (bulk.preset_names())"),
+    "threads": (int, "", "threads of the run (0: all cores)", "in [0, 4096]"),
+    "vtk": (bool, "", "write VTK files beside the snapshots", "true or false"),
 }
-from . import LAWS as LAW_TYPES  # noqa: E402  (the C++ registry's classes, contact/normal_law.hpp)
+MAX_THREADS = 4096
+# A number may carry its unit, or another of the same dimension: "30deg", "2.2 mm", "0.01 rev/s".
+UNITS = {
+    "m": {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6},
+    "s": {"s": 1.0, "ms": 1e-3},
+    "rad": {"rad": 1.0, "deg": math.pi / 180, "rev": 2 * math.pi},
+    "rad/s": {"rad/s": 1.0, "deg/s": math.pi / 180, "rev/s": 2 * math.pi, "rpm": 2 * math.pi / 60},
+}
+from . import LAWS as LAW_TYPES  # noqa: E402,F401  (the C++ registry's classes, contact/normal_law.hpp)
 
 
 @dataclass
@@ -99,7 +98,7 @@ class RunConfig:
         """The complete configuration (every key), which `resolve` reads back into this set-up."""
         s = self.setup
         d = {"preset": self.preset, "threads": self.threads, "vtk": self.vtk}
-        for k, (t, _, _) in SETUP_KEYS.items():
+        for k, (t, *_) in SETUP_KEYS.items():
             d[k] = t(getattr(s, k))
         d["geometry"] = {k: float(getattr(s.geometry, k)) for k in GEOMETRY_KEYS}
         normal = s.law.normal
@@ -109,12 +108,38 @@ class RunConfig:
         d["law"] = law
         return d
 
-    def to_toml(self):
-        """`as_dict` as TOML text (exact: floats in their shortest round-tripping form)."""
-        return dumps_toml(self.as_dict())
+    def differences(self, other):
+        """[(key, this value, other's value)] of the dotted keys of `as_dict` in which two
+        configurations differ, ignoring what does not change what runs: the run options
+        (`IGNORED_BY_DIFFERENCES`: threads, vtk) and the labels name and why."""
+        a, b = _flat(self.as_dict()), _flat(other.as_dict())
+        return [(k, a.get(k), b.get(k)) for k in sorted(set(a) | set(b))
+                if k not in IGNORED_BY_DIFFERENCES and a.get(k) != b.get(k)]
+
+    def to_toml(self, units=False):
+        """`as_dict` as TOML text (exact: floats in their shortest round-tripping form); with
+        ``units``, each key's unit, meaning and valid range as a comment beside it."""
+        d = self.as_dict()
+        return dumps_toml(d, notes=key_notes(d["law"]["type"]) if units else None)
 
     def __repr__(self):
         return f"RunConfig(preset={self.preset!r}, {self.setup!r}, threads={self.threads})"
+
+
+CHANGED_FROM = "; changed from the preset"  # how a set-up's why lists the keys changed from its preset
+
+# Keys that do not change what a run computes: how it runs (threads, vtk files) and its labels.
+IGNORED_BY_DIFFERENCES = ("threads", "vtk", "name", "why")
+
+
+def _flat(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, f"{prefix}{k}."))
+        else:
+            out[prefix + k] = v
+    return out
 
 
 def load(path):
@@ -178,8 +203,12 @@ def _unknown(keys, known, where):
         raise ValueError(f"unknown config key(s) {', '.join(hints)}; known: {', '.join(sorted(known))}")
 
 
-def _value(x, kind, key):
-    """x as a finite float, an int, a bool or a str, naming the key when it is not one."""
+def _value(x, kind, key, unit=""):
+    """x as a finite float, an int, a bool or a str, naming the key when it is not one. A float
+    key with a ``unit`` also takes a string of a number and a unit of its dimension (`UNITS`:
+    "30deg" for an angle in rad, "2.2 mm" for a length in m), converted to ``unit``."""
+    if kind is float and isinstance(x, str):
+        return _with_unit(x, unit, key)
     ok = True
     if kind is bool:
         ok = isinstance(x, bool)
@@ -193,8 +222,26 @@ def _value(x, kind, key):
         ok = isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
     if not ok:
         what = {bool: "true or false", str: "a string", int: "a non-negative integer"}.get(kind, "a finite number")
-        raise ValueError(f"config key {key} must be {what}, got {x!r}")
+        raise ValueError(f"config key {key} must be {what}" + (f" [{unit}]" if unit else "") + f", got {x!r}")
     return kind(x)
+
+
+def _with_unit(text, unit, key):
+    import re
+
+    m = re.fullmatch(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(\S+)?\s*", text)
+    known = UNITS.get(unit, {unit: 1.0} if unit else {})
+    accepted = ", ".join(known) if known else "none: a bare number"
+    if not m:
+        raise ValueError(f"config key {key} must be a finite number" + (f" [{unit}]" if unit else "") +
+                         f" or a number with a unit ({accepted}), got {text!r}")
+    number, suffix = float(m.group(1)), m.group(2)
+    if suffix is None:
+        return number
+    if suffix not in known:
+        raise ValueError(f"config key {key} is in [{unit or '1'}]: the unit {suffix!r} of {text!r} is not one of its "
+                         f"units ({accepted})")
+    return number * known[suffix]
 
 
 def resolve(config=None, sets=(), preset=None):
@@ -237,9 +284,9 @@ def resolve(config=None, sets=(), preset=None):
         raise ValueError(f"config key preset must be one of {', '.join(bulk.preset_names())}, got {name!r}")
     s = bulk.preset(name)
     changed = []
-    for k, (kind, _, _) in SETUP_KEYS.items():
+    for k, (kind, unit, *_) in SETUP_KEYS.items():
         if k in cfg:
-            v = _value(cfg[k], kind, k)
+            v = _value(cfg[k], kind, k, unit)
             if k not in ("why", "name") and v != getattr(s, k):
                 changed.append(f"{k} = {v:g}" if kind is float else f"{k} = {v}")
             setattr(s, k, v)
@@ -251,22 +298,26 @@ def resolve(config=None, sets=(), preset=None):
     geom = s.geometry
     for k in GEOMETRY_KEYS:
         if k in g:
-            v = _value(g[k], float, f"geometry.{k}")
+            v = _value(g[k], float, f"geometry.{k}", GEOMETRY_KEYS[k][1])
             if v != getattr(geom, k):
                 changed.append(f"geometry.{k} = {v:g}")
             setattr(geom, k, v)
     s.geometry = geom
     s.law = _law(cfg.get("law", {}), s.law, changed, mc)
-    if "why" not in cfg and changed:
-        s.why = s.why + f"; changed from the preset '{name}': " + ", ".join(changed)
+    # a why of the user's stays as given; a generated one (the preset's, or a recorded config's, which lists
+    # the changes of its own resolve) lists the changes afresh
+    if "why" not in cfg or CHANGED_FROM in cfg["why"]:
+        s.why = s.why.split(CHANGED_FROM)[0] + (f"{CHANGED_FROM} '{name}': " + ", ".join(changed) if changed else "")
     if "name" not in cfg and changed:
         s.name = name + "+"
     try:
         bulk.check(s)
     except ValueError as e:
         raise ValueError(f"config: {e}") from None
-    return RunConfig(setup=s, preset=name, threads=_value(cfg.get("threads", 0), int, "threads"),
-                     vtk=_value(cfg.get("vtk", True), bool, "vtk"))
+    threads = _value(cfg.get("threads", 0), int, "threads")
+    if threads > MAX_THREADS:
+        raise ValueError(f"config key threads must be in [0, {MAX_THREADS}] (0: all cores), got {threads}")
+    return RunConfig(setup=s, preset=name, threads=threads, vtk=_value(cfg.get("vtk", True), bool, "vtk"))
 
 
 def _law(t, base, changed, mc):
@@ -274,12 +325,13 @@ def _law(t, base, changed, mc):
     t = dict(t)
     old = base.normal
     kind = _value(t.pop("type", type(old).__name__), str, "law.type")
-    if kind not in LAW_TYPES:
-        raise ValueError(f"config key law.type must be one of {', '.join(LAW_TYPES)}, got {kind!r}")
-    cls = getattr(mc, kind)
-    params = dict(old.parameters) if kind == type(old).__name__ else {}
-    if kind != type(old).__name__:
-        changed.append(f"law.type = {kind}")
+    try:  # the class name (Luding) or the registry name (luding)
+        cls = mc.law_class(kind)
+    except ValueError as e:
+        raise ValueError(f"config key law.type: {e}") from None
+    kind = cls.__name__
+    same = kind == type(old).__name__
+    params = dict(old.parameters) if same else {}
     names, required = _law_arguments(cls)  # the constructor's own arguments are the keys
     _unknown(t, ["type"] + names + list(TANGENTIAL_KEYS), "law.")
     for k in names:
@@ -287,8 +339,6 @@ def _law(t, base, changed, mc):
             v = t[k]
             if not isinstance(v, str) and v is not None:
                 v = _value(v, float, f"law.{k}")
-            if params.get(k) != v:
-                changed.append(f"law.{k} = {v}")
             params[k] = v
     missing = [k for k in required if k not in params]
     if missing:
@@ -296,13 +346,21 @@ def _law(t, base, changed, mc):
                          f"{', '.join(names)})")
     try:
         normal = cls(**params)
+        # what changed: against the preset's law, or for another type against its defaults (its required
+        # parameters are changes themselves)
+        reference = old if same else cls(**{k: params[k] for k in required})
     except TypeError as e:
         raise ValueError(f"config [law] {kind}: {e} (its parameters: {', '.join(names)})") from None
     except ValueError as e:
         raise ValueError(f"config [law] {kind}: {e}") from None
+    if not same:
+        changed.append(f"law.type = {kind}")
+    for k, v in normal.parameters.items():
+        if (not same and k in required) or (k in t and reference.parameters.get(k) != v):
+            changed.append(f"law.{k} = {v}")
     tang = {}
-    for k in TANGENTIAL_KEYS:
-        v = _value(t[k], float, f"law.{k}") if k in t else float(getattr(base, k))
+    for k, (_, unit, *_) in TANGENTIAL_KEYS.items():
+        v = _value(t[k], float, f"law.{k}", unit) if k in t else float(getattr(base, k))
         if k in t and v != getattr(base, k):
             changed.append(f"law.{k} = {v:g}")
         tang[k] = v
@@ -341,18 +399,61 @@ def _toml_value(v):
     raise ValueError(f"cannot write {v!r} as TOML")
 
 
-def dumps_toml(d, _prefix=""):
-    """A dict of scalars, lists and tables as TOML text (what tomllib reads back identically)."""
+def dumps_toml(d, _prefix="", notes=None):
+    """A dict of scalars, lists and tables as TOML text (what tomllib reads back identically);
+    ``notes``: {dotted key: comment} written beside the keys."""
     lines, tables = [], []
     for k, v in d.items():
         key = k if k.replace("_", "").replace("-", "").isalnum() else json.dumps(k)
         if isinstance(v, dict):
             tables.append((key, v))
         else:
-            lines.append(f"{key} = {_toml_value(v)}")
+            line = f"{key} = {_toml_value(v)}"
+            note = (notes or {}).get(_prefix + k)
+            lines.append(f"{line:40s} # {note}" if note else line)
     for key, v in tables:
         name = f"{_prefix}{key}"
         lines.append("")
         lines.append(f"[{name}]")
-        lines.append(dumps_toml(v, name + ".").rstrip("\n"))
+        lines.append(dumps_toml(v, name + ".", notes).rstrip("\n"))
     return "\n".join(x for x in lines) + "\n"
+
+
+def _note(unit, meaning, valid):
+    u = f"[{unit}] " if unit and unit != "1" else ""
+    return f"{u}{meaning}" + (f"; {valid}" if valid and valid not in ("finite", "text") else "")
+
+
+def key_notes(law_type):
+    """{dotted key: "[unit] meaning; valid range"} of every key of a config whose normal law is
+    ``law_type`` (the tables of the set-up, the law and the tangential part)."""
+    import mesocontact as mc
+
+    notes = {k: _note(u, m, r) for k, (_, u, m, r) in {**SETUP_KEYS, **RUN_KEYS}.items()}
+    notes.update({f"geometry.{k}": _note(u, m, r) for k, (_, u, m, r) in GEOMETRY_KEYS.items()})
+    notes["law.type"] = "the normal law: " + ", ".join(f"{c.__name__} ({n})" for n, c in mc.law_names.items())
+    for f in mc.law_fields[mc.law_class(law_type).__name__]:
+        notes[f"law.{f['name']}"] = _note(f["unit"], f["meaning"], f["range"]) + f" ({f['equation']})"
+    notes.update({f"law.{k}": _note(u, m, r) for k, (_, u, m, r) in TANGENTIAL_KEYS.items()})
+    return notes
+
+
+def describe_keys():
+    """Every config key with its unit, meaning and valid range, as text (``ringshear --keys``)."""
+    import mesocontact as mc
+
+    def rows(notes, keys):
+        return [f"  {k:28s} {notes[k]}" for k in keys]
+
+    base = key_notes(mc.LAWS[0])
+    out = ["Ring-shear config keys (TOML/JSON, or --set KEY=VALUE). A bare number is in the unit shown; lengths, "
+           "times, angles and rates also take a unit: " + "; ".join(f"[{u}] " + ", ".join(v) for u, v in UNITS.items()),
+           "", "top level:"]
+    out += rows(base, list(RUN_KEYS) + list(SETUP_KEYS))
+    out += ["", "[geometry]:"] + rows(base, [f"geometry.{k}" for k in GEOMETRY_KEYS])
+    out += ["", "[law]:"] + rows(base, ["law.type"] + [f"law.{k}" for k in TANGENTIAL_KEYS])
+    for cls in mc.law_classes:
+        notes = key_notes(cls.__name__)
+        out += [f"  law.type = {cls.__name__!r}: its parameters"] + ["  " + r for r in rows(
+            notes, [f"law.{f['name']}" for f in mc.law_fields[cls.__name__]])]
+    return "\n".join(out) + "\n"

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _files
+
 from ._core import Luding, Pair, collide, sweep
 from . import analytics
 from .tuning import retune_law
@@ -92,14 +94,14 @@ class _Figure:
         self.ax.set_title(title, fontsize=10)
         self.fig.tight_layout()
         png = os.path.join(self.out, f"fig{self.name}.png")
-        self.fig.savefig(png, dpi=110)
+        _files.save_figure(self.fig, png, dpi=110)
         self.plt.close(self.fig)
         keys = []
         for r in self.rows:
             for k in r:
                 if k not in keys:
                     keys.append(k)
-        with open(os.path.join(self.out, f"fig{self.name}.csv"), "w", newline="") as f:
+        with _files.written(os.path.join(self.out, f"fig{self.name}.csv"), "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=keys, restval="")
             w.writeheader()
             w.writerows(self.rows)
@@ -383,7 +385,7 @@ def make_all(out="figures", only=None, quiet=True):
     for n in names:
         diffs.extend(FIGURES[n](out).differences)
         bar.step()
-    with open(os.path.join(out, "differences.csv"), "w", newline="") as fh:
+    with _files.written(os.path.join(out, "differences.csv"), "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["figure", "curve", "quantity", "method", "max_abs_difference", "where"])
         for d in diffs:

@@ -18,8 +18,11 @@ A study file holds a base set-up (a ring-shear config, see mesocontact.config) a
     # grid = true                 # or every combination of the lists
 
 Each point runs in ``points/NN/`` (a ring-shear run folder with its config.toml). A point is done
-when its ``measured.json`` exists; a killed study resumes a point from its checkpoint and skips
-the points done. Measured per point (`measure`): the steady window, the band at the surface and
+when its recorded config.toml resolves to the study's configuration of that point and its
+``measured.json`` exists; a killed study resumes a point from its checkpoint and skips the points
+done. A point folder that ran another configuration (the study file changed since) is never
+reused: the study is refused, naming each changed key with both values, unless ``--force``
+clears and reruns it. Measured per point (`measure`): the steady window, the band at the surface and
 in the bulk (eq. 2.1-2.3, 5.5), the band-averaged rheology (mu, p*, I, nu, F_v, F_dev, eq. 6.4-6.20),
 the contact network (strong share, force PDF tail eq. 5.8, <f> against eq. 5.7) and the global
 Bond number (5.3); the cells inside the band go to ``points/NN/local.csv`` for the local rheology.
@@ -36,6 +39,8 @@ import sys
 import time
 
 import numpy as np
+
+from . import _files
 
 from . import config as _config
 
@@ -108,32 +113,84 @@ class Study:
     def point_dir(self, i):
         return os.path.join(self.output, "points", f"{i:02d}")
 
+    def state(self, i):
+        """(state, differences) of point i's folder: "new" (nothing ran there), "started" (its run
+        began: resumable or restarted), "failed" (its run blew up: ``failed.txt``), "done"
+        (measured) or "stale" (its recorded config.toml is not this study's point i; then
+        ``differences`` lists (key, value it ran with, value the study now gives))."""
+        d = self.point_dir(i)
+        cfg = os.path.join(d, "config.toml")
+        if not os.path.exists(cfg):
+            return "new", []
+        try:
+            ran = _config.resolve(cfg)
+        except ValueError as e:
+            return "stale", [("config.toml", f"unreadable ({e})", "this study's point")]
+        diffs = ran.differences(self.points[i])
+        if diffs:
+            return "stale", diffs
+        if os.path.exists(os.path.join(d, "measured.json")):
+            return "done", []
+        if os.path.exists(os.path.join(d, "failed.txt")):
+            return "failed", []
+        return "started", []
+
     def done(self, i):
-        return os.path.exists(os.path.join(self.point_dir(i), "measured.json"))
+        """Whether point i ran with exactly this study's configuration and was measured."""
+        return self.state(i)[0] == "done"
 
     def __repr__(self):
         return f"Study({self.name!r}, {len(self.points)} points over {', '.join(self.keys)}, analysis={self.analysis!r})"
 
 
-def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_failed=False):
+def _stale_message(study, stale):
+    lines = []
+    for i, diffs in stale:
+        what = "; ".join(f"{k} = {_shown(a)} there, {_shown(b)} in the study" for k, a, b in diffs)
+        lines.append(f"  {os.path.join(study.point_dir(i), 'config.toml')} differs from the study's point {i}: {what}")
+    return (f"study {study.name}: {len(stale)} point folder(s) hold runs of another configuration than the study "
+            f"file now gives:\n" + "\n".join(lines) + "\nrun with --force to clear and rerun them, or give another "
+            "--output folder (nothing was run)")
+
+
+def _shown(v):
+    return "(absent)" if v is None else repr(v) if isinstance(v, str) else f"{v}"
+
+
+def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_failed=False, force=False):
     """Runs the points not done yet (resuming a point from its checkpoint), measures each, then
     writes ``table.csv`` and the analysis's plots and fits. Returns the table (list of dicts).
-    A point whose stored config.toml differs from the study's refuses to run (ValueError).
-    ``remeasure`` measures the points done again from their stored snapshots. A point whose run
-    fails (a blow-up) is recorded in its ``failed.txt`` and in ``failures.csv`` and skipped when
-    the study runs again (``retry_failed`` runs it); the others go on."""
+
+    A point is done only when its recorded config.toml resolves to the study's configuration of
+    that point (`mesocontact.config.RunConfig.differences`: every key but the run options
+    threads and vtk and the labels name and why) and it was measured. A point folder holding a
+    run of another configuration (the study file changed) refuses the whole study before
+    anything runs (ValueError listing each key with both values), or with ``force`` is cleared
+    and run again. ``remeasure`` measures the points done again from their stored snapshots. A
+    point whose run fails (a blow-up) is recorded in its ``failed.txt`` and in ``failures.csv``
+    and skipped when the study runs again (``retry_failed`` runs it afresh); the others go on."""
+    import shutil
+
     from . import bulk
 
+    states = [study.state(i) for i in range(len(study.points))]
+    stale = [(i, diffs) for i, (st, diffs) in enumerate(states) if st == "stale"]
+    if stale and not force:
+        raise ValueError(_stale_message(study, stale))
+    for i, _ in stale:  # --force: the old runs go
+        shutil.rmtree(study.point_dir(i))
+        states[i] = ("new", [])
     os.makedirs(study.output, exist_ok=True)
-    with open(os.path.join(study.output, "study.json"), "w") as f:
+    with _files.written(os.path.join(study.output, "study.json"), "w") as f:
         json.dump({"name": study.name, "why": study.why, "analysis": study.analysis, "keys": study.keys,
                    "label": study.label, "points": study.swept}, f, indent=1)
     t_study = time.time()
     n, ran, failed = len(study.points), 0, []
     for i, rc in enumerate(study.points):
         d = study.point_dir(i)
+        state = states[i][0]
         label = ", ".join(f"{k} = {v}" for k, v in study.swept[i].items())
-        if study.done(i):
+        if state == "done":
             if remeasure:  # the measurements again, from the stored run
                 with open(os.path.join(d, "measured.json")) as f:
                     wall = json.load(f).get("wall_seconds")
@@ -141,48 +198,38 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
                 if not quiet:
                     print(f"[{i + 1}/{n}] {label}: measured again", flush=True)
             elif not quiet:
-                print(f"[{i + 1}/{n}] {label}: done before, skipped", flush=True)
+                print(f"[{i + 1}/{n}] {label}: done before with this configuration, skipped", flush=True)
             continue
         if analyse_only:
             continue
-        if os.path.exists(os.path.join(d, "failed.txt")) and not retry_failed:
+        if state == "failed" and not retry_failed:
             with open(os.path.join(d, "failed.txt")) as f:
                 failed.append((i, label, f.read().strip()))
             if not quiet:
                 print(f"[{i + 1}/{n}] {label}: failed before (see {d}/failed.txt; --retry-failed runs it again)", flush=True)
             continue
-        os.makedirs(d, exist_ok=True)
-        cfg_path = os.path.join(d, "config.toml")
-        if os.path.exists(cfg_path):
-            import tomllib
-
-            with open(cfg_path, "rb") as f:
-                old = tomllib.load(f)
-            if _config.resolve(old).as_dict() != rc.as_dict():
-                raise ValueError(f"{cfg_path} differs from the study's point {i}: the study file changed after this "
-                                 "point started; delete the point's folder to rerun it")
-        else:
-            with open(cfg_path, "w") as f:
-                f.write(rc.to_toml())
         ckpt = os.path.join(d, "checkpoint.bin")
-        resume = ckpt if os.path.exists(ckpt) and os.path.exists(os.path.join(d, "snapshots")) else ""
+        resume = ckpt if (state == "started" and os.path.exists(ckpt)
+                          and os.path.isdir(os.path.join(d, "snapshots"))) else ""
+        if not resume and os.path.exists(os.path.join(d, "wall_seconds.txt")):
+            os.remove(os.path.join(d, "wall_seconds.txt"))  # a fresh attempt's wall time starts at 0
         if not quiet:
             print(f"[{i + 1}/{n}] {label}: {'resuming' if resume else 'running'} in {d}", flush=True)
+        record = (f"# study {study.name}, point {i} ({label}): the resolved configuration it ran with; alone: "
+                  f"mesocontact ringshear {os.path.join(d, 'config.toml')} --out DIR\n" + rc.to_toml())
+        os.makedirs(d, exist_ok=True)
         t0 = time.time()
-        try:
-            s = bulk.run(rc.setup, d, threads=rc.threads, vtk=rc.vtk, resume=resume, quiet=quiet)  # its progress line
+        try:  # its progress line; the point's folder is the study's own: a fresh attempt clears it
+            s = bulk.run(rc.setup, d, threads=rc.threads, vtk=rc.vtk, resume=resume, quiet=quiet,
+                         overwrite=not resume, records={"config.toml": record})
         except RuntimeError as e:  # a run that blew up: recorded, and the study goes on with its other points
-            with open(os.path.join(d, "failed.txt"), "w") as f:
+            with _files.written(os.path.join(d, "failed.txt"), "w") as f:
                 f.write(f"{e}\n")
             failed.append((i, label, str(e)))
             print(f"[{i + 1}/{n}] {label}: the run failed: {e}", file=sys.stderr, flush=True)
             continue
-        if not quiet:
-            sys.stderr.write("\n")
-        if os.path.exists(os.path.join(d, "failed.txt")):  # a retried point that ran this time
-            os.remove(os.path.join(d, "failed.txt"))
         wall = time.time() - t0 + _previous_wall(d)
-        with open(os.path.join(d, "wall_seconds.txt"), "w") as f:  # summed over resumed attempts
+        with _files.written(os.path.join(d, "wall_seconds.txt"), "w") as f:  # summed over resumed attempts
             f.write(f"{wall:.1f}\n")
         if s["interrupted"]:
             print(f"study {study.name}: interrupted in point {i}; run the same command again to resume", file=sys.stderr)
@@ -190,7 +237,7 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
         try:
             m = measure(d, rc.setup)
         except Exception as e:  # noqa: BLE001  the run is kept; a rerun measures it again without running
-            with open(os.path.join(d, "measure_error.txt"), "w") as f:
+            with _files.written(os.path.join(d, "measure_error.txt"), "w") as f:
                 f.write(f"{type(e).__name__}: {e}\n")
             print(f"[{i + 1}/{n}] {label}: the run finished but measuring it failed ({type(e).__name__}: {e}); "
                   "run the study again to retry", file=sys.stderr, flush=True)
@@ -199,12 +246,12 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
         ran += 1
         if not quiet:
             el = time.time() - t_study
-            left = sum(1 for j in range(i + 1, n) if not study.done(j))
+            left = sum(1 for j in range(i + 1, n) if states[j][0] != "done")
             print(f"[{i + 1}/{n}] {label}: {wall:.0f} s, steady = {m['steady']}, R_c(top) = "
                   f"{m['centre_top'] * 1e3:.1f} mm, mu = {m['mu_band']:.3f}; study: {el / 60:.1f} min so far, "
                   f"{left} point(s) left, ETA {left * el / ran / 60:.0f} min (at this session's mean)", flush=True)
     rows = table(study)
-    with open(os.path.join(study.output, "failures.csv"), "w", newline="") as f:
+    with _files.written(os.path.join(study.output, "failures.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["point", "swept", "reason"])
         for i, label, why in failed:
@@ -245,24 +292,23 @@ def _write_json(path, d):
             return bool(v)
         return v
 
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
+    with _files.written(path, "w") as f:
         json.dump({k: clean(v) for k, v in d.items()}, f, indent=1)
-    os.replace(tmp, path)
 
 
 def table(study):
-    """The measured quantities of the points done, one dict per point (also ``table.csv``)."""
+    """The measured quantities of the points done (`Study.done`: run with the study's own
+    configuration), one dict per point (also ``table.csv``)."""
     rows = []
     for i in range(len(study.points)):
         p = os.path.join(study.point_dir(i), "measured.json")
-        if os.path.exists(p):
+        if study.done(i):  # measured, and with this study's configuration of the point
             with open(p) as f:
                 m = json.load(f)
             rows.append({"point": i, **{k: (float("nan") if v is None else v) for k, v in m.items()}})
     if rows:
         cols = list(dict.fromkeys(k for r in rows for k in r))
-        with open(os.path.join(study.output, "table.csv"), "w", newline="") as f:
+        with _files.written(os.path.join(study.output, "table.csv"), "w", newline="") as f:
             f.write(f"# study {study.name}: {study.why}\n")
             w = csv.DictWriter(f, cols, restval="")
             w.writeheader()
@@ -288,17 +334,6 @@ def read_table(path):
 
 
 # ---- the measurements of one point ----
-
-def surface_height(ds):
-    """H_s [m]: the highest z where the r-averaged volume fraction is above half its median in the
-    lower half of the packing."""
-    with np.errstate(all="ignore"):
-        nu = np.array([np.nanmean(c) if np.isfinite(c).any() else np.nan for c in ds["volume_fraction"].values.T])
-    z = ds["z"].values
-    fin = np.flatnonzero(np.isfinite(nu))
-    bulk = np.nanmedian(nu[fin[: max(1, fin.size // 2)]])
-    return float(z[np.flatnonzero(nu > 0.5 * bulk).max()])
-
 
 def measure(run, setup):
     """The measured quantities of a finished ring-shear run folder (module docstring); values that
@@ -328,11 +363,11 @@ def measure(run, setup):
     mass = float(np.mean(4 / 3 * math.pi * radii ** 3 * setup.density))
     m["mean_diameter"] = d
     m["kappa"] = mass * setup.gravity / (kn * d)  # eq. 6.8
-    H = surface_height(ds)
+    H = cg.surface_height(ds)
     m["surface_height"] = H
-    band = cg.fit_band(ds)
-    ok = band.ok & (band.z < H)
-    with open(os.path.join(run, "band.csv"), "w") as f:  # eq. 2.1 at each height
+    band = cg.fit_band(ds, surface=H)  # heights above the surface are not fitted
+    ok = band.ok
+    with _files.written(os.path.join(run, "band.csv"), "w") as f:  # eq. 2.1 at each height
         f.write("z,centre,centre_err,width,width_err,a1,a2,ok\n")
         for k in range(band.z.size):
             f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
@@ -373,7 +408,7 @@ def measure(run, setup):
     else:
         m["mu_global"] = nan
     rr = np.broadcast_to(ds["r"].values[:, None], gd.shape)
-    with open(os.path.join(run, "local.csv"), "w") as f:
+    with _files.written(os.path.join(run, "local.csv"), "w") as f:
         f.write("r,z," + ",".join(names) + "\n")
         for idx in zip(*np.nonzero(inside)):
             f.write(f"{rr[idx]:.6g},{zz[idx]:.6g}," + ",".join(f"{ds[v].values[idx]:.6g}" for v in names.values()) + "\n")
@@ -395,11 +430,11 @@ def measure(run, setup):
         m.update(tail_f0=t.f0 if t else nan, tail_f0_err=t.f0_err if t else nan, tail_alpha=t.alpha if t else nan,
                  tail_alpha_err=t.alpha_err if t else nan)
         pd = net.pdf_by_direction
-        np.savetxt(os.path.join(run, "force_pdf.csv"),
-                   np.c_[net.pdf_normal[0], net.pdf_normal[1], net.pdf_tangential[1], pd["compressive"][1],
-                         pd["tensile"][1], pd["neutral"][1]], delimiter=",",
-                   header="f_over_mean,pdf_normal,pdf_tangential,pdf_compressive,pdf_tensile,pdf_neutral",
-                   comments="", fmt="%.6g")
+        with _files.written(os.path.join(run, "force_pdf.csv"), "w") as f:
+            np.savetxt(f, np.c_[net.pdf_normal[0], net.pdf_normal[1], net.pdf_tangential[1], pd["compressive"][1],
+                                pd["tensile"][1], pd["neutral"][1]], delimiter=",",
+                       header="f_over_mean,pdf_normal,pdf_tangential,pdf_compressive,pdf_tensile,pdf_neutral",
+                       comments="", fmt="%.6g")
         lb = net.local_bond_number
         cols = [net.force_against_pressure[0], net.force_against_pressure[1], net.force_against_pressure[2],
                 lb.max_attraction, lb.simulation]
@@ -407,8 +442,8 @@ def measure(run, setup):
         if lb.analytical is not None:
             cols += [lb.max_attraction_law, lb.analytical]
             header += ",max_attraction_law,bond_local_analytical"
-        np.savetxt(os.path.join(run, "force_pressure.csv"), np.column_stack(cols), delimiter=",", header=header,
-                   comments="", fmt="%.6g")
+        with _files.written(os.path.join(run, "force_pressure.csv"), "w") as f:
+            np.savetxt(f, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.6g")
     except ValueError as e:
         notes.append(f"contact network: {e}")
     m["mean_force_layer"] = _layer_mean_force(snaps, d)
@@ -435,7 +470,7 @@ def _plot_point(ds, band, path, title):
         ax.set_title(name, fontsize=9)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=70)
+    _files.save_figure(fig, path, dpi=70)
     plt.close(fig)
 
 
@@ -498,17 +533,23 @@ def main(argv=None):
     ap.add_argument("--analyse-only", action="store_true", help="skip the points not done; table and plots of the rest")
     ap.add_argument("--remeasure", action="store_true", help="measure the points done again from their stored runs")
     ap.add_argument("--retry-failed", action="store_true", help="run the points whose run failed before again")
-    ap.add_argument("--list", action="store_true", help="print the points and stop")
-    ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--force", action="store_true",
+                    help="clear and rerun the point folders whose recorded configuration is not the study's (default: "
+                         "such a study is refused, naming each changed key)")
+    ap.add_argument("--list", action="store_true", help="print the points and their states (new, started, failed, done, "
+                                                         "stale) and stop")
+    ap.add_argument("--quiet", action="store_true", help="no progress lines")
     a = ap.parse_args(argv)
     st = Study(a.study, output=a.output)
     if a.list:
         print(st)
         for i, v in enumerate(st.swept):
-            print(f"  {i:2d} {'done' if st.done(i) else '    '} {v}")
+            state, diffs = st.state(i)
+            extra = ("  (" + "; ".join(f"{k}: {_shown(x)} there, {_shown(y)} here" for k, x, y in diffs) + ")") if diffs else ""
+            print(f"  {i:2d} {state:7s} {v}{extra}")
         return 0
     rows = run_study(st, quiet=a.quiet, analyse_only=a.analyse_only, remeasure=a.remeasure,
-                     retry_failed=a.retry_failed)
+                     retry_failed=a.retry_failed, force=a.force)
     if rows is None:
         return 130
     if getattr(st, "failed", None):

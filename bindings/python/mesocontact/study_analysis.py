@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import _files
+
 # The thesis's constants (spec: ring-shear.md sec. 4-5; thesis eq. and Table 5.1).
 THESIS = {
     "surface_exponent": (2.5, "eq. 2.2 (Table 5.1: 2.52 at Bo = 0)"),
@@ -651,7 +653,7 @@ def analyse(study, quiet=False):
     folder = study if isinstance(study, str) else study.output
     r = load(folder)
     consts = FITS[r.analysis](r)
-    with open(os.path.join(folder, "fits.csv"), "w", newline="") as f:
+    with _files.written(os.path.join(folder, "fits.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["study", "quantity", "equation", "measured", "error", "thesis", "verdict", "note"])
         for c in consts:
@@ -665,10 +667,10 @@ def analyse(study, quiet=False):
             ax.text(0.5, 0.5, f"{fn.__name__}: {e}", ha="center", fontsize=7, transform=ax.transAxes)
     fig.suptitle(f"{r.name} ({len(r.points)} points)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(folder, "summary.png"), dpi=80)
+    _files.save_figure(fig, os.path.join(folder, "summary.png"), dpi=80)
     plt.close(fig)
     study_file = None if isinstance(study, str) else getattr(study, "source", None)
-    with open(os.path.join(folder, "README.md"), "w") as f:
+    with _files.written(os.path.join(folder, "README.md"), "w") as f:
         f.write(report(r, consts, study_file))
     if not quiet:
         for c in consts:

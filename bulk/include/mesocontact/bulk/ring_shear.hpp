@@ -4,6 +4,8 @@
 // the height-averaged omega(r) of the band from coarse_graining.hpp).
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,20 @@ struct RingShear {
   double max_impact_speed = 0.0;
 };
 
+// A set-up field as config files, the bindings and setup.json name it ("fill_height",
+// "geometry.wedge_angle"): unit, meaning and the values it may take. validate_setup checks each
+// number against its range (the geometry's cross rules, R_i < R_s < R_o, are the engine's).
+struct SetupField {
+  enum class Type : unsigned char { number, integer, text };
+  const char* name;
+  const char* unit;
+  const char* meaning;
+  Type type = Type::number;
+  contact::Range range = contact::finite;
+  double (*get)(const RingShear&) = nullptr;  // a number's (or integer's) value
+};
+const std::vector<SetupField>& setup_fields();
+
 // "ci", "demo", "thesis", "quarter" (the thesis set-up on a 90 deg wedge).
 RingShear preset(const std::string& name);
 std::vector<std::string> preset_names();
@@ -56,13 +72,17 @@ void check(const RingShear& setup);
 std::string to_json(const RingShear& setup);
 
 struct RunOptions {
-  std::string output_dir = "ringshear-out";
-  std::string resume;           // a checkpoint to continue from
-  double run_time = -1;         // override the preset's [s]
-  int threads = 0;
+  std::string output_dir = "ringshear-out";  // the run folder: one run (bulk/README.md, "Run folders")
+  std::string resume;           // a checkpoint to continue from (into its own run folder)
+  bool overwrite = false;       // clear a non-empty output_dir first (without it, one is refused)
+  std::optional<double> run_time;  // [s] of shearing instead of the set-up's (>= 0)
+  int threads = 0;              // >= 0; 0: all cores
   bool vtk = true;
   bool quiet = false;
   bool handle_signals = true;   // SIGINT/SIGTERM: finish the step, write a checkpoint, return
+  // files (name, text) the folder records beside the run's own (e.g. the resolved config.toml),
+  // written once the folder has been checked
+  std::vector<std::pair<std::string, std::string>> records;
   // called after each snapshot (time, simulation); return false to stop
   std::function<bool(const Simulation&)> on_snapshot;
 };
@@ -79,7 +99,10 @@ struct RunSummary {
   std::vector<double> r, omega;
 };
 
-// Settle (if not resuming), then shear for run_time, writing snapshots/VTK/checkpoints.
+// Settle (if not resuming), then shear for run_time, writing into the run folder: setup.json,
+// snapshots/, vtk/ with snapshots.pvd, timeseries.csv, run.log, checkpoint.bin and profile.csv,
+// each file whole (a temporary name, then renamed). A non-empty folder is refused unless the run
+// resumes (the same set-up's run) or overwrites it; std::invalid_argument for bad options.
 RunSummary run(const RingShear& setup, const RunOptions& options);
 
 }  // namespace mesocontact::bulk

@@ -186,8 +186,10 @@ struct HertzLaw {
     using P = HertzLaw;
     return std::array<Parameter<P>, 3>{
         number<P>({"E_star", "Pa", "effective modulus E*, 1/E* = sum (1 - nu_i^2)/E_i", "Hertz; Johnson 1985"}, &P::E_star,
-                  true),
-        number<P>({"A", "s", "dissipation time of the viscoelastic damping (0: elastic)", "Brilliantov et al. 1996"}, &P::A),
+                  true)
+            .in(positive),
+        number<P>({"A", "s", "dissipation time of the viscoelastic damping (0: elastic)", "Brilliantov et al. 1996"}, &P::A)
+            .in(non_negative),
         option<P, &P::end, end_names>(
             {"end", "", "contact end: force (delayed recovery; a DEM clips f at 0) or overlap (d = 0, tensile f accepted)",
              "Schwager & Poeschel 2008"})};

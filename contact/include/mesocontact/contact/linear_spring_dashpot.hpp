@@ -66,7 +66,7 @@ struct SpringDashpotLaw : ViscosityAndAdhesion {
   static constexpr auto parameters() {
     using P = SpringDashpotLaw;
     const auto a = adhesion_parameters<P>();
-    return std::array<Parameter<P>, 5>{number<P>({"k", "N/m", "spring stiffness", "eq. 3.3"}, &P::k, true),
+    return std::array<Parameter<P>, 5>{number<P>({"k", "N/m", "spring stiffness", "eq. 3.3"}, &P::k, true).in(positive),
                                        viscosity_parameter<P>(), a[0], a[1], a[2]};
   }
   [[nodiscard]] SpringDashpotModel model(const Pair&) const {

@@ -238,12 +238,12 @@ class Luding {
   double k1_ = 0, kp_ = 0, kc_ = 0, limit_overlap_ = 0;
 };
 
-// How the interpolation is written (config, restart files, Python): "sqrt" is eq. 3.44.
-inline constexpr ValueNames<Luding::Interpolation, 4> interpolation_names{
+// How the Luding law's interpolation is written (config, restart files, Python): "sqrt" is
+// eq. 3.44. A constant k2 is not among them: that is the WaltonBraun law (k1, k2).
+inline constexpr ValueNames<Luding::Interpolation, 3> interpolation_names{
     "interpolation",
     {{{Luding::Interpolation::linear, "linear"},
       {Luding::Interpolation::square_root, "sqrt"},
-      {Luding::Interpolation::constant, "constant"},
       {Luding::Interpolation::square_root, "square_root"}}}};
 
 using LudingModel = NormalModel<Luding>;
@@ -268,17 +268,20 @@ struct LudingLaw : ViscosityAndAdhesion {
     using P = LudingLaw;
     const auto a = adhesion_parameters<P>("kc");
     return std::array<Parameter<P>, 9>{
-        number<P>({"k1", "N/m", "plastic (virgin) loading stiffness", "eq. 3.6"}, &P::k1, true),
-        number<P>({"kp", "N/m", "limit stiffness once d_max >= d_max^p, > k1", "eq. 3.10, 3.12"}, &P::kp, true),
-        number<P>({"kc", "N/m", "adhesive (tensile) stiffness, >= 0", "eq. 3.9"}, &P::kc, true),
-        number<P>({"phi_f", "1", "plasticity depth: d_max^p = kp/(kp-k1) phi_f r12", "eq. 3.11"}, &P::phi_f, true),
+        number<P>({"k1", "N/m", "plastic (virgin) loading stiffness", "eq. 3.6"}, &P::k1, true).in(positive),
+        number<P>({"kp", "N/m", "limit stiffness once d_max >= d_max^p, > k1", "eq. 3.10, 3.12"}, &P::kp, true).in(positive),
+        number<P>({"kc", "N/m", "adhesive (tensile) stiffness", "eq. 3.9"}, &P::kc, true).in(non_negative),
+        number<P>({"phi_f", "1", "plasticity depth: d_max^p = kp/(kp-k1) phi_f r12, a fraction of the reduced radius",
+                   "eq. 3.11"},
+                  &P::phi_f, true)
+            .in(interval(0.0, 1.0, false, true)),
         viscosity_parameter<P>(),
         option<P, &P::interpolation, interpolation_names>({"interpolation", "", "k2(d_max): linear or sqrt", "eq. 3.10, 3.44"}),
         a[0], a[1], a[2]};
   }
   [[nodiscard]] Luding::Params params() const { return {k1, kp, kc, phi_f, interpolation}; }
   [[nodiscard]] LudingModel model(const Pair& pair) const {
-    if (interpolation == Luding::Interpolation::constant)
+    if (interpolation == Luding::Interpolation::constant)  // only a C++ caller can set it
       throw std::invalid_argument("Luding: interpolation \"constant\" (a constant k2) is the WaltonBraun law (k1, k2)");
     return LudingModel(Luding(params(), pair.reduced_radius), gamma, adhesion());
   }

@@ -166,16 +166,17 @@ struct ViscosityAndAdhesion {
 
   template <class P>
   static constexpr Parameter<P> viscosity_parameter() {
-    return number<P>({"gamma", "kg/s", "normal viscosity gamma0 (on every contact branch)", "eq. 3.3, 3.13"}, &P::gamma);
+    return number<P>({"gamma", "kg/s", "normal viscosity gamma0 (on every contact branch)", "eq. 3.3, 3.13"}, &P::gamma).in(non_negative);
   }
   // f_a, kc_a, mode; `kc_adh_default`: the parameter kc_a defaults to (the thesis: kc).
   template <class P>
   static constexpr std::array<Parameter<P>, 3> adhesion_parameters(const char* kc_adh_default = nullptr) {
-    return {number<P>({"fa", "N", "non-contact adhesion force f_a (0: off)", "eq. 3.15"}, &P::fa),
+    return {number<P>({"fa", "N", "non-contact adhesion force f_a (0: off)", "eq. 3.15"}, &P::fa).in(non_negative),
             number<P>({"kc_adh", "N/m", kc_adh_default ? "stiffness kc_a of the attractive range, default kc"
                                                        : "stiffness kc_a of the attractive range (needed when fa > 0)",
                        "eq. 3.16"},
-                      &P::kc_adh, false, kc_adh_default),
+                      &P::kc_adh, false, kc_adh_default)
+                .in(non_negative),
             option<P, &P::non_contact, non_contact_names>(
                 {"non_contact", "", "jump-in (no force on first approach) or reversible", "eq. 3.15-3.16"})};
   }

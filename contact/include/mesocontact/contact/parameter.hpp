@@ -31,6 +31,40 @@ struct Field {
   const char* equation;
 };
 
+// The values a number may take, stated as a rule ("> 0", "in (0, 1)"): lo < x or lo <= x, and
+// x < hi or x <= hi; never NaN or infinite.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_closed = false, hi_closed = false;
+
+  [[nodiscard]] constexpr bool contains(double x) const {
+    return std::isfinite(x) && (lo_closed ? x >= lo : x > lo) && (hi_closed ? x <= hi : x < hi);
+  }
+  [[nodiscard]] std::string text() const {
+    const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+    auto num = [](double x) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.6g", x);
+      return std::string(buf);
+    };
+    if (has_lo && has_hi)
+      return "in " + std::string(lo_closed ? "[" : "(") + num(lo) + ", " + num(hi) + (hi_closed ? "]" : ")");
+    if (has_lo) return (lo_closed ? ">= " : "> ") + num(lo);
+    if (has_hi) return (hi_closed ? "<= " : "< ") + num(hi);
+    return "finite";
+  }
+  // as an error message states it: "finite and > 0"
+  [[nodiscard]] std::string rule() const { return text() == "finite" ? "finite" : "finite and " + text(); }
+};
+inline constexpr Range finite{};
+inline constexpr Range positive{0.0, std::numeric_limits<double>::infinity(), false, false};
+inline constexpr Range non_negative{0.0, std::numeric_limits<double>::infinity(), true, false};
+// lo < x < hi; closed ends by name: interval(0, 0.9, true, false) is [0, 0.9)
+constexpr Range interval(double lo, double hi, bool lo_closed = false, bool hi_closed = false) {
+  return {lo, hi, lo_closed, hi_closed};
+}
+
 // A parameter's value as files and Python write it: a number, or an option's name.
 using ParameterValue = std::variant<double, std::string>;
 
@@ -46,8 +80,15 @@ struct Parameter {
   bool required = false;                                    // no default: the constructor needs it
   const char* same_as = nullptr;                            // default: this other parameter's value
   const char* alias = nullptr;                              // an older name restart files may hold
+  Range range = finite;                                     // the values a number may take
 
   [[nodiscard]] constexpr bool is_option() const { return text != nullptr; }
+  // This row with its valid range: number<P>(...).in(positive)
+  [[nodiscard]] constexpr Parameter in(Range r) const {
+    Parameter p = *this;
+    p.range = r;
+    return p;
+  }
 
   [[nodiscard]] ParameterValue get(const P& p) const {
     if (is_option()) return std::string(text(p));
@@ -67,6 +108,12 @@ struct Parameter {
       if (!x)
         throw std::invalid_argument(std::string(law) + ": " + field.name + " [" + field.unit + "] is a number, got \"" +
                                     std::get<std::string>(v) + "\"");
+      if (!range.contains(*x)) {
+        char got[32];
+        std::snprintf(got, sizeof got, "%.10g", *x);
+        throw std::invalid_argument(std::string(law) + ": " + field.name + " [" + field.unit + "] must be " +
+                                    range.rule() + " (" + field.meaning + "), got " + got);
+      }
       p.*number = *x;
     }
   }
@@ -112,6 +159,7 @@ struct ParameterInfo {
   const char* alias = nullptr;    // an older name restart files may hold
   std::string choices;            // an option's names, "a" or "b"
   ParameterValue default_value;   // the entry's member initializer (NaN when required)
+  Range range;                    // a number's valid values
 };
 using ParameterValues = std::vector<std::pair<std::string, ParameterValue>>;
 
@@ -134,7 +182,8 @@ template <class E>
 std::vector<ParameterInfo> infos() {
   std::vector<ParameterInfo> out;
   for (const auto& p : E::parameters())
-    out.push_back({p.field, p.is_option(), p.required, p.same_as, p.alias, p.is_option() ? p.choices() : "", p.get(E{})});
+    out.push_back({p.field, p.is_option(), p.required, p.same_as, p.alias, p.is_option() ? p.choices() : "", p.get(E{}),
+                   p.range});
   return out;
 }
 // Every parameter's value, in table order (the constructor's arguments).

@@ -113,7 +113,8 @@ struct CoulombSpring {
   static constexpr auto parameters() {
     using P = CoulombSpring;
     return std::array<Parameter<P>, 3>{
-        number<P>(kt_field, &P::kt, true), number<P>(gamma_t_field, &P::gamma_t), number<P>(mu_field, &P::mu)};
+        number<P>(kt_field, &P::kt, true).in(non_negative), number<P>(gamma_t_field, &P::gamma_t).in(non_negative),
+        number<P>(mu_field, &P::mu).in(non_negative)};
   }
   void validate() const {
     check::non_negative("Coulomb", "kt", kt);
@@ -137,8 +138,9 @@ struct MindlinSpring {
     using P = MindlinSpring;
     return std::array<Parameter<P>, 3>{
         number<P>({"G_star", "Pa", "effective shear modulus G*, 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2", "Mindlin 1949"},
-                  &P::G_star, true),
-        number<P>(gamma_t_field, &P::gamma_t), number<P>(mu_field, &P::mu)};
+                  &P::G_star, true)
+            .in(positive),
+        number<P>(gamma_t_field, &P::gamma_t).in(non_negative), number<P>(mu_field, &P::mu).in(non_negative)};
   }
   void validate() const {
     check::positive("Mindlin", "G_star", G_star);

@@ -40,9 +40,9 @@ struct WaltonBraunLaw : ViscosityAndAdhesion {
   static constexpr auto parameters() {
     using P = WaltonBraunLaw;
     const auto a = adhesion_parameters<P>();
-    auto k2_field = number<P>({"k2", "N/m", "unloading and re-loading stiffness, > k1", "eq. 3.7"}, &P::k2, true);
+    auto k2_field = number<P>({"k2", "N/m", "unloading and re-loading stiffness, > k1", "eq. 3.7"}, &P::k2, true).in(positive);
     k2_field.alias = "kp";  // restart files of version 1 wrote Walton-Braun's k2 as law.normal.kp
-    return std::array<Parameter<P>, 6>{number<P>({"k1", "N/m", "loading stiffness", "eq. 3.7"}, &P::k1, true), k2_field,
+    return std::array<Parameter<P>, 6>{number<P>({"k1", "N/m", "loading stiffness", "eq. 3.7"}, &P::k1, true).in(positive), k2_field,
                                        viscosity_parameter<P>(), a[0], a[1], a[2]};
   }
   [[nodiscard]] LudingModel model(const Pair&) const {

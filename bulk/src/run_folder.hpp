@@ -1,0 +1,52 @@
+#pragma once
+// A ring-shear run folder (bulk/README.md, "Run folders"): it holds one run. Every file is
+// written whole (to a temporary name, then renamed), so an interruption never leaves half a
+// file; beside the snapshots it records what a DEM user reads of a run: timeseries.csv,
+// vtk/snapshots.pvd and run.log.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "binary_io.hpp"
+#include "mesocontact/bulk/ring_shear.hpp"
+
+namespace mesocontact::bulk::detail {
+
+// Makes `dir` ready for a run: a fresh run needs an empty or absent folder, or `overwrite`,
+// which clears it; a resumed run (`resume`) needs a folder that is empty or holds this same
+// set-up (its setup.json equal to `setup_json` but for run_time, which a continuation may
+// extend, and the labels name and why). std::invalid_argument naming the folder and the rule otherwise.
+void prepare_run_folder(const std::string& dir, bool resume, bool overwrite, const std::string& setup_json);
+// Removes the snapshots and VTK files numbered `first` and later (an interrupted attempt's files
+// from after its last checkpoint: the continuation writes them again, bit for bit).
+void remove_snapshots_from(const std::string& dir, long first);
+
+// Refuses to resume a checkpoint of another set-up (std::invalid_argument naming what differs):
+// its law, geometry, time step and gravity must be the set-up's.
+void check_resumable(const Simulation& sim, const RingShear& setup);
+
+// One row of timeseries.csv at the simulation's present state (header: timeseries_header()).
+std::string timeseries_header();
+std::string timeseries_row(const Simulation& sim, const RingShear& setup);
+// The rows of an existing timeseries.csv up to time t_max [s] (those a resumed run keeps).
+std::vector<std::string> timeseries_rows_until(const std::string& path, double t_max);
+
+// vtk/snapshots.pvd: the VTK files of a run as one time series for ParaView.
+std::string pvd_collection(const std::vector<std::pair<double, std::string>>& files);
+
+// run.log: the driver's messages, appended and flushed line by line (and echoed to stderr
+// unless quiet).
+class RunLog {
+ public:
+  RunLog(const std::string& path, bool echo);
+  ~RunLog();
+  RunLog(const RunLog&) = delete;
+  RunLog& operator=(const RunLog&) = delete;
+  void line(const std::string& text);  // one line, time-stamped in the file, echoed unless quiet
+  void note(const std::string& text);  // the same, in the file only
+ private:
+  std::FILE* f_ = nullptr;
+  bool echo_;
+};
+
+}  // namespace mesocontact::bulk::detail

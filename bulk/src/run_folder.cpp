@@ -97,12 +97,7 @@ void check_resumable(const Simulation& sim, const RingShear& s) {
     throw std::invalid_argument("bulk: the checkpoint holds another set-up's run: its " + what + " is " + a +
                                 ", this set-up's " + b + "; a resumed run continues the same set-up");
   };
-  auto num = [](double x) {
-    std::ostringstream o;
-    o.precision(17);
-    o << x;
-    return o.str();
-  };
+  auto num = [](double x) { return contact::table::shortest(x); };
   if (c.law.normal.describe() != want.law.normal.describe()) differ("normal law", c.law.normal.describe(), want.law.normal.describe());
   const std::pair<const char*, std::pair<double, double>> numbers[] = {
       {"kt [N/m]", {c.law.tangential_stiffness, want.law.tangential_stiffness}},
@@ -123,14 +118,10 @@ void check_resumable(const Simulation& sim, const RingShear& s) {
 
 // ---- timeseries.csv ----
 
+// The columns' meaning and units: bulk/README.md, "Run folders" (the file is plain CSV: a header
+// row, then one row per output interval, for numpy, pandas and spreadsheets alike).
 std::string timeseries_header() {
-  return "# one row per output interval: energies [J] of the mobile particles and their contacts; coordination = "
-         "contacts (d > 0) per mobile particle, walls and glued particles included; force_z [N] and torque_z [N m] "
-         "about the axis that the material exerts on the standing parts (inner cylinder, glued particles and floor "
-         "inside R_s) and on the rotating ones (outer cylinder, glued particles and floor beyond R_s); "
-         "band_surface_centre [m]: where omega = v_phi/(r Omega) of the top fifth of the packing crosses 1/2 from "
-         "outside in (nan while settling or without a crossing; the fitted band is mesocontact cg's)\n"
-         "time,kinetic_energy,elastic_energy,gravitational_energy,contacts,coordination,force_z_standing,"
+  return "time,kinetic_energy,elastic_energy,gravitational_energy,contacts,coordination,force_z_standing,"
          "force_z_rotating,torque_z_standing,torque_z_rotating,band_surface_centre\n";
 }
 
@@ -218,7 +209,7 @@ std::vector<std::string> timeseries_rows_until(const std::string& path, double t
   std::vector<std::string> rows;
   std::ifstream in(path);
   for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#' || line.rfind("time,", 0) == 0) continue;
+    if (line.empty() || line.rfind("time,", 0) == 0) continue;
     char* end = nullptr;
     const double t = std::strtod(line.c_str(), &end);
     if (end == line.c_str() || *end != ',' || !(t <= t_max)) continue;  // a partial or later row goes

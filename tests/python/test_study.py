@@ -42,7 +42,7 @@ def _run(path):
 
 def _rows(folder):
     t = study.read_table(os.path.join(folder, "table.csv"))
-    return {k: v for k, v in t.items() if k not in ("wall_seconds", "notes")}
+    return {k: v for k, v in t.items() if k not in ("wall_seconds", "notes", "command")}  # the command names the file
 
 
 def test_a_killed_study_resumes_and_gives_the_uninterrupted_table(tmp_path):

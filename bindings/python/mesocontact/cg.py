@@ -36,7 +36,7 @@ from ._core import cg as _cg
 
 __all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile", "erf_profile",
            "SteadyWindow", "steady_start", "drift_threshold", "StretchedExponentialFit", "band_is_resolved",
-           "surface_height", "snapshot_time", "PLATEAU_RANGE",
+           "surface_height", "snapshot_time", "PLATEAU_RANGE", "color_limits",
            "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
            "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
            "sphere_volume_in_ring_cell", "sphere_volume_in_slab", "UNITS", "main"]
@@ -653,9 +653,9 @@ def _drifts(t, y, err, threshold):
 
 def _outlier(y, err, later, threshold):
     """Whether y lies more than ``threshold`` sigma from the mean of the later blocks, sigma from
-    the scatter of y and the later blocks together and y's own error (a transient first block
-    that a trend test over many blocks misses)."""
-    spread = float(np.std(np.r_[y, later], ddof=1))
+    the later blocks' scatter and y's own error: a transient first block, which a trend test over
+    many blocks misses."""
+    spread = float(np.std(later, ddof=1)) if len(later) > 1 else 0.0
     return abs(y - float(np.mean(later))) > threshold * math.hypot(spread, err)
 
 
@@ -716,14 +716,16 @@ class _Values:
         self.values, self.dims = np.asarray(a), ("z",)
 
 
-def steady_window(source, opts=None, blocks=8, slabs=3, quiet=True, **kw):
+def steady_window(source, opts=None, blocks=None, slabs=3, quiet=True, **kw):
     """Choose the steady window from the data: the band's centre and width in ``slabs`` height
     slabs between 0.15 and 0.95 of the packing's height (the bulk's band and the surface's are
     told apart: the surface's settles last), fitted in consecutive blocks of snapshots; the
     window starts at the first block from which on none of them drifts (`steady_start`: no
     linear trend and no outlying first block beyond `drift_threshold` over at least three
     blocks). Fluctuations of the band about a fixed place do not count as drift. ``steady`` is
-    False, and the window is the last block, when even the last three blocks drift.
+    False, and the window is the last block, when even the last three blocks drift. ``blocks``:
+    default one per three snapshots (at least 8), so that a transient of a few output intervals
+    is resolved (a demo run's band narrows over its first 0.3 s of shearing).
 
     Returns
     -------
@@ -742,7 +744,7 @@ def steady_window(source, opts=None, blocks=8, slabs=3, quiet=True, **kw):
                      "kernel": "heaviside", "width": 0.0})
     core = one.core()
     r = one.grid()["r"]
-    nb = max(2, min(blocks, len(items)))
+    nb = max(2, min(blocks or max(8, len(items) // 3), len(items)))
     edges = np.linspace(0, len(items), nb + 1).astype(int)
     t = []
     fits = np.full((4, slabs, nb), np.nan)  # centre, width, their errors
@@ -1087,9 +1089,45 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
 
 # ---- output: plots, CSV, VTK ----
 
-def plot_field(ds, name, component=None, ax=None, band=None, **kw):
+# How a field is named on a plot (mathtext), and the fields whose natural centre is 0 (drawn with a
+# diverging map centred there); omega has the natural range [0, 1] (standing to rotating).
+FIELD_LABELS = {
+    "omega": r"$\omega = \langle v_\phi\rangle/(r\Omega)$", "friction": r"$\mu = \tau/p$",
+    "shear_rate": r"$\dot\gamma$", "pressure": r"$p$", "shear_stress": r"$\tau$", "volume_fraction": r"$\nu$",
+    "density": r"$\rho$", "fabric_volumetric": r"$F_v$", "fabric_deviatoric": r"$F_{dev}$", "coordination": r"$C$",
+    "inertial_number": r"$I$", "p_star": r"$p^*$", "velocity": r"$V$", "stress": r"$\sigma$",
+    "contact_stress": r"$\sigma^c$", "kinetic_stress": r"$\sigma^k$", "fabric": r"$F$", "strain_rate": r"$D$",
+    "velocity_gradient": r"$L$",
+}
+CENTRED_AT_ZERO = ("velocity", "stress", "contact_stress", "kinetic_stress", "strain_rate", "velocity_gradient",
+                   "wall_force")
+
+
+def color_limits(values, weights=None, percentiles=(2.0, 98.0)):
+    """Robust colour limits of a field: the given percentiles over the finite cells with enough
+    samples (``weights``: a cell counts when its weight is at least half the median weight), so
+    that a few sparse cells (at the free surface) do not set the scale. (lo, hi), or None."""
+    v = np.asarray(values, float)
+    ok = np.isfinite(v)
+    if weights is not None:
+        w = np.asarray(weights, float)
+        good = ok & np.isfinite(w)
+        if good.any():
+            ok = good & (w >= 0.5 * np.median(w[good]))
+    if not ok.any():
+        return None
+    lo, hi = np.percentile(v[ok], percentiles)
+    return (float(lo), float(hi)) if hi > lo else (float(lo) - 0.5, float(hi) + 0.5)
+
+
+def plot_field(ds, name, component=None, ax=None, band=None, surface=None, **kw):
     """A field of an (r, z) Dataset as a colour map, optionally with the band's centre and
     centre +- width drawn on it.
+
+    The colour scale is robust (`color_limits`: the 2nd to 98th percentile over cells with
+    enough particles), cells above the free surface are masked, fields centred at zero (velocity
+    and tensor components) take a diverging map centred there and omega its natural range [0, 1];
+    ``vmin``, ``vmax`` and ``cmap`` in ``kw`` override these.
 
     Parameters
     ----------
@@ -1100,6 +1138,10 @@ def plot_field(ds, name, component=None, ax=None, band=None, **kw):
         For vectors ("phi",) and tensors ("r", "phi"), by component name.
     ax : matplotlib Axes, optional
     band : BandFit, optional
+        Drawn where it is a band (``band.ok``, never above the surface).
+    surface : float, optional
+        The free surface's height [m] (default: the band's, else `surface_height` of ``ds``);
+        cells above it are masked and it is drawn as a line.
 
     Returns
     -------
@@ -1115,16 +1157,42 @@ def plot_field(ds, name, component=None, ax=None, band=None, **kw):
         v = v.sel(**sel)
     if v.ndim != 2:
         raise ValueError(f"{name} has dims {v.dims}: give component= to pick a scalar")
-    x, y = ds[ds.attrs.get("coordinates", "rz")[0]].values, ds["z"].values
-    m = ax.pcolormesh(x * 1e3, y * 1e3, np.asarray(v.values).T, shading="nearest", **kw)
-    plt.colorbar(m, ax=ax, label=f"{name}{'_' + ''.join(component) if component else ''} [{v.attrs.get('units', '')}]")
+    coord = ds.attrs.get("coordinates", "rz")[0]
+    x, y = ds[coord].values, ds["z"].values
+    if surface is None:
+        surface = band.surface if band is not None and np.isfinite(band.surface) else (
+            surface_height(ds) if "volume_fraction" in ds else np.inf)
+    values = np.array(v.values, float)
+    values[:, y > surface] = np.nan  # above the free surface: no material
+    weights = ds["samples"].values if "samples" in ds else None
+    opts = dict(kw)
+    if name == "omega":
+        opts.setdefault("vmin", 0.0), opts.setdefault("vmax", 1.0)
+    else:
+        lim = color_limits(values, weights)
+        if lim is not None:
+            if name in CENTRED_AT_ZERO or (component is not None and name != "fabric"):
+                m = max(abs(lim[0]), abs(lim[1]))
+                opts.setdefault("vmin", -m), opts.setdefault("vmax", m)
+                opts.setdefault("cmap", "RdBu_r")
+            else:
+                opts.setdefault("vmin", lim[0]), opts.setdefault("vmax", lim[1])
+    m = ax.pcolormesh(x * 1e3, y * 1e3, values.T, shading="nearest", **opts)
+    label = FIELD_LABELS.get(name, name) + (f"$_{{{''.join(component)}}}$" if component else "")
+    unit = v.attrs.get("units", "")
+    plt.colorbar(m, ax=ax, label=label + (f" [{unit}]" if unit and unit != "1" else ""))
+    if np.isfinite(surface):
+        ax.axhline(surface * 1e3, color="0.4", lw=0.8, ls=":", label="free surface")
     if band is not None:
-        ok = band.ok
-        ax.plot(band.centre[ok] * 1e3, band.z[ok] * 1e3, "w-", lw=1.2, label="R_c")
-        ax.plot((band.centre[ok] - band.width[ok]) * 1e3, band.z[ok] * 1e3, "w--", lw=0.8)
-        ax.plot((band.centre[ok] + band.width[ok]) * 1e3, band.z[ok] * 1e3, "w--", lw=0.8, label="R_c +- W")
-    ax.set_xlabel(f"{ds.attrs.get('coordinates', 'rz')[0]} [mm]")
-    ax.set_ylabel("z [mm]")
+        ok = band.ok & (band.z <= surface)
+        ax.plot(band.centre[ok] * 1e3, band.z[ok] * 1e3, "w-", lw=1.2, label=r"band centre $R_c$ (eq. 2.1)")
+        ax.plot((band.centre[ok] - band.width[ok]) * 1e3, band.z[ok] * 1e3, "w--", lw=0.8,
+                label=r"$R_c \pm W$ (band width)")
+        ax.plot((band.centre[ok] + band.width[ok]) * 1e3, band.z[ok] * 1e3, "w--", lw=0.8)
+    if np.isfinite(surface) or band is not None:
+        ax.legend(fontsize=6, loc="upper left", facecolor="0.85")
+    ax.set_xlabel(f"${coord}$ [mm]")
+    ax.set_ylabel("$z$ [mm]")
     return ax
 
 
@@ -1203,39 +1271,57 @@ def main(argv=None):
     import argparse
 
     ap = argparse.ArgumentParser(prog="mesocontact cg", description="Coarse-grain a ring-shear run into continuum "
-                                 "fields (r, z): CSV, VTK structured grid, netCDF, plots, the band's fit.")
+                                 "fields, (r, z) or z: CSV, VTK structured grid, netCDF, plots, the band's fit.")
     ap.add_argument("run", help="a run folder (snapshots/*.bin, setup.json) or snapshot files", nargs="+")
-    ap.add_argument("--kernel", default="gauss", choices=("gauss", "lucy", "heaviside"))
+    ap.add_argument("--kernel", default="gauss", choices=("gauss", "lucy", "heaviside"),
+                    help="coarse-graining function (default gauss)")
     ap.add_argument("--width", default="1d", help="kernel width [m] or a multiple of <d> like 2d (default 1d)")
-    ap.add_argument("--spacing", default=None, help="grid spacing [m] or like 0.5d (default width/2)")
-    ap.add_argument("--coordinates", default="rz", choices=("rz", "z"))
-    ap.add_argument("--window", default="steady", help="'steady' (chosen from the data), 'all', or T0,T1 [s]")
+    ap.add_argument("--spacing", default=None, help="grid spacing [m] or like 0.5d (default width/2; heaviside: the "
+                                                    "width)")
+    ap.add_argument("--coordinates", default="rz", choices=("rz", "z"),
+                    help="rz: averaged over the azimuth; z: over the wedge's floor too (default rz)")
+    ap.add_argument("--window", default="steady", help="'steady' (chosen from the data), 'all', or T0,T1 [s] "
+                                                       "(default steady)")
     ap.add_argument("--setup", default=None, help="setup.json (default: the run folder's)")
     ap.add_argument("--out", default=None, help="output folder (default RUN/cg)")
     ap.add_argument("--netcdf", action="store_true", help="also write fields.nc")
     ap.add_argument("--method", default="automatic", choices=("automatic", "direct", "mesh"),
-                    help="Gaussian sums: mesh (lattice and convolution, the automatic choice) or direct")
-    ap.add_argument("--quiet", action="store_true")
+                    help="Gaussian sums: mesh (lattice and convolution, the automatic choice in rz) or direct "
+                         "(default automatic)")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     a = ap.parse_args(argv)
     src = a.run if len(a.run) > 1 else a.run[0]
+    for p in a.run:
+        if not os.path.exists(p):
+            raise FileNotFoundError(f"{p}: no such run folder or snapshot file (a run folder holds snapshots/*.bin and "
+                                    "setup.json, as mesocontact ringshear writes it)")
     snapshots_of(src)  # FileNotFoundError (exit 2) before anything else
     setup = a.setup or _setup_of(src)
     if setup is None:
         ap.error("no setup.json found next to the snapshots: pass --setup")
-    opts = options(setup, coordinates=a.coordinates, kernel=a.kernel, width=a.width, spacing=a.spacing, method=a.method)
-    out = a.out or os.path.join(a.run[0] if os.path.isdir(a.run[0]) else os.path.dirname(a.run[0]), "cg")
-    os.makedirs(out, exist_ok=True)
     window = None
-    if a.window == "steady":
-        sw = steady_window(src, opts)
-        window = sw.window
-        if not a.quiet:
-            print(f"steady window {window[0]:.4g}-{window[1]:.4g} s ({'band stopped moving' if sw.steady else 'NOT steady: the band still moves'})")
-    elif a.window != "all":
+    if a.window not in ("steady", "all"):
         try:
             window = tuple(float(v) for v in a.window.split(","))
         except ValueError:
-            ap.error(f"--window must be 'steady', 'all' or T0,T1, got {a.window!r}")
+            window = ()
+        if len(window) != 2 or not window[0] <= window[1]:
+            ap.error(f"--window must be 'steady', 'all' or T0,T1 with T0 <= T1 [s], got {a.window!r}")
+        stamps = [snapshot_time(f) for f in snapshots_of(src)]  # the snapshots' headers only
+        if not any(window[0] <= t <= window[1] for t in stamps):
+            raise ValueError(f"--window {a.window}: no snapshot lies in it; the snapshots span "
+                             f"{min(stamps):.4g}-{max(stamps):.4g} s")
+    opts = options(setup, coordinates=a.coordinates, kernel=a.kernel, width=a.width, spacing=a.spacing, method=a.method)
+    out = a.out or os.path.join(a.run[0] if os.path.isdir(a.run[0]) else os.path.dirname(a.run[0]), "cg")
+    os.makedirs(out, exist_ok=True)
+    if a.window == "steady":
+        if a.coordinates != "rz":  # the band is found in (r, z)
+            sw = steady_window(src, options(setup, coordinates="rz", width=a.width))
+        else:
+            sw = steady_window(src, opts)
+        window = sw.window
+        if not a.quiet:
+            print(f"steady window {window[0]:.4g}-{window[1]:.4g} s ({'band stopped moving' if sw.steady else 'NOT steady: the band still moves'})")
     ds = coarse_grain(src, opts, window=window, quiet=a.quiet)
     write_csv(ds, os.path.join(out, "fields.csv"))
     write_vtk(ds, os.path.join(out, "fields.vtk"))
@@ -1254,10 +1340,12 @@ def main(argv=None):
                 f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
                         f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(band.ok[k])}\n")
         fig, axs = plt.subplots(2, 3, figsize=(15, 7))
-        for ax, (nm, comp) in zip(axs.ravel(), [("omega", None), ("volume_fraction", None), ("pressure", None),
-                                                ("friction", None), ("shear_rate", None), ("fabric_deviatoric", None)]):
-            plot_field(ds, nm, comp, ax=ax, band=band)
-            ax.set_title(nm, fontsize=9)
+        panels = [("omega", "scaled angular velocity"), ("volume_fraction", "volume fraction"),
+                  ("pressure", "pressure"), ("friction", "friction tau/p"), ("shear_rate", "shear rate"),
+                  ("fabric_deviatoric", "structural anisotropy F_dev")]
+        for ax, (nm, what) in zip(axs.ravel(), panels):
+            plot_field(ds, nm, ax=ax, band=band)
+            ax.set_title(what, fontsize=9)
         fig.tight_layout()
         _files.save_figure(fig, os.path.join(out, "fields.png"), dpi=100)
         plt.close(fig)

@@ -1,23 +1,14 @@
-"""Command line: python3 -m mesocontact {figures,sweep} ... (build/mesocontact from the build tree).
-
-  figures   the chapter-3 figures (PNG + CSV), numerics and closed forms overlaid,
-            and the largest differences between them
-  sweep     a restitution sweep of your own law, from flags or a TOML/JSON config
-  ringshear the split-bottom ring shear cell (bulk DEM): ringshear --preset demo
-            [--set law.mu=0.3] [CONFIG.toml], --help
-  study     ring-shear runs over swept parameters, each coarse-grained in its steady state:
-            study studies/ch4-friction.toml (resumable; table.csv and plots), --help
-  cg        continuum fields of a run (stress, fabric, strain rate, mu, I, p*), the band's
-            fit, CSV/VTK/plots: cg RUN_DIR --kernel gauss --width 1d, --help
+"""The mesocontact command line (``python3 -m mesocontact``; ``build/mesocontact`` from a build tree).
 
 Exit status: 0 done; 2 a usage error (bad flags or values, a missing or unreadable input:
 nothing was run); 1 a run that started and failed (a blow-up, a write error); 130 interrupted
 (Ctrl-C).
 
-Config file (TOML shown; JSON with the same keys works too):
+A sweep's config file (``mesocontact sweep my.toml``; TOML shown, JSON with the same keys works too):
 
     [law]
-    type = "Luding"          # or "LinearSpringDashpot", "WaltonBraun", "Hertz" (E_star, A, end)
+    type = "Luding"          # the class or registry name: LinearSpringDashpot (spring_dashpot),
+                             # WaltonBraun (walton_braun), Luding (luding), Hertz (hertz)
     k1 = 100.0               # the law's constructor arguments [SI units]
     kp = 500.0
     kc = 100.0
@@ -28,7 +19,8 @@ Config file (TOML shown; JSON with the same keys works too):
     [sweep]
     chi = { min = 0.01, max = 100.0, points = 200 }   # or v = {...} in m/s
     spacing = "log"          # or "linear"
-    method = "exact"         # "cvode", "exact", "verlet" (then dt = ... [s])
+    method = "auto"          # "auto" (exact where the law allows, else cvode), "cvode", "exact",
+                             # "verlet" (then dt = ... [s])
     output = "sweep.csv"
     plot = "sweep.png"       # optional
 """
@@ -42,7 +34,7 @@ import numpy as np
 
 from . import _files
 
-from . import LAWS  # noqa: E402  (the C++ registry's law classes, contact/normal_law.hpp)
+from . import law_names  # noqa: E402  (the C++ registry: name -> law class, contact/normal_law.hpp)
 
 
 def _load_config(path):
@@ -78,15 +70,18 @@ def _law_from(cfg):
         raise ValueError(f"config section [law] must be a table of keys, got {cfg!r}")
     cfg = dict(cfg)
     kind = cfg.pop("type", "Luding")
-    if kind not in LAWS:
-        raise ValueError(f"law type must be one of {', '.join(LAWS)}, got {kind!r}")
+    try:  # the class name (Luding) or the registry name (luding)
+        cls = mc.law_class(kind)
+    except ValueError as e:
+        raise ValueError(f"[law] type: {e}") from None
     try:
-        return getattr(mc, kind)(**cfg)
+        return cls(**cfg)
     except (TypeError, OverflowError) as e:
         raise ValueError(f"[law] {kind}: {e}") from None
 
 
 MAX_POINTS = 10**6
+METHODS = ("auto", "exact", "cvode", "verlet")
 
 
 def _range(spec, spacing):
@@ -154,9 +149,11 @@ def run_sweep(cfg, out=None, plot=None, quiet=False):
     if "chi" in s and not isinstance(law, mc.Luding):
         raise ValueError(f"chi = v / v_p needs the plastic limit velocity of a Luding law; give v = {{...}} for {law!r}")
     v = _range(s["chi"], spacing) * law.v_p(pair) if "chi" in s else _range(s["v"], spacing)
-    method = s.get("method", "exact")
-    if method not in ("cvode", "exact", "verlet"):
-        raise ValueError(f"[sweep] method must be 'cvode', 'exact' or 'verlet', got {method!r}")
+    method = s.get("method", "auto")
+    if method not in METHODS:
+        raise ValueError(f"[sweep] method must be one of {', '.join(METHODS)}, got {method!r}")
+    if method == "auto":  # the best the law allows (the one default of mc.sweep and the command line)
+        method = "exact" if law.piecewise_linear else "cvode"
     for key in ("output", "plot"):
         if key in s and not isinstance(s[key], str):
             raise ValueError(f"[sweep] {key} must be a file name, got {s[key]!r}")
@@ -287,12 +284,14 @@ def main(argv=None):
             return e.code if isinstance(e.code, int) else 2
         except BaseException as e:  # noqa: BLE001  (the exit status says which kind)
             return _failure(argv[0], e)
-    ap = argparse.ArgumentParser(prog="mesocontact", description=__doc__,
+    ap = argparse.ArgumentParser(prog="mesocontact", description="Contact laws, collisions and closed forms, and the "
+                                 "split-bottom ring shear cell of A. Singh's thesis: each command's --help says more.",
+                                 epilog=__doc__[__doc__.index("Exit status"):],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     from . import __version__
 
     ap.add_argument("--version", action="version", version=f"mesocontact {__version__}")
-    sub = ap.add_subparsers(dest="command", required=True)
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     f = sub.add_parser("figures", help="the chapter-3 figures with closed forms overlaid (PNG + CSV)")
     f.add_argument("--out", default="figures", help="output folder (default: figures)")
     f.add_argument("--only", help="comma-separated figure numbers, e.g. 3.7,3.10")
@@ -300,7 +299,9 @@ def main(argv=None):
     f.set_defaults(run=_figures)
     s = sub.add_parser("sweep", help="a restitution sweep from a config file or flags")
     s.add_argument("config", nargs="?", help="TOML or JSON file (see python3 -m mesocontact --help)")
-    s.add_argument("--law", default="Luding", choices=LAWS)
+    s.add_argument("--law", default="Luding", metavar="LAW",
+                   help="the law by class or registry name: " + ", ".join(f"{c.__name__} ({n})" for n, c in
+                                                                         law_names.items()) + " (default Luding)")
     s.add_argument("--param", "-p", action="append", metavar="NAME=VALUE",
                    help="law parameter, e.g. -p k1=100 -p kp=500 -p kc=100 -p phi_f=0.05")
     s.add_argument("--radius", type=float, default=1.1e-3, help="[m] (default 1.1e-3)")
@@ -308,9 +309,10 @@ def main(argv=None):
     g = s.add_mutually_exclusive_group()
     g.add_argument("--chi", nargs=2, type=float, metavar=("MIN", "MAX"), help="range of v/v_p")
     g.add_argument("--v", nargs=2, type=float, metavar=("MIN", "MAX"), help="range of v [m/s]")
-    s.add_argument("--points", type=int, default=200)
-    s.add_argument("--spacing", default="log", choices=("log", "linear"))
-    s.add_argument("--method", default="exact", choices=("exact", "cvode", "verlet"))
+    s.add_argument("--points", type=int, default=200, help="impact velocities in the range (default 200)")
+    s.add_argument("--spacing", default="log", choices=("log", "linear"), help="of the velocities (default log)")
+    s.add_argument("--method", default="auto", choices=METHODS,
+                   help="auto: exact where the law allows it (the piecewise-linear laws), else cvode (default auto)")
     s.add_argument("--dt", type=float, help="verlet time step [s] (default t_c/50)")
     s.add_argument("--output", "-o", help="CSV file (default sweep.csv)")
     s.add_argument("--plot", help="PNG file")

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _files
+from ._labels import tex
 
 from ._core import Luding, Pair, collide, sweep
 from . import analytics
@@ -81,17 +82,19 @@ class _Figure:
         self.differences.append(Difference(self.name, curve, quantity, float(d[i]), f"{x_name} = {x[i]:.4g}", method))
 
     def finish(self, xlabel, ylabel, title, legend_size=8, numerics=False):
-        """Labels, legend (with the integrators' markers when `numerics`), PNG and CSV."""
+        """Labels, legend (with the integrators' markers when `numerics`), PNG and CSV; the
+        thesis's symbols in labels and legends typeset (`tex`)."""
         if numerics:
             _legend_numerics(self.ax)
-        self.ax.set_xlabel(xlabel)
-        self.ax.set_ylabel(ylabel)
-        self.ax.legend(fontsize=legend_size)
+        self.ax.set_xlabel(tex(xlabel))
+        self.ax.set_ylabel(tex(ylabel))
+        handles, labels = self.ax.get_legend_handles_labels()
+        self.ax.legend(handles, [tex(x) for x in labels], fontsize=legend_size)
         self.save(title)
         return self
 
     def save(self, title):
-        self.ax.set_title(title, fontsize=10)
+        self.ax.set_title(tex(title), fontsize=10)
         self.fig.tight_layout()
         png = os.path.join(self.out, f"fig{self.name}.png")
         _files.save_figure(self.fig, png, dpi=110)
@@ -185,10 +188,11 @@ def fig3_5(out):
     ax.semilogx(v[idx], cv.e, "ko", mfc="none", ms=5, label="e CVODE")
     ax.semilogx(v, ex.e_n, "b.", ms=2, label="e_n exact integrator")
     ax.axvline(va, color="r", lw=0.8, label=f"v_a = {va:.2e} m/s (3.21)")
-    ax.set_xlabel("impact velocity v [m/s]")
+    ax.set_xlabel(tex("impact velocity v [m/s]"))
     ax.set_ylabel("restitution")
     ax.set_ylim(-0.02, 1.02)
-    ax.legend(fontsize=7)
+    handles, labels = ax.get_legend_handles_labels()
+    ax.legend(handles, [tex(x) for x in labels], fontsize=7)
     f.curve("fa=5e-7", "v", v, e_exact=ex.e, e_n_exact=ex.e_n, e_closed=e_closed, e_n_closed=en_closed,
             e_cvode=_scatter(len(v), idx, cv.e))
     f.compare("fa=5e-7 (total e)", "e", v, ex.e, e_closed, "exact", x_name="v")
@@ -258,17 +262,25 @@ def fig3_9(out):
     law, pair = reference_law(), reference_pair()
     dp = law.delta_max_p(pair)
     d = np.linspace(0, 1.3 * dp, 2)
-    f.ax.plot(d / dp, law.k1 * d, "k:", lw=0.8, label="k1 d")
-    f.ax.plot(d / dp, -law.kc * d, "k-.", lw=0.8, label="-kc d")
+    f.ax.plot(d / dp, law.k1 * d, "k:", lw=0.8, label="plastic loading $k_1\\delta$ (3.6)")
+    f.ax.plot(d / dp, -law.kc * d, "k-.", lw=0.8, label="tensile limit $-k_c\\delta$ (3.9)")
     d0p = (1 - law.k1 / law.kp) * dp
-    f.ax.plot(d / dp, law.kp * (d - d0p), "k--", lw=0.8, label="kp (d - d0^p)")
+    f.ax.plot(d / dp, law.kp * (d - d0p), "k--", lw=0.8, label="limit branch $k_p(\\delta-\\delta_0^p)$ (3.12)")
+    f.ax.plot([], [], "o", color="w", mec="k", ms=6, label="largest overlap of each loop")
     f_lo, f_hi = 0.0, 0.0
-    for chi, color in zip((0.34, 0.69, 1.1, 1.37), ("r", "g", "b", "m")):
+    # the loops share their loading and tensile lines: the largest is drawn first and widest, each
+    # smaller one on top of it and thinner, so that every loop stays visible; a marker at each
+    # loop's largest overlap (the turning point) tells them apart
+    loops = list(zip((0.34, 0.69, 1.1, 1.37), ("tab:red", "tab:green", "tab:blue", "tab:purple"), (1.2, 2.2, 3.4, 4.8)))
+    for chi, color, width in reversed(loops):
         r = collide(law, pair, chi * law.v_p(pair), method="exact", record=True)
         tr = r.trajectory
         f_lo, f_hi = min(f_lo, tr.force.min()), max(f_hi, tr.force.max())
         inside = tr.delta > 0
-        f.ax.plot(tr.delta[inside] / dp, tr.force[inside], "-", color=color, label=f"chi = {chi}")
+        f.ax.plot(tr.delta[inside] / dp, tr.force[inside], "-", color=color, lw=width, alpha=0.85,
+                  label=f"$\\chi = {chi}$: loop")
+        k = int(np.argmax(tr.delta))
+        f.ax.plot(tr.delta[k] / dp, tr.force[k], "o", color=color, mec="k", ms=6, zorder=5)
         f.curve(f"chi={chi}", "delta/delta_max_p", tr.delta / dp, force=tr.force, t=tr.t)
         # Closed form of the peak: d_max = chi d_max^p for chi < 1 (k1 loading); above, the
         # limit branch: m_r v^2/2 = k1 dp^2/2 + kp ((d-d0p)^2 - (dp-d0p)^2)/2.
@@ -280,7 +292,8 @@ def fig3_9(out):
         f.compare(f"chi={chi}", "delta_max/delta_max_p", [chi], [r.delta_max / dp], [closed / dp], "exact")
     f.ax.set_xlim(0, 1.3)
     f.ax.set_ylim(1.15 * f_lo, 1.1 * f_hi)
-    return f.finish("delta / delta_max^p", "force [N]", "fig. 3.9: force-overlap loops, eta = 4, beta = 1", legend_size=8, numerics=False)
+    return f.finish("$\\delta/\\delta_{max}^p$", "force $f$ [N]",
+                    "fig. 3.9: force-overlap loops, $\\eta = 4$, $\\beta = 1$", legend_size=7, numerics=False)
 
 
 def fig3_10(out):

@@ -231,6 +231,11 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
         wall = time.time() - t0 + _previous_wall(d)
         with _files.written(os.path.join(d, "wall_seconds.txt"), "w") as f:  # summed over resumed attempts
             f.write(f"{wall:.1f}\n")
+        _write_json(os.path.join(d, "ran.json"), {  # what made this point, as it ran (the README states it)
+            "command": getattr(study, "command", None) or f"mesocontact.study.run_study(Study({study.source!r}))",
+            "study_file": study.source, "cores": os.cpu_count(), "threads": rc.threads or os.cpu_count(),
+            "wall_seconds": wall, "finished": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+            "simulated_time": s["simulated_time"]})
         if s["interrupted"]:
             print(f"study {study.name}: interrupted in point {i}; run the same command again to resume", file=sys.stderr)
             return None
@@ -273,10 +278,16 @@ def _previous_wall(d):
 
 
 def _store(d, m, wall, swept):
-    """A point's measurements, its wall time and swept values as its measured.json (the mark of
-    a point done); a failed earlier measurement's note goes."""
+    """A point's measurements, its wall time, swept values and what ran it (its ran.json: the
+    command, the machine's cores, the threads) as its measured.json (the mark of a point done);
+    a failed earlier measurement's note goes."""
     m["wall_seconds"] = wall
     m.update({f"swept:{k}": v for k, v in swept.items()})
+    ran = os.path.join(d, "ran.json")
+    if os.path.exists(ran):
+        with open(ran) as f:
+            r = json.load(f)
+        m.update({"command": r.get("command"), "cores": r.get("cores"), "threads": r.get("threads")})
     _write_json(os.path.join(d, "measured.json"), m)
     if os.path.exists(os.path.join(d, "measure_error.txt")):
         os.remove(os.path.join(d, "measure_error.txt"))
@@ -462,12 +473,11 @@ def _plot_point(ds, band, path, title):
     from . import cg
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.4))
-    gd = ds["shear_rate"].values
-    top = float(np.nanpercentile(gd, 95)) if np.isfinite(gd).any() else 1.0
-    # colour ranges of the packing's bulk: the few-particle cells at the surface would set them otherwise
-    for ax, name, lim in zip(axes, ("omega", "shear_rate", "friction"), ((0.0, 1.0), (0.0, top), (0.0, 0.6))):
-        cg.plot_field(ds, name, ax=ax, band=band, vmin=lim[0], vmax=lim[1])
-        ax.set_title(name, fontsize=9)
+    # robust colour scales (cg.color_limits), the cells above the surface masked
+    titles = ("scaled angular velocity", "shear rate", "friction tau/p")
+    for ax, name, what in zip(axes, ("omega", "shear_rate", "friction"), titles):
+        cg.plot_field(ds, name, ax=ax, band=band)
+        ax.set_title(what, fontsize=9)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     _files.save_figure(fig, path, dpi=70)
@@ -541,6 +551,9 @@ def main(argv=None):
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     a = ap.parse_args(argv)
     st = Study(a.study, output=a.output)
+    import shlex
+
+    st.command = "mesocontact study " + " ".join(shlex.quote(x) for x in (sys.argv[2:] if argv is None else argv))
     if a.list:
         print(st)
         for i, v in enumerate(st.swept):

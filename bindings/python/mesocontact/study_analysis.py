@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _files
+from ._labels import typeset
 
 # The thesis's constants (spec: ring-shear.md sec. 4-5; thesis eq. and Table 5.1).
 THESIS = {
@@ -281,16 +282,42 @@ def plot_centre_profiles(r, ax=None):
     return ax
 
 
+# How a swept key reads in a legend: its symbol (mathtext), the factor to the unit shown, the unit
+_LEGEND = {
+    "law.mu": (r"$\mu_p$", 1.0, ""), "law.k": (r"$k_n$", 1.0, "N/m"), "law.k1": (r"$k_1$", 1.0, "N/m"),
+    "law.kp": (r"$k_p$", 1.0, "N/m"), "law.kc": (r"$k_c$", 1.0, "N/m"), "law.phi_f": (r"$\phi_f$", 1.0, ""),
+    "law.gamma": (r"$\gamma_n$", 1.0, "kg/s"), "law.kt": (r"$k_t$", 1.0, "N/m"), "gravity": (r"$g$", 1.0, "m/s$^2$"),
+    "fill_height": (r"$H$", 1e3, "mm"), "geometry.rotation_rate": (r"$\Omega/2\pi$", 1 / (2 * np.pi), "1/s"),
+    "geometry.wedge_angle": ("wedge", 180 / np.pi, "deg"), "run_time": ("shearing", 1.0, "s"),
+    "mean_radius": (r"$a$", 1e3, "mm"), "time_step": (r"$\Delta t$", 1.0, "s"), "seed": ("seed", 1.0, ""),
+}
+
+
+def describe_value(key, value):
+    """A swept key's value as a legend says it, in words or symbols and units: "law.mu", 0.3 ->
+    "$\\mu_p$ = 0.3"; "geometry.rotation_rate", 0.942 -> "$\\Omega/2\\pi$ = 0.15 1/s"; keys not
+    listed by their config key and unit."""
+    if key in _LEGEND:
+        sym, factor, unit = _LEGEND[key]
+        return f"{sym} = {value * factor:.3g}" + (f" {unit}" if unit else "")
+    from . import config
+
+    entry = config.SETUP_KEYS.get(key) or config.GEOMETRY_KEYS.get(key.removeprefix("geometry."))
+    unit = entry[1] if entry else ""
+    return f"{key} = {value:.4g}" + (f" {unit}" if unit else "")
+
+
 def _label(r, k):
     """A point's legend: its values of the study's label keys (default: the swept keys) that
-    differ from the most common value of the key; "reference" when none does."""
+    differ from the most common value of the key, in words and units (`describe_value`);
+    "reference" when none does."""
     keys = [f"swept:{c}" for c in r.label] if r.label else [c for c in r.table if c.startswith("swept:")]
     parts = []
     for c in keys:
         v = np.asarray(r.table[c], float)
         vals, counts = np.unique(v, return_counts=True)
         if len(keys) == 1 or v[k] != vals[np.argmax(counts)]:
-            parts.append(f"{c[6:]}={v[k]:g}")
+            parts.append(describe_value(c[6:], v[k]))
     return ", ".join(parts) or "reference"
 
 
@@ -666,6 +693,7 @@ def analyse(study, quiet=False):
         except Exception as e:  # noqa: BLE001  one failed panel should not lose the others
             ax.text(0.5, 0.5, f"{fn.__name__}: {e}", ha="center", fontsize=7, transform=ax.transAxes)
     fig.suptitle(f"{r.name} ({len(r.points)} points)", fontsize=10)
+    typeset(fig)  # the thesis's symbols in every label and legend
     fig.tight_layout()
     _files.save_figure(fig, os.path.join(folder, "summary.png"), dpi=80)
     plt.close(fig)
@@ -679,30 +707,41 @@ def analyse(study, quiet=False):
 
 
 def report(r, consts, study_file=None):
-    """The study folder's README.md: what ran, why, each point's state and the fits."""
+    """The study folder's README.md: what ran (each point's command, machine cores, threads and
+    wall time, as its run recorded them), why, each point's state and the fits."""
     t = r.table
     keys = [c for c in t if c.startswith("swept:")]
+    n = len(r.points)
     wall = np.nansum(t["wall_seconds"]) if "wall_seconds" in t else float("nan")
-    cmd = f"build/mesocontact study {study_file}" if study_file else "build/mesocontact study STUDY.toml"
-    lines = [f"# {r.name}", "", r.why, "", "Made by (resumable; `--remeasure` measures the stored runs again, "
-             "`--analyse-only` redraws):", "", "```sh", cmd, "```", "",
-             f"{len(r.points)} points, {wall / 60:.0f} min of wall time in all (one core each; two studies ran at "
-             "once on the 2-core development machine, so a point alone runs faster).", "",
-             "| point | " + " | ".join(k[6:] for k in keys) + " | particles | steady (band stopped moving) from [s] | "
-             "averaged [s] | wall [s] |",
-             "|---" * (len(keys) + 5) + "|"]
-    for k in range(len(r.points)):
+    recorded = "command" in t
+    commands = sorted({c for c in t["command"] if isinstance(c, str) and c}) if recorded else []
+    lines = [f"# {r.name}", "", r.why, ""]
+    if commands:
+        lines += ["Made by (each point's run recorded its command; resumable, `--remeasure` measures the stored "
+                  "runs again, `--analyse-only` redraws the table's plots):", "", "```sh"] + commands + ["```", ""]
+    else:
+        lines += ["The points' runs did not record their command (they ran before runs recorded it); the study "
+                  f"file is `{study_file or 'STUDY.toml'}`.", ""]
+    cores = sorted({int(c) for c in np.asarray(t.get("cores", []), float) if np.isfinite(c)})
+    lines += [f"{n} points, {wall / 60:.0f} min of wall time in all (summed over the points' runs"
+              + (f"; the machine had {', '.join(map(str, cores))} cores" if cores else "") + ").", "",
+              "| point | " + " | ".join(k[6:] for k in keys) + " | particles | steady (band stopped moving) from [s] | "
+              "averaged [s] | threads | wall [s] |",
+              "|---" * (len(keys) + 6) + "|"]
+    for k in range(n):
         vals = " | ".join(f"{t[c][k]:g}" for c in keys)
+        th = np.asarray(t.get("threads", np.full(n, np.nan)), float)[k]
+        threads = f"{th:.0f}" if np.isfinite(th) else "not recorded"
         lines.append(f"| {int(t['point'][k])} | {vals} | {t['mobile_particles'][k]:.0f} | "
                      f"{('%.2f' % t['steady_from'][k]) if t['steady'][k] and 'steady_from' in t else 'not steady'} | "
-                     f"{t['window_start'][k]:.2f}-{t['window_end'][k]:.2f} | "
+                     f"{t['window_start'][k]:.2f}-{t['window_end'][k]:.2f} | {threads} | "
                      f"{t['wall_seconds'][k]:.0f} |")
     fail = os.path.join(r.folder, "failures.csv")
     if os.path.exists(fail):
         with open(fail) as f:
             bad = list(csv.DictReader(f))
         for b in bad:
-            lines.append(f"| {b['point']} (failed) | {b['swept']} | | | | |")
+            lines.append(f"| {b['point']} (failed) | {b['swept']} |" + " |" * (len(keys) + 4))
     lines += ["", "Fits (`fits.csv`; verdict: within twice the fit's standard error, which is statistical only, "
               "or a trend):", "", "| quantity | equation | measured | thesis | verdict | note |", "|---|---|---|---|---|---|"]
     for c in consts:

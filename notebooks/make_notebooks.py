@@ -301,7 +301,8 @@ CONTINUUM = [
     ("md", """# From particles to continuum fields
 
 The micro-macro transition of the thesis (sec. 2.3.2): the particles and contacts of a ring-shear run
-become fields in $(r, z)$, averaged over the azimuth and over the snapshots of the steady state
+become fields in $(r, z)$, averaged over the azimuth and over the snapshots of the steady state (or, where
+the band still moves, of the second half of the shearing)
 (`mesocontact.cg`, C++ underneath). Every field is a kernel sum: density $\\rho = \\sum_i m_i\\phi$,
 momentum, volume fraction, the stress $\\sigma = \\sigma^k + \\sigma^c$ with the contact part along each
 branch vector (eq. 2.7, compression positive), the fabric (eq. 2.8), and the strain rate from the kernel's
@@ -317,7 +318,11 @@ out = os.path.join(tempfile.mkdtemp(), "ci")
 bulk.run(setup, out, vtk=False, quiet=True)
 window = cg.steady_window(out)          # where the band has stopped moving (chosen from the data)
 print(window)
-ds = cg.coarse_grain(out, kernel="gauss", width="0.5d", window=window.window, quiet=True)
+# The ci cell is a few hundred particles sheared fast: by the steady-window test its band still moves
+# (steady=False). Then the second half of the shearing is averaged, as the studies do, and said so.
+span = window.window if window.steady else (setup.settle_time + setup.run_time / 2, setup.settle_time + setup.run_time)
+print("averaged over", span, "s", "(steady window)" if window.steady else "(not steady: the second half)")
+ds = cg.coarse_grain(out, kernel="gauss", width="0.5d", window=span, quiet=True)
 ds"""),
     ("md", """## The shear band: $\\omega(r, z)$ and the erf fit at each height"""),
     ("code", """band = cg.fit_band(ds)

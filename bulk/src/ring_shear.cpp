@@ -359,15 +359,8 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   effective.run_time = run_time;
   const std::string setup_json = to_json(effective);
   const fs::path dir(o.output_dir);
-  detail::prepare_run_folder(o.output_dir, !o.resume.empty(), o.overwrite, setup_json);
-  fs::create_directories(dir / "snapshots");
-  if (o.vtk) fs::create_directories(dir / "vtk");
-  detail::write_file_atomically((dir / "setup.json").string(), setup_json);
-  for (const auto& [name, text] : o.records) detail::write_file_atomically((dir / name).string(), text);
-  const double t_shear = s.settle_time, t_end = s.settle_time + run_time;
-  const std::string checkpoint = (dir / "checkpoint.bin").string();
-  detail::RunLog log((dir / "run.log").string(), !o.quiet);
-
+  // the simulation first (the engine validates the set-up; a resumed checkpoint must be this set-up's),
+  // then the folder: a refused run leaves a folder as it was, an overwritten one is cleared only now
   auto make = [&]() {
     if (!o.resume.empty()) return Simulation::load(o.resume, o.threads);
     Config c = simulation_config(s, o.threads);
@@ -376,6 +369,14 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   };
   Simulation sim = make();
   if (!o.resume.empty()) detail::check_resumable(sim, s);
+  detail::prepare_run_folder(o.output_dir, !o.resume.empty(), o.overwrite, setup_json);
+  fs::create_directories(dir / "snapshots");
+  if (o.vtk) fs::create_directories(dir / "vtk");
+  detail::write_file_atomically((dir / "setup.json").string(), setup_json);
+  for (const auto& [name, text] : o.records) detail::write_file_atomically((dir / name).string(), text);
+  const double t_shear = s.settle_time, t_end = s.settle_time + run_time;
+  const std::string checkpoint = (dir / "checkpoint.bin").string();
+  detail::RunLog log((dir / "run.log").string(), !o.quiet);
   using contact::table::shortest;
   log.line("ringshear " + s.name + ": " + std::to_string(sim.particles().size()) + " particles (" +
            (o.resume.empty() ? std::string("fresh fill") : "resumed from " + o.resume + " at t = " + shortest(sim.time()) + " s") +

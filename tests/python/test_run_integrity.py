@@ -91,12 +91,21 @@ def test_a_run_folder_holds_one_run(tmp_path):
     assert [round(t, 6) for t in map(cg.snapshot_time, cg.snapshots_of(out))] == [0.35]
     # resuming continues the same set-up only
     assert main(["ringshear", "--resume", "--out", out, "--set", "law.mu=0.3", "--quiet"]) == 2
-    with pytest.raises(ValueError, match="holds a run of another set-up.*0.29999"):
-        bulk.run(config.resolve({"preset": "ci", "run_time": 0.1, "law": {"mu": 0.3}}).setup, out,
-                 resume=os.path.join(out, "checkpoint.bin"), quiet=True)
     with pytest.raises(ValueError, match="checkpoint holds another set-up's run: its mu is 0.01, this set-up's 0.3"):
         bulk.run(config.resolve({"preset": "ci", "run_time": 0.1, "law": {"mu": 0.3}}).setup, str(tmp_path / "new"),
                  resume=os.path.join(out, "checkpoint.bin"), quiet=True)
+    assert not os.path.exists(tmp_path / "new")  # a refused run writes nothing
+    # nor does the checkpoint of this set-up continue into a folder that holds another set-up's run
+    other = str(tmp_path / "other")
+    assert main(["ringshear", "--preset", "ci", "--time", "0.05", "--set", "law.mu=0.3", "--out", other, "--quiet",
+                 "--no-vtk"]) == 0
+    with pytest.raises(ValueError, match="the run folder .*other holds a run of another set-up.*0.29999"):
+        bulk.run(config.resolve({"preset": "ci", "run_time": 0.1}).setup, other,
+                 resume=os.path.join(out, "checkpoint.bin"), quiet=True)
+    # a set-up the engine refuses leaves an existing run as it was, even with overwrite
+    with pytest.raises(ValueError, match="time step"):
+        bulk.run(_too_coarse_step(), out, overwrite=True, quiet=True)
+    assert os.listdir(os.path.join(out, "snapshots")) == ["snap_000001.bin"]
     # a snapshot the killed attempt wrote after its last checkpoint goes: the continuation writes it again
     stray = os.path.join(out, "snapshots", "snap_000009.bin")
     open(stray, "wb").write(b"from an attempt after the checkpoint")
@@ -104,6 +113,12 @@ def test_a_run_folder_holds_one_run(tmp_path):
     assert sorted(os.listdir(os.path.join(out, "snapshots"))) == ["snap_000001.bin", "snap_000002.bin"]
     assert config.resolve(os.path.join(out, "config.toml")).setup.run_time == 0.1
     assert main(["ringshear", "--resume", "--overwrite", "--out", out]) == 2  # they exclude each other
+
+
+def _too_coarse_step():
+    s = bulk.preset("ci")
+    s.time_step = 1e-3  # above t_c/10: the engine refuses it
+    return s
 
 
 def test_the_recorded_configuration_is_what_ran(tmp_path):
@@ -284,11 +299,12 @@ def test_the_walls_carry_the_weight_of_a_packing_at_rest(tmp_path):
 
 @pytest.fixture(scope="module")
 def demo_first_second(tmp_path_factory):
-    """The first second of a demo run's shearing (snapshots every 0.1 s): its band forms at the split
-    and narrows over the first 0.3 s."""
+    """A demo run's first 2 s of shearing (snapshots every 0.1 s from t = 0.5 s), one thread (the
+    same bits on every machine): its band forms at the split within the first 0.2 s, widest at the
+    top at first."""
     out = str(tmp_path_factory.mktemp("demo") / "run")
-    rc = config.resolve({"preset": "demo", "run_time": 1.0, "vtk": False})
-    bulk.run(rc.setup, out, threads=2, vtk=False, quiet=True)
+    rc = config.resolve({"preset": "demo", "run_time": 2.0, "vtk": False})
+    bulk.run(rc.setup, out, threads=1, vtk=False, quiet=True)  # one thread: no OpenMP barriers under ctest -j2
     return out
 
 
@@ -296,18 +312,20 @@ def test_the_steady_window_tells_a_moving_band_from_a_steady_one(demo_first_seco
     files = cg.snapshots_of(demo_first_second)
     opts = cg.options(os.path.join(demo_first_second, "setup.json"), width="1d")
     t = [cg.snapshot_time(f) for f in files]
-    # an independent look at the transient: the band at mid-height, in single snapshots, is wider at first
-    mid = []
-    for f in files:
+    first = files[:10]  # the first second of shearing
+    # an independent look at the transient: in single snapshots, the band near the top (0.9 H) is wider at
+    # first than over the rest of that second
+    top = []
+    for f in first:
         b = cg.fit_band(cg.coarse_grain([f], opts, quiet=True))
-        k = np.argmin(abs(b.z - 0.5 * b.surface))
-        mid.append(b.width[k])
-    assert np.mean(mid[:3]) > 1.3 * np.median(mid[3:]), mid  # the band still narrows: it moves
-    moving = cg.steady_window(files, opts)
-    assert moving.window[0] >= t[2] - 1e-9, moving  # the first snapshots are not called steady
-    later = cg.steady_window(files[3:], opts)  # from 0.8 s on the band stays where it is
-    assert later.steady and later.window[0] == pytest.approx(t[3]), later
+        top.append(b.width[np.argmin(abs(b.z - 0.9 * b.surface))])
+    assert np.mean(top[:2]) > 1.3 * np.median(top[2:]), top
+    moving = cg.steady_window(first, opts)
+    assert moving.window[0] >= t[2] - 1e-9, moving  # its first snapshots are not called steady
     assert moving.heights.size == 3 and np.all(moving.heights < moving.surface)
+    # the second second: the band stays where it is, steady from its first snapshot
+    steady = cg.steady_window(files[10:], opts)
+    assert steady.steady and steady.window[0] == pytest.approx(t[10]), steady
 
 
 def test_no_band_is_fitted_above_the_free_surface(demo_first_second):
@@ -332,7 +350,7 @@ def test_the_cg_command_line_checks_before_it_works(demo_first_second, tmp_path,
     real = cg.sums
     monkeypatch.setattr(cg, "sums", lambda *a, **k: calls.append(1) or real(*a, **k))
     assert main(["cg", demo_first_second, "--window", "5,6", "--out", str(tmp_path / "cg")]) == 2
-    assert calls == [] and "no snapshot lies in it; the snapshots span 0.5-1.4 s" in capsys.readouterr().err
+    assert calls == [] and "no snapshot lies in it; the snapshots span 0.5-2.4 s" in capsys.readouterr().err
     assert main(["cg", demo_first_second, "--window", "6,5"]) == 2
     monkeypatch.undo()
     # z coordinates take the wedge's floor as their x-y area

@@ -188,18 +188,19 @@ def plot_profile(r, omega, split_radius, path=None, title="", ax=None):
     ok = np.isfinite(omega)
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(r[ok] * 1e3, omega[ok], "ko", ms=4, label="DEM, all heights")
+    ax.plot(r[ok] * 1e3, omega[ok], "ko", ms=4, label="DEM, all heights (mass-weighted)")
     try:
         from .cg import erf_profile, fit_profile
 
         popt, _ = fit_profile(r[ok], omega[ok], p0=(0.5, 0.5, split_radius, 0.01))
         xx = np.linspace(r[ok].min(), r[ok].max(), 300)
-        ax.plot(xx * 1e3, erf_profile(xx, *popt), "b-", label=f"erf fit: R_c = {popt[2]*1e3:.1f} mm, W = {popt[3]*1e3:.1f} mm")
+        ax.plot(xx * 1e3, erf_profile(xx, *popt), "b-",
+                label=f"erf fit (eq. 2.1): $R_c$ = {popt[2]*1e3:.1f} mm, $W$ = {popt[3]*1e3:.1f} mm")
     except Exception:  # noqa: BLE001 - the fit is decoration; the data are plotted regardless
         pass
-    ax.axvline(split_radius * 1e3, color="r", lw=0.8, label="split R_s")
-    ax.set_xlabel("r [mm]")
-    ax.set_ylabel("omega = <v_phi> / (r Omega)")
+    ax.axvline(split_radius * 1e3, color="r", lw=0.8, label=f"split of the bottom, $R_s$ = {split_radius * 1e3:.0f} mm")
+    ax.set_xlabel("$r$ [mm]")
+    ax.set_ylabel(r"$\omega = \langle v_\phi\rangle/(r\Omega)$")
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8)
     if path is not None:
@@ -323,13 +324,13 @@ def plot_snapshot(snapshot, path=None, title="", axes=None):
     a.scatter(x[~mobile, 0] * 1e3, x[~mobile, 1] * 1e3, s=s[~mobile], c="0.7")
     sc = a.scatter(x[mobile, 0] * 1e3, x[mobile, 1] * 1e3, s=s[mobile], c=w[mobile], cmap="viridis", vmin=0, vmax=1)
     a.set_aspect("equal")
-    a.set_xlabel("x [mm]"), a.set_ylabel("y [mm]")
+    a.set_xlabel("$x$ [mm]"), a.set_ylabel("$y$ [mm]")
     a.set_title("top view", fontsize=9)
     b.scatter(r[~mobile] * 1e3, x[~mobile, 2] * 1e3, s=s[~mobile], c="0.7")
     b.scatter(r[mobile] * 1e3, x[mobile, 2] * 1e3, s=s[mobile], c=w[mobile], cmap="viridis", vmin=0, vmax=1)
-    b.set_xlabel("r [mm]"), b.set_ylabel("z [mm]")
+    b.set_xlabel("$r$ [mm]"), b.set_ylabel("$z$ [mm]")
     b.set_title("all azimuths: r-z section", fontsize=9)
-    fig.colorbar(sc, ax=[a, b], label="v_phi / (r Omega)")
+    fig.colorbar(sc, ax=[a, b], label=r"$v_\phi/(r\Omega)$ (glued particles grey)")
     fig.suptitle(title or f"t = {snapshot['time']:.3f} s", fontsize=10)
     if path is not None:
         _files.save_figure(fig, path, dpi=110)

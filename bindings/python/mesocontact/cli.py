@@ -196,9 +196,9 @@ def run_sweep(cfg, out=None, plot=None, quiet=False):
 
         fig, ax = plt.subplots(figsize=(6, 4))
         x = chi if has_vp else d["v"]
-        ax.semilogx(x, d["e"], "k.-", ms=3, label="e")
-        ax.semilogx(x, d["e_n"], "b--", label="e_n")
-        ax.set_xlabel("chi = v / v_p" if has_vp else "v [m/s]")
+        ax.semilogx(x, d["e"], "k.-", ms=3, label="$e$, the total restitution (adhesion included)")
+        ax.semilogx(x, d["e_n"], "b--", label="$e_n$, of the contact alone (eq. 3.19b)")
+        ax.set_xlabel(r"$\chi = v/v_p$" if has_vp else "impact velocity $v$ [m/s]")
         ax.set_ylabel("restitution")
         ax.set_title(repr(law), fontsize=7)
         ax.legend()

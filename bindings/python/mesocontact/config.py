@@ -71,7 +71,6 @@ UNITS = {
     "rad": {"rad": 1.0, "deg": math.pi / 180, "rev": 2 * math.pi},
     "rad/s": {"rad/s": 1.0, "deg/s": math.pi / 180, "rev/s": 2 * math.pi, "rpm": 2 * math.pi / 60},
 }
-from . import LAWS as LAW_TYPES  # noqa: E402,F401  (the C++ registry's classes, contact/normal_law.hpp)
 
 
 @dataclass

@@ -227,7 +227,7 @@ def fig3_7(out):
     _restitution_panel(f, law, pair, chi, "eta=4 beta=1", "b")
     c1, c2 = analytics.chi_c1(4, 1), analytics.chi_c2(4, 1)
     f.ax.axvspan(c1, c2, color="r", alpha=0.1, label=f"sticking {c1:.3g} < chi < {c2:.4g}")
-    f.ax.axvline(1.0, color="0.6", lw=0.8)
+    f.ax.axvline(1.0, color="0.6", lw=0.8, label="chi = 1: the plastic limit v_p (3.14)")
     return f.finish("chi = v / v_p", "e_n", "fig. 3.7: eta = 4, beta = 1", legend_size=8, numerics=True)
 
 
@@ -252,7 +252,7 @@ def fig3_8(out):
                 e_n_cvode=_scatter(len(chi), idx, cv.e_n))
         f.compare(f"phi_f'={phi:g}", "e_n", chi, ex.e_n, closed, "exact")
         f.compare(f"phi_f'={phi:g} vs reference (chi<1)", "e_n", chi, ex.e_n, ref, "exact", mask=chi < 1)
-    f.ax.axvline(1.0, color="0.6", lw=0.8)
+    f.ax.axvline(1.0, color="0.6", lw=0.8, label="chi = 1: the plastic limit v_p (3.14)")
     return f.finish("chi = v / v_p (reference law)", "e_n", "fig. 3.8: re-tuned plastic range (beta = 0, eta = 4)", legend_size=8, numerics=False)
 
 
@@ -309,8 +309,8 @@ def fig3_10(out):
     f.ax.plot(chi, closed, "b-", label="closed form (3.33)")
     f.ax.plot(chi, ex.delta_stick / dp, "k.", ms=3)
     f.ax.plot(chi[idx], cv.delta_stick / dp, "ko", mfc="none", ms=5)
-    f.ax.axvline(1.0, color="0.6", lw=0.8)
-    f.ax.axhline(1 / np.sqrt(3), color="r", lw=0.8, label="1/sqrt(3) at chi = 1")
+    f.ax.axvline(1.0, color="0.6", lw=0.8, label="chi = 1: the plastic limit v_p (3.14)")
+    f.ax.axhline(1 / np.sqrt(3), color="r", lw=0.8, label="$1/\\sqrt{3}$, its value at $\\chi = 1$")
     f.curve("eta=4 beta=1", "chi", chi, delta_c_exact=ex.delta_stick / dp, delta_c_closed=closed,
             delta_c_cvode=_scatter(len(chi), idx, cv.delta_stick / dp))
     f.compare("eta=4 beta=1", "delta_c/delta_max_p", chi, ex.delta_stick / dp, closed, "exact")

@@ -276,7 +276,7 @@ def plot_centre_profiles(r, ax=None):
         if np.isfinite(beta):
             zz = np.linspace(0, b["z"][ok].max(), 40)
             ax.plot(centre_profile(zz, H, rs, beta) * 1e3, zz * 1e3, "-", color=line.get_color(), lw=0.8)
-    ax.axvline(rs * 1e3, color="r", lw=0.6)
+    ax.axvline(rs * 1e3, color="r", lw=0.6, label="the split R_s")
     ax.set_xlabel("R_c [mm]"), ax.set_ylabel("h [mm]")
     ax.legend(fontsize=6, title="lines: eq. 5.5 (our reading)", title_fontsize=6)
     return ax
@@ -379,11 +379,12 @@ def plot_friction(r, ax=None):
     ax.semilogx(x, t["mu_band"], "k^--", mfc="none", label="mu (band median)")
     ax.semilogx(x, t["F_dev_band"], "bs-", label="F_dev")
     ax2 = ax.twinx()
-    ax2.semilogx(x, t["F_v_band"], "gd-", label="F_v (right)")
+    (fv,) = ax2.semilogx(x, t["F_v_band"], "gd-", label="F_v (right axis)")
     ax2.set_ylabel("F_v", color="g")
-    ax.axvline(0.3, color="r", lw=0.6)
+    ax.axvline(0.3, color="r", lw=0.6, label="mu_p = 0.3: the thesis's saturation")
     ax.set_xlabel("mu_p (0 drawn at 1e-3)"), ax.set_ylabel("mu, F_dev")
-    ax.legend(fontsize=7, loc="upper left")
+    handles, labels = ax.get_legend_handles_labels()  # one legend for both axes
+    ax.legend(handles + [fv], labels + [fv.get_label()], fontsize=7, loc="upper left")
     return ax
 
 
@@ -394,8 +395,8 @@ def plot_strong_share(r, ax=None, key="law.mu"):
     o = np.argsort(x)
     ax.plot(x[o], r.table["strong_share_deviatoric"][o], "ko-", label="deviatoric stress")
     ax.plot(x[o], r.table["strong_share_fabric"][o], "bs-", label="deviatoric fabric")
-    ax.axhline(1, color="0.5", lw=0.6)
-    ax.set_xlabel(key), ax.set_ylabel("strong share")
+    ax.axhline(1, color="0.5", lw=0.6, label="all of it (the thesis: almost all)")
+    ax.set_xlabel(_LEGEND[key][0] if key in _LEGEND else key), ax.set_ylabel("strong network's share (f > <f>)")
     ax.legend(fontsize=7)
     return ax
 
@@ -470,7 +471,7 @@ def plot_band_against_bond(r, ax=None):
     ax.errorbar(x, t["width_top"][o] * 1e3, yerr=t["width_top_err"][o] * 1e3, fmt="bs-", label="W (top)")
     ax.plot(x, t["w_top"][o] * 1e3, "c^--", label="W_top (eq. 2.3 fit)")
     ax.set_xscale("log")
-    ax.axvline(1, color="r", lw=0.6)
+    ax.axvline(1, color="r", lw=0.6, label="Bo = 1 (ch. 5: the band moves beyond it)")
     ax.set_xlabel("Bo (0 drawn at 1e-2)"), ax.set_ylabel("[mm]")
     ax.legend(fontsize=7)
     return ax
@@ -486,7 +487,7 @@ def plot_force_pdfs(r, ax=None):
             ax.semilogy(p["f_over_mean"][ok], p["pdf_normal"][ok], ".-", ms=3, label=_label(r, k))
     f = np.linspace(1, 6, 50)
     ax.semilogy(f, 1.2 * np.exp(-(f / 1.44) ** 1.6), "k--", label="eq. 5.8, f0 = 1.44, alpha = 1.6 (shape)")
-    ax.set_xlabel("f / <f>"), ax.set_ylabel("P")
+    ax.set_xlabel("f / <f>"), ax.set_ylabel("P(f / <f>), normal forces in the band")
     ax.legend(fontsize=6)
     return ax
 
@@ -498,8 +499,9 @@ def plot_force_against_pressure(r, ax=None):
         p = r.point_csv(k, "force_pressure")
         if p:
             ax.plot(p["pressure"], p["mean_force"] * 1e3, "o", ms=3, label=_label(r, k))
-            ax.plot(p["pressure"], p["mean_force_eq_5_7"] * 1e3, "k-", lw=0.6)
-    ax.set_xlabel("p [Pa]"), ax.set_ylabel("<f> [mN] (lines: eq. 5.7)")
+            ax.plot(p["pressure"], p["mean_force_eq_5_7"] * 1e3, "k-", lw=0.6,
+                    label="eq. 5.7 at each point's C, nu" if k == 0 else None)
+    ax.set_xlabel("p [Pa]"), ax.set_ylabel("<f> [mN]")
     ax.legend(fontsize=6)
     return ax
 
@@ -638,7 +640,7 @@ def plot_against_inertial_number(r, ax=None, field="mu"):
     if not c:
         return ax
     _scatter_by_point(ax, r, c, "inertial_number", field)
-    ax.axvline(0.01, color="r", lw=0.6)
+    ax.axvline(0.01, color="r", lw=0.6, label="I = 0.01: rate independent below (ch. 6)")
     ax.set_xlabel("I"), ax.set_ylabel(field)
     ax.legend(fontsize=6)
     return ax

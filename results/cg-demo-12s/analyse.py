@@ -33,11 +33,7 @@ def main(run):
         for k in range(band.z.size):
             f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
                     f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(band.ok[k])}\n")
-    with np.errstate(all="ignore"):
-        nu = np.array([np.nanmean(c) if np.isfinite(c).any() else np.nan for c in ds["volume_fraction"].values.T])
-    z = ds["z"].values
-    bulk = np.nanmedian(nu[: max(1, np.sum(np.isfinite(nu)) // 2)])
-    H_s = float(z[np.flatnonzero(nu > 0.5 * bulk).max()])
+    H_s = cg.surface_height(ds)  # the band is fitted below it (cg.fit_band)
     ok = band.ok & (band.z < H_s)
     top = np.flatnonzero(ok).max()
     rs = float(ds.attrs.get("split_radius", 0.085))
@@ -63,10 +59,11 @@ def main(run):
     for k in ("friction", "inertial_number", "p_star"):
         print(f"median {k} inside the band: {np.nanmedian(ds[k].values[inside]):.3g}")
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
-    for ax, name in zip(axes.flat, ("omega", "volume_fraction", "pressure", "friction", "shear_rate",
-                                     "fabric_deviatoric")):
+    titles = {"omega": "scaled angular velocity", "volume_fraction": "volume fraction", "pressure": "pressure",
+              "friction": "friction tau/p", "shear_rate": "shear rate", "fabric_deviatoric": "structural anisotropy F_dev"}
+    for ax, (name, what) in zip(axes.flat, titles.items()):
         cg.plot_field(ds, name, ax=ax, band=band)
-        ax.set_title(name)
+        ax.set_title(what)
     fig.tight_layout()
     fig.savefig(os.path.join(here, "fields.png"), dpi=90)
 

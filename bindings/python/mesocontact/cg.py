@@ -36,7 +36,7 @@ from ._core import cg as _cg
 
 __all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile", "erf_profile",
            "SteadyWindow", "steady_start", "drift_threshold", "StretchedExponentialFit", "band_is_resolved",
-           "surface_height", "snapshot_time", "PLATEAU_RANGE", "color_limits",
+           "surface_height", "snapshot_time", "snapshots_in", "PLATEAU_RANGE", "color_limits",
            "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
            "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
            "sphere_volume_in_ring_cell", "sphere_volume_in_slab", "UNITS", "main"]
@@ -294,6 +294,17 @@ def snapshot_time(item):
     return float(item.time)
 
 
+def snapshots_in(items, window):
+    """The snapshots (items of `snapshots_of`) whose times lie in ``window`` (t0, t1) [s], chosen
+    by their header times before any is read whole; ValueError when none does."""
+    stamps = [snapshot_time(it) for it in items]
+    chosen = [it for it, t in zip(items, stamps) if window[0] <= t <= window[1]]
+    if not chosen:
+        raise ValueError(f"the window {window[0]:.4g}-{window[1]:.4g} s: no snapshot lies in it; the snapshots span "
+                         f"{min(stamps):.4g}-{max(stamps):.4g} s")
+    return chosen
+
+
 def _setup_of(source):
     src = source[0] if isinstance(source, (list, tuple)) and source else source
     if isinstance(src, (str, os.PathLike)):
@@ -408,13 +419,8 @@ def coarse_grain(source, opts=None, *, time="average", window=None, time_width=N
     items = snapshots_of(source)
     if window == "steady":
         window = steady_window(items, opts, quiet=quiet).window
-    if window is not None:  # chosen by the snapshots' times, before any is coarse-grained
-        stamps = [snapshot_time(it) for it in items]
-        chosen = [it for it, t in zip(items, stamps) if window[0] <= t <= window[1]]
-        if not chosen:
-            raise ValueError(f"no snapshot lies in the window {tuple(window)} s: the snapshots span "
-                             f"{min(stamps):.4g}-{max(stamps):.4g} s")
-        items = chosen
+    if window is not None:
+        items = snapshots_in(items, window)
     prog = _Progress(len(items), "coarse-graining", quiet)
     times, per = [], []
     for it in items:
@@ -507,7 +513,11 @@ def surface_height(ds):
             nu = np.array([np.nanmean(c) if np.isfinite(c).any() else np.nan for c in nu.T])
     elif nu.ndim != 1:
         raise ValueError(f"surface_height needs a time-averaged (r, z) or z field, got dims {ds['volume_fraction'].dims}")
-    z = ds["z"].values
+    return _surface_of_profile(ds["z"].values, nu)
+
+
+def _surface_of_profile(z, nu):
+    """`surface_height` of a volume-fraction profile nu(z) [m]."""
     fin = np.flatnonzero(np.isfinite(nu) & (nu > 0))
     if not fin.size:
         raise ValueError("surface_height: the volume fraction is empty everywhere")
@@ -705,15 +715,7 @@ def _surface_of(items, opts):
     total = _cg.Sums(nz)
     for it in items:
         total.add(sums(it, core)[1])
-    nu = np.asarray(derive(total, core)["volume_fraction"]).reshape(-1)
-    return surface_height({"volume_fraction": _Values(nu), "z": _Values(prof.grid()["z"])})
-
-
-class _Values:
-    """A bare array where a Dataset's variable is read (``.values``, ``.dims``)."""
-
-    def __init__(self, a):
-        self.values, self.dims = np.asarray(a), ("z",)
+    return _surface_of_profile(prof.grid()["z"], np.asarray(derive(total, core)["volume_fraction"]).reshape(-1))
 
 
 def steady_window(source, opts=None, blocks=None, slabs=3, quiet=True, **kw):
@@ -1307,10 +1309,7 @@ def main(argv=None):
             window = ()
         if len(window) != 2 or not window[0] <= window[1]:
             ap.error(f"--window must be 'steady', 'all' or T0,T1 with T0 <= T1 [s], got {a.window!r}")
-        stamps = [snapshot_time(f) for f in snapshots_of(src)]  # the snapshots' headers only
-        if not any(window[0] <= t <= window[1] for t in stamps):
-            raise ValueError(f"--window {a.window}: no snapshot lies in it; the snapshots span "
-                             f"{min(stamps):.4g}-{max(stamps):.4g} s")
+        snapshots_in(snapshots_of(src), window)  # refused from the headers, before anything is written
     opts = options(setup, coordinates=a.coordinates, kernel=a.kernel, width=a.width, spacing=a.spacing, method=a.method)
     out = a.out or os.path.join(a.run[0] if os.path.isdir(a.run[0]) else os.path.dirname(a.run[0]), "cg")
     os.makedirs(out, exist_ok=True)

@@ -242,6 +242,7 @@ and mass.)doc")
       .def_readwrite("glued_coverage", &RingShear::glued_coverage)
       .def_readwrite("time_step", &RingShear::time_step)
       .def_readwrite("settle_time", &RingShear::settle_time)
+      .def_readwrite("settle_overlap", &RingShear::settle_overlap)
       .def_readwrite("run_time", &RingShear::run_time)
       .def_readwrite("output_interval", &RingShear::output_interval)
       .def_readwrite("checkpoint_interval", &RingShear::checkpoint_interval)
@@ -256,10 +257,10 @@ and mass.)doc")
       .def(py::pickle([](const RingShear& s) {
              return py::make_tuple(s.name, s.why, py::cast(s.geometry), py::cast(s.law), s.mean_radius, s.density, s.fill_height,
                                    s.solid_fraction, s.glued_coverage, s.time_step, s.settle_time, s.run_time,
-                                   s.output_interval, s.checkpoint_interval, s.gravity, s.seed, s.max_impact_speed);
+                                   s.output_interval, s.checkpoint_interval, s.gravity, s.seed, s.max_impact_speed, s.settle_overlap);
            },
            [](py::tuple t) {
-             if (t.size() != 17) throw std::invalid_argument("RingShear: a pickle of 17 items expected");
+             if (t.size() != 18) throw std::invalid_argument("RingShear: a pickle of 18 items expected");
              RingShear s;
              s.name = t[0].cast<std::string>(), s.why = t[1].cast<std::string>();
              s.geometry = t[2].cast<Geometry>(), s.law = t[3].cast<ContactLaw>();
@@ -267,7 +268,7 @@ and mass.)doc")
              s.solid_fraction = t[7].cast<double>(), s.glued_coverage = t[8].cast<double>(), s.time_step = t[9].cast<double>();
              s.settle_time = t[10].cast<double>(), s.run_time = t[11].cast<double>(), s.output_interval = t[12].cast<double>();
              s.checkpoint_interval = t[13].cast<double>(), s.gravity = t[14].cast<double>(), s.seed = t[15].cast<std::uint64_t>();
-             s.max_impact_speed = t[16].cast<double>();
+             s.max_impact_speed = t[16].cast<double>(), s.settle_overlap = t[17].cast<double>();
              return s;
            }));
   m.def("preset", &preset, "name"_a, "The set-ups 'ci', 'demo', 'thesis', 'quarter', each with its reasons in .why.");
@@ -290,6 +291,9 @@ and mass.)doc")
     }
     return out;
   }, "The ring-shear set-up's field table (name, unit, meaning, type, valid range): bulk/ring_shear.hpp.");
+  m.def("settle_speed_limit", &settle_speed_limit, "setup"_a,
+        "The speed limit [m/s] of the mobile particles while a set-up settles (0: none): the heaviest particle "
+        "hitting a wall head-on at it is compressed by settle_overlap of its radius (bulk/README.md, \"Filling\").");
   m.def("check", &check, "setup"_a,
         "Refuse (ValueError naming the field and the rule) a set-up that run() would refuse; fills it, steps nothing.");
 
@@ -378,6 +382,8 @@ max_impact_speed [m/s]: the fastest impact expected, which a Hertz law's time-st
       .def_property_readonly("shortest_contact_time", &Simulation::shortest_contact_time)
       .def_property_readonly("neighbour_rebuilds", &Simulation::neighbour_rebuilds)
       .def("set_rotation_rate", &Simulation::set_rotation_rate, "omega"_a)
+      .def_property("speed_limit", &Simulation::speed_limit, &Simulation::set_speed_limit,
+                    "the fastest a mobile particle may move [m/s] (0: no limit); a run control that save() does not keep")
       .def("save", &Simulation::save, "path"_a)
       .def("write_snapshot", &Simulation::write_snapshot, "path"_a)
       .def("write_vtu", &Simulation::write_vtu, "path"_a);

@@ -56,6 +56,9 @@ const std::vector<SetupField>& setup_fields() {
        [](const RingShear& s) { return s.time_step; }},
       {"settle_time", "s", "settling under gravity before the rotation starts", T::number, non_negative,
        [](const RingShear& s) { return s.settle_time; }},
+      {"settle_overlap", "", "while settling, no mobile particle moves faster than the speed whose head-on impact on a "
+       "wall compresses the largest one by this fraction of its radius (0: no limit)", T::number, interval(0.0, 1.0, true, false),
+       [](const RingShear& s) { return s.settle_overlap; }},
       {"run_time", "s", "shearing", T::number, non_negative, [](const RingShear& s) { return s.run_time; }},
       {"output_interval", "s", "between snapshots (and VTK files, time-series rows)", T::number, positive,
        [](const RingShear& s) { return s.output_interval; }},
@@ -171,6 +174,45 @@ void validate_setup(const RingShear& s) {
 
 }  // namespace
 
+double settle_speed_limit(const RingShear& s) {
+  validate_setup(s);
+  if (s.settle_overlap == 0.0) return 0.0;
+  const double a = std::numbers::sqrt2 * s.mean_radius;  // the largest particle
+  const double m = 4.0 / 3.0 * kPi * a * a * a * s.density;
+  const double delta = s.settle_overlap * a;
+  const double k = s.law.normal.loading_stiffness();
+  if (std::isfinite(k)) return delta * std::sqrt(k / m);  // 1/2 m v^2 = 1/2 k delta^2
+  const double e_star = std::visit([](const auto& e) {
+    if constexpr (requires { e.E_star; }) return e.E_star;
+    else return std::numeric_limits<double>::quiet_NaN();
+  }, s.law.normal.law);
+  if (!(e_star > 0.0))
+    throw std::invalid_argument("bulk: settle_overlap needs a normal law with a loading stiffness or E_star; the " +
+                                std::string(s.law.normal.name()) + " law has neither (set settle_overlap = 0)");
+  return std::sqrt(16.0 / 15.0 * e_star * std::sqrt(a) * std::pow(delta, 2.5) / m);  // 1/2 m v^2 = 8/15 E* sqrt(a) delta^5/2
+}
+
+namespace {
+// The filling's top particle must reach the packing before the rotation starts: it falls from
+// z_top at least for the longer of free fall and z_top at the speed limit.
+void check_fall(const RingShear& s, const Particles& p) {
+  double top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::mobile) top = std::max(top, p.position[i].z);
+  const double limit = settle_speed_limit(s);
+  if (s.gravity == 0.0) return;  // nothing falls
+  const double fall = std::max(std::sqrt(2.0 * top / s.gravity), limit > 0.0 ? top / limit : 0.0);
+  if (s.settle_time < fall) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "bulk: settle_time [s] must be at least the filling's fall time, %.3g s (its top particle starts at "
+                  "z = %.3g m and falls at g = %.3g m/s^2 or at most %.3g m/s, the settle_overlap limit), got %.10g",
+                  fall, top, s.gravity, limit > 0.0 ? limit : std::numeric_limits<double>::infinity(), s.settle_time);
+    throw std::invalid_argument(buf);
+  }
+}
+}  // namespace
+
 Config simulation_config(const RingShear& s, int threads) {
   Config c;
   c.law = s.law;
@@ -184,7 +226,9 @@ Config simulation_config(const RingShear& s, int threads) {
 
 void check(const RingShear& s) {
   validate_setup(s);
-  const Simulation probe(simulation_config(s, 1), fill(s));  // the engine validates its configuration
+  const Particles p = fill(s);
+  check_fall(s, p);
+  const Simulation probe(simulation_config(s, 1), p);  // the engine validates its configuration
 }
 
 Particles fill(const RingShear& s) {
@@ -343,6 +387,7 @@ std::string to_json(const RingShear& s) {
     << "  \"mean_radius\": " << s.mean_radius << ",\n  \"density\": " << s.density << ",\n  \"fill_height\": "
     << s.fill_height << ",\n  \"solid_fraction\": " << s.solid_fraction << ",\n  \"glued_coverage\": "
     << s.glued_coverage << ",\n  \"time_step\": " << s.time_step << ",\n  \"settle_time\": " << s.settle_time
+    << ",\n  \"settle_overlap\": " << s.settle_overlap
     << ",\n  \"run_time\": " << s.run_time << ",\n  \"output_interval\": " << s.output_interval
     << ",\n  \"gravity\": " << s.gravity << ",\n  \"seed\": " << s.seed << ",\n  \"max_impact_speed\": " << s.max_impact_speed << "\n}\n";
   return o.str();
@@ -365,7 +410,9 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
     if (!o.resume.empty()) return Simulation::load(o.resume, o.threads);
     Config c = simulation_config(s, o.threads);
     c.geometry.rotation_rate = 0.0;  // settling first
-    return Simulation(c, fill(s));
+    Particles p = fill(s);
+    check_fall(s, p);
+    return Simulation(c, std::move(p));
   };
   Simulation sim = make();
   if (!o.resume.empty()) detail::check_resumable(sim, s);
@@ -432,14 +479,41 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
       if (fs::exists(dir / "vtk" / name)) vtk_files.emplace_back(t_shear + k * interval, name);
     }
   if (sim.time() >= t_shear && sim.config().geometry.rotation_rate == 0.0) sim.set_rotation_rate(s.geometry.rotation_rate);
+  // settling: the filling's bounded insertion speed (a run control: a resumed settling sets it again)
+  const double speed_limit = settle_speed_limit(s);
+  if (sim.time() + 0.5 * dt < t_shear && speed_limit > 0.0) {
+    sim.set_speed_limit(speed_limit);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  settling with the speed limit %.3g m/s (settle_overlap = %g of the largest radius in a head-on wall impact)",
+                  speed_limit, s.settle_overlap);
+    log.line(buf);
+  }
+  // the end of settling: how settled the packing is, its kinetic energy per mobile particle in units of <m> g <d>
+  bool settling_reported = sim.time() + 0.5 * dt >= t_shear;
+  auto report_settling = [&] {
+    settling_reported = true;
+    const RadiusDistribution radius(s.mean_radius);
+    const double unit = s.density * radius.mean_volume() * s.gravity * 2.0 * s.mean_radius;
+    const double per_particle = mobile > 0 && unit > 0 ? sim.energies().kinetic / static_cast<double>(mobile) / unit : 0.0;
+    char buf[240];
+    std::snprintf(buf, sizeof buf, "  settled at t = %.4g s: kinetic energy per mobile particle %.3g <m> g <d>%s", sim.time(),
+                  per_particle, per_particle > 1e-3 ? " (not at rest: above 1e-3; a longer settle_time lets it come to rest)" : "");
+    log.line(buf);
+  };
+  auto start_shearing = [&] {
+    sim.set_speed_limit(0.0);
+    if (!settling_reported) report_settling();
+    if (s.geometry.rotation_rate != 0.0) sim.set_rotation_rate(s.geometry.rotation_rate);
+  };
   try {
     while (sim.time() + 0.5 * dt < t_end) {
       if (g_signal.load()) {
         out.interrupted = true;
         break;
       }
-      if (sim.time() + 0.5 * dt >= t_shear && sim.config().geometry.rotation_rate == 0.0 && s.geometry.rotation_rate != 0.0)
-        sim.set_rotation_rate(s.geometry.rotation_rate);
+      if (sim.time() + 0.5 * dt >= t_shear && sim.config().geometry.rotation_rate == 0.0 && (sim.speed_limit() > 0.0 ||
+          s.geometry.rotation_rate != 0.0))
+        start_shearing();
       const double target = sim.time() < t_shear ? std::min({t_shear, next_output, next_sample}) : next_output;
       const long chunk = std::clamp(static_cast<long>(std::ceil((target - sim.time()) / dt - 0.5)), 1L, 200L);
       sim.step(chunk);
@@ -493,9 +567,22 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
     if (o.handle_signals) std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
     if (!o.quiet) std::fprintf(stderr, "\n");
     log.line("failed at t = " + shortest(sim.time()) + " s: " + e.what());
+    const bool blew_up = dynamic_cast<const std::runtime_error*>(&e) && std::string(e.what()).find("blew up") != std::string::npos;
+    if (blew_up && sim.time() < t_shear && s.settle_overlap == 0.0 && s.gravity > 0.0) {
+      // the free fall from the filling lattice: name the bounded insertion speed that avoids its impacts
+      RingShear bounded = s;
+      bounded.settle_overlap = 0.3;
+      const double v = settle_speed_limit(bounded);
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "(e.g. 0.3, the speed limit %.3g m/s here) and a settle_time long enough for it", v);
+      std::string advice = std::string(e.what()) + "; while settling with free fall from the filling lattice: set settle_overlap " + buf;
+      log.line("  " + advice.substr(std::string(e.what()).size() + 2));
+      throw std::runtime_error(advice);
+    }
     throw;
   }
   if (o.handle_signals) std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
+  if (!settling_reported && !out.interrupted && sim.time() + 0.5 * dt >= t_shear) report_settling();  // run_time = 0
   sim.save(checkpoint);
   out.simulated_time = sim.time();
   out.steps = sim.steps();

@@ -66,7 +66,14 @@ void prepare_run_folder(const std::string& dir, bool resume, bool overwrite, con
   std::ifstream in(setup);
   std::stringstream text;
   text << in.rdbuf();
-  const auto old = setup_lines(text.str()), now = setup_lines(setup_json);
+  auto old = setup_lines(text.str());
+  const auto now = setup_lines(setup_json);
+  // a folder written before settle_overlap was a set-up field settled with free fall: settle_overlap = 0
+  const auto is_overlap = [](const std::string& l) { return l.rfind("  \"settle_overlap\":", 0) == 0; };
+  if (std::none_of(old.begin(), old.end(), is_overlap)) {
+    const auto at = std::find_if(now.begin(), now.end(), is_overlap);
+    if (at != now.end() && *at == "  \"settle_overlap\": 0,") old.insert(old.begin() + (at - now.begin()), *at);
+  }
   for (std::size_t k = 0; k < std::max(old.size(), now.size()); ++k) {
     const std::string a = k < old.size() ? old[k] : "", b = k < now.size() ? now[k] : "";
     if (a != b)

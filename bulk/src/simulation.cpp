@@ -20,6 +20,7 @@ namespace mesocontact::bulk {
 
 struct Simulation::Impl {
   std::unique_ptr<detail::Engine> engine;
+  double speed_limit = 0.0;
 };
 
 using detail::get;
@@ -144,7 +145,7 @@ struct File {
 }  // namespace
 
 Simulation::Simulation(const Config& config, const Particles& particles)
-    : impl_(std::make_unique<Impl>(Impl{make_engine(config, particles, true)})) {}
+    : impl_(std::make_unique<Impl>(Impl{make_engine(config, particles, true), 0.0})) {}
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
@@ -237,6 +238,13 @@ void Simulation::set_rotation_rate(double omega) {
   if (!std::isfinite(omega)) throw std::invalid_argument("bulk: rotation rate must be finite");
   impl_->engine->set_rotation_rate(omega);
 }
+void Simulation::set_speed_limit(double limit) {
+  if (!(std::isfinite(limit) && limit >= 0.0))
+    throw std::invalid_argument("bulk: the speed limit [m/s] must be finite and >= 0 (0: none), got " + num(limit));
+  impl_->engine->set_speed_limit(limit);
+  impl_->speed_limit = limit;
+}
+double Simulation::speed_limit() const { return impl_->speed_limit; }
 
 // ---- snapshot: little-endian binary, layout in bulk/README.md ----
 void Simulation::write_snapshot(const std::string& path) const {
@@ -404,7 +412,7 @@ Simulation Simulation::load(const std::string& path, int threads) {
   engine->time = r.number("time");
   engine->steps = r.integer("steps");
   engine->load(r);
-  return Simulation(std::make_unique<Impl>(Impl{std::move(engine)}));
+  return Simulation(std::make_unique<Impl>(Impl{std::move(engine), 0.0}));
 }
 
 std::string name(Geometry::Kind k) {

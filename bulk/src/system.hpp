@@ -49,6 +49,7 @@ struct Engine {
   virtual void save(CheckpointWriter& w) const = 0;
   virtual void load(const CheckpointReader& r) = 0;
   virtual void set_rotation_rate(double omega) = 0;
+  virtual void set_speed_limit(double limit) = 0;  // of the mobile particles [m/s]; 0: none
   virtual void refresh() = 0;  // after external changes of the kinematics
 };
 
@@ -119,6 +120,10 @@ class System final : public Engine {
         switch (p.kind[i]) {
           case Kind::mobile:
             p.velocity[i] += half * (inv_mass_[i] * force_[i] + g);
+            if (speed_limit_ > 0.0) {  // the filling's bounded insertion speed (ring_shear.hpp, settle_overlap)
+              const double v2 = dot(p.velocity[i], p.velocity[i]);
+              if (v2 > speed_limit_ * speed_limit_) p.velocity[i] = (speed_limit_ / std::sqrt(v2)) * p.velocity[i];
+            }
             p.spin[i] += half * inv_inertia_[i] * torque_[i];
             p.position[i] += dt * p.velocity[i];
             break;
@@ -155,6 +160,7 @@ class System final : public Engine {
         p.spin[i] = {0.0, 0.0, omega};
       }
   }
+  void set_speed_limit(double limit) override { speed_limit_ = limit; }
   void refresh() override { compute_forces_only(); }
 
   double shortest_contact_time() const override {
@@ -617,6 +623,7 @@ class System final : public Engine {
   Domain domain_;
   CoulombFriction friction_{};
   bool friction_on_ = true;
+  double speed_limit_ = 0.0;  // a run control, not part of the state (checkpoints do not hold it)
   double max_radius_ = 0, cutoff_ = 0;
   std::vector<double> mass_, inv_mass_, inv_inertia_;
   std::vector<Vec3> force_, torque_, ref_position_;

@@ -14,7 +14,7 @@ from mesocontact.cli import main
 EVERY_KEY = {
     "preset": "ci", "threads": 1, "vtk": False, "name": "every-key", "why": "a test of every key",
     "mean_radius": 2.4e-3, "density": 2100.0, "fill_height": 0.018, "solid_fraction": 0.58, "glued_coverage": 0.4,
-    "time_step": 1.9e-5, "settle_time": 0.25, "run_time": 1.5, "output_interval": 0.04, "checkpoint_interval": 30.0,
+    "time_step": 1.9e-5, "settle_time": 0.25, "settle_overlap": 0.3, "run_time": 1.5, "output_interval": 0.04, "checkpoint_interval": 30.0,
     "gravity": 9.0, "seed": 7, "max_impact_speed": 0.0,
     "geometry": {"inner_radius": 0.049, "outer_radius": 0.112, "split_radius": 0.086, "wedge_angle": 0.36,
                  "rotation_rate": 0.6},

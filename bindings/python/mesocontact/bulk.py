@@ -17,9 +17,9 @@ import numpy as np
 
 from . import _files
 
-from ._core.bulk import ContactLaw, Geometry, RingShear, Simulation, check, preset, preset_names, run  # noqa: F401
+from ._core.bulk import ContactLaw, Geometry, RingShear, Simulation, check, preset, preset_names, run, settle_speed_limit  # noqa: F401
 
-__all__ = ["ContactLaw", "Geometry", "RingShear", "Simulation", "check", "preset", "preset_names", "run", "read_snapshot",
+__all__ = ["ContactLaw", "Geometry", "RingShear", "Simulation", "check", "preset", "preset_names", "run", "settle_speed_limit", "read_snapshot",
            "angular_velocity_profile", "plot_profile", "plot_snapshot", "main"]
 
 _PARTICLE = np.dtype([("position", "<f8", 3), ("velocity", "<f8", 3), ("spin", "<f8", 3), ("radius", "<f8"),

@@ -25,6 +25,11 @@ struct RingShear {
   double glued_coverage = 0.5;  // area fraction of the walls covered by glued particles
   double time_step = 1.485e-5;  // [s]
   double settle_time = 0.5;     // [s] of settling under gravity before the rotation starts
+  // The filling's bounded insertion speed (settle_speed_limit): while settling, no mobile particle
+  // moves faster than the speed whose head-on impact on a wall compresses the largest particle by
+  // settle_overlap of its radius. 0 (every preset's): no limit, free fall from the filling lattice,
+  // which soft or heavy packings (kappa above about 5e-3 on the demo preset) do not survive.
+  double settle_overlap = 0.0;
   double run_time = 50.0;       // [s] of shearing
   double output_interval = 0.5; // [s] between snapshots (and VTK files)
   double checkpoint_interval = 60.0;  // [s] of wall-clock time between checkpoints
@@ -61,6 +66,13 @@ Config simulation_config(const RingShear& setup, int threads = 0);
 // Glued wall particles and the mobile particles inserted on a jittered lattice above
 // the floor (to be settled), from the preset's size distribution.
 Particles fill(const RingShear& setup);
+
+// The speed limit [m/s] of the mobile particles while settling (0 when settle_overlap is 0): the
+// heaviest particle (radius sqrt2 a) hitting a wall head-on at this speed compresses it by
+// settle_overlap sqrt2 a, undamped: 1/2 m v^2 = 1/2 k delta^2 for a law with a loading stiffness k
+// (eq. 3.6, 3.9), = 8/15 E* sqrt(a) delta^(5/2) for Hertz (hertz-contacts, R* = a against a wall).
+// Damping, and a pile softer than a wall, only make the overlaps smaller.
+double settle_speed_limit(const RingShear& setup);
 
 // Refuses a set-up that run() would refuse (std::invalid_argument naming the field and the rule):
 // its own fields, then the engine's checks on its filling (the time step against the shortest

@@ -162,6 +162,12 @@ class Simulation {
   // Re-set the kinematics (e.g. after filling); clears nothing else.
   void set_velocities(const std::vector<Vec3>& v, const std::vector<Vec3>& w);
   void set_rotation_rate(double omega);  // ring: the rotating parts' Omega [rad/s]
+  // The fastest a mobile particle may move [m/s] (0, the default: no limit): after each half-kick
+  // a faster velocity is scaled down to it, direction kept. A run control for settling a filling
+  // (ring_shear.hpp, settle_overlap), like a sedimenting particle's terminal speed; it is not part
+  // of the state, and save()/load() do not carry it.
+  void set_speed_limit(double limit);
+  [[nodiscard]] double speed_limit() const;
 
   struct Impl;
 

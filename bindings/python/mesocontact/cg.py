@@ -785,7 +785,7 @@ class PowerLawFit:
         return self.c * np.asarray(x, float) ** self.exponent
 
 
-def fit_surface_position(H, centre, split_radius, exponent=None):
+def fit_surface_position(H, centre, split_radius, exponent=None, centre_err=None):
     """Fit of the surface band position R_s - R_c = c H^alpha against the filling height
     (eq. 2.2: alpha = 5/2). With ``exponent`` given, only c is fitted.
 
@@ -795,6 +795,12 @@ def fit_surface_position(H, centre, split_radius, exponent=None):
         Filling heights [m] and surface band centres R_c [m].
     split_radius : float
         R_s [m].
+    exponent : float, optional
+        alpha held at this value.
+    centre_err : array_like, optional
+        Standard errors of the centres [m]: a weighted fit whose errors are scaled by the Birge
+        ratio sqrt(chi^2/dof) when the points scatter more than their errors allow; without them
+        the errors come from the scatter alone.
 
     Returns
     -------
@@ -805,12 +811,25 @@ def fit_surface_position(H, centre, split_radius, exponent=None):
     H, y = np.asarray(H, float), split_radius - np.asarray(centre, float)
     if np.any(y <= 0) or np.any(H <= 0):
         raise ValueError("R_s - R_c and H must be positive for a power-law fit")
+    if centre_err is not None:
+        e = np.asarray(centre_err, float)
+        if e.shape != y.shape or not (np.all(np.isfinite(e)) and np.all(e > 0)):
+            raise ValueError(f"centre_err must be finite, positive and one per centre, got {e!r}")
+    weighted = centre_err is not None
+    dof = max(1, y.size - (1 if exponent is not None else 2))
+
+    def birge(model, p, sigma):
+        return max(1.0, math.sqrt(float(np.sum(((model - p) / sigma) ** 2)) / dof)) if weighted else 1.0
+
     if exponent is None:
-        p, c = curve_fit(lambda x, a, b: a + b * x, np.log(H), np.log(y))
-        e = np.sqrt(np.diag(c))
-        return PowerLawFit(c=math.exp(p[0]), exponent=p[1], c_err=math.exp(p[0]) * e[0], exponent_err=e[1])
-    p, c = curve_fit(lambda x, a: a * x ** exponent, H, y, p0=(y.mean() / np.mean(H ** exponent),))
-    return PowerLawFit(c=p[0], exponent=exponent, c_err=math.sqrt(c[0, 0]), exponent_err=0.0)
+        sl = e / y if weighted else None  # the error of ln(R_s - R_c)
+        p, c = curve_fit(lambda x, a, b: a + b * x, np.log(H), np.log(y), sigma=sl, absolute_sigma=weighted)
+        err = np.sqrt(np.diag(c)) * birge(np.log(y), p[0] + p[1] * np.log(H), sl)
+        return PowerLawFit(c=math.exp(p[0]), exponent=p[1], c_err=math.exp(p[0]) * err[0], exponent_err=err[1])
+    p, c = curve_fit(lambda x, a: a * x ** exponent, H, y, p0=(y.mean() / np.mean(H ** exponent),),
+                     sigma=e if weighted else None, absolute_sigma=weighted)
+    err = math.sqrt(c[0, 0]) * birge(y, p[0] * H ** exponent, e if weighted else None)
+    return PowerLawFit(c=p[0], exponent=exponent, c_err=err, exponent_err=0.0)
 
 
 @dataclass

@@ -7,7 +7,8 @@ A study file holds a base set-up (a ring-shear config, see mesocontact.config) a
     [study]
     name = "ch4-friction"
     why = "..."                   # the reasons for the numbers, written beside the results
-    analysis = "friction"         # the plots and fits: filling_height, friction, cohesion, rheology
+    analysis = "friction"         # the plots and fits: filling_height, friction, cohesion, rheology,
+                                  # attribution (one choice at a time against a base point)
     # label = ["law.mu"]          # the swept keys that name a point in the plots (default: all)
     output = "results/ch4"        # folder (relative to the study file; default: its name beside it)
     [base]                        # a ring-shear config: preset and changed fields
@@ -44,7 +45,7 @@ from . import _files
 
 from . import config as _config
 
-ANALYSES = ("filling_height", "friction", "cohesion", "rheology")
+ANALYSES = ("filling_height", "friction", "cohesion", "rheology", "attribution")
 
 
 class Study:
@@ -346,9 +347,112 @@ def read_table(path):
 
 # ---- the measurements of one point ----
 
+# the quantities measured again in each block of the window (their errors: the blocks' spread)
+BLOCKED = ("centre_top", "width_top", "shift_top", "w_top", "gamma", "beta_centre", "mu_global", "mu_band", "nu_band",
+           "F_v_band", "F_dev_band", "p_star_band", "inertial_number_band", "mean_force_band", "mean_force_eq_5_7",
+           "strong_share_deviatoric", "tail_f0", "tail_alpha")
+
+
+def block_count(n, per_block=4, most=6):
+    """The number of consecutive blocks a window of ``n`` snapshots is split into: as many as hold
+    ``per_block`` snapshots each, between 3 and ``most`` (0 when the window has fewer than 6)."""
+    if n < 6:
+        return 0
+    return int(min(most, max(3, n // per_block)))
+
+
+def block_errors(values):
+    """The standard error of the mean of block values ``values`` (blocks x quantities, NaN where a
+    block could not be measured): std(ddof=1)/sqrt(n) over each column's finite blocks (NaN with
+    fewer than 3), and the lag-1 autocorrelation of the blocks pooled over the columns, which
+    independent blocks keep near -1/n, its bias for n blocks (the blocking method of Flyvbjerg and
+    Petersen, 1989); correlated blocks push it towards 1."""
+    v = np.asarray(values, float)
+    if v.ndim != 2:
+        raise ValueError(f"block values must be a 2-d array (blocks x quantities), got shape {v.shape}")
+    err = np.full(v.shape[1], np.nan)
+    num = den = 0.0
+    for j in range(v.shape[1]):
+        x = v[:, j][np.isfinite(v[:, j])]
+        if x.size >= 3:
+            err[j] = float(np.std(x, ddof=1) / math.sqrt(x.size))
+            d = x - x.mean()
+            if np.sum(d * d) > 0:
+                num += float(np.sum(d[:-1] * d[1:]))
+                den += float(np.sum(d * d))
+    return err, (num / den if den > 0 else float("nan"))
+
+
+def _band_of(ds, H, split_radius):
+    """The band of one averaged Dataset at the surface and in the bulk (eq. 2.1-2.3, 5.5)."""
+    from . import cg
+
+    nan = float("nan")
+    out = {k: nan for k in ("centre_top", "centre_top_err", "width_top", "width_top_err", "shift_top", "height_top",
+                            "beta_centre", "beta_centre_err", "w_top", "w_top_err", "gamma", "gamma_err")}
+    notes = []
+    band = cg.fit_band(ds, surface=H)  # heights above the surface are not fitted
+    ok = band.ok
+    if not ok.any():
+        return band, out, ["no resolved band below the surface"]
+    top = np.flatnonzero(ok).max()
+    out.update(centre_top=band.centre[top], centre_top_err=band.centre_err[top], width_top=band.width[top],
+               width_top_err=band.width_err[top], shift_top=split_radius - band.centre[top], height_top=band.z[top])
+    try:
+        wf = cg.fit_width_profile(band.z[ok], band.width[ok], H, band.width_err[ok])
+        out.update(w_top=wf.w_top, w_top_err=wf.w_top_err, gamma=wf.gamma, gamma_err=wf.gamma_err)
+    except (ValueError, RuntimeError) as e:
+        notes.append(f"W(h) fit: {e}")
+    try:
+        b, be = fit_centre_profile(band.z[ok], band.centre[ok], H, split_radius, band.centre_err[ok])
+        out.update(beta_centre=b, beta_centre_err=be)
+    except (ValueError, RuntimeError) as e:
+        notes.append(f"centre fit: {e}")
+    return band, out, notes
+
+
+# the band cells' fields (local.csv's columns) and their Dataset names
+LOCAL_FIELDS = {"mu": "friction", "p_star": "p_star", "inertial_number": "inertial_number", "nu": "volume_fraction",
+                "F_v": "fabric_volumetric", "F_dev": "fabric_deviatoric", "pressure": "pressure",
+                "shear_rate": "shear_rate"}
+
+
+def _rheology_of(ds, H, d, rotation_rate):
+    """The band's cells (gamma_dot above 0.08 1/s scaled with Omega, eq. 6.4, inside the packing),
+    their medians and the global friction (eq. 6.7)."""
+    nan = float("nan")
+    thr = 0.08 / (2 * math.pi * 0.01) * abs(rotation_rate)
+    gd = np.nan_to_num(ds["shear_rate"].values)
+    zz = np.broadcast_to(ds["z"].values[None, :], gd.shape)
+    inside = (gd > thr) & np.isfinite(ds["pressure"].values) & (ds["pressure"].values > 0) & (zz < H - d) & (zz > d)
+    out = {"band_cells": int(inside.sum())}
+    for k, f in LOCAL_FIELDS.items():
+        out[f"{k}_band"] = float(np.nanmedian(ds[f].values[inside])) if inside.any() else nan
+    if inside.any():  # the global friction (eq. 6.7): the slope of tau = mu_global p through the band's cells
+        tau, p = ds["shear_stress"].values[inside], ds["pressure"].values[inside]
+        out["mu_global"] = float(np.nansum(tau * p) / np.nansum(p * p))
+    else:
+        out["mu_global"] = nan
+    return inside, out
+
+
+def _local_rows(ds, inside, block=None):
+    rr = np.broadcast_to(ds["r"].values[:, None], inside.shape)
+    zz = np.broadcast_to(ds["z"].values[None, :], inside.shape)
+    lead = "" if block is None else f"{block},"
+    return [lead + f"{rr[idx]:.6g},{zz[idx]:.6g}," + ",".join(f"{ds[v].values[idx]:.6g}" for v in LOCAL_FIELDS.values())
+            for idx in zip(*np.nonzero(inside))]
+
+
 def measure(run, setup):
     """The measured quantities of a finished ring-shear run folder (module docstring); values that
-    cannot be measured (no band, a fit that does not converge) are NaN, with a reason in ``notes``."""
+    cannot be measured (no band, a fit that does not converge) are NaN, with a reason in ``notes``.
+
+    The window is also split into `block_count` consecutive blocks of snapshots, each averaged and
+    measured alone: ``<quantity>_block_err`` (for the quantities of `BLOCKED`) is the standard error
+    of the blocks' mean, ``blocks`` their number and ``block_lag1`` their pooled lag-1
+    autocorrelation (`block_errors`); the band cells of each block go to ``local_blocks.csv``.
+    """
     import mesocontact as mc
     from . import bulk, cg
 
@@ -361,7 +465,8 @@ def measure(run, setup):
     half = setup.settle_time + 0.5 * setup.run_time
     window = (max(sw.window[0], half), sw.window[1])
     m.update(steady=bool(sw.steady), steady_from=sw.window[0], window_start=window[0], window_end=window[1])
-    ds = cg.coarse_grain(run, opts, window=window, quiet=True)
+    files = cg.snapshots_in(cg.snapshots_of(run), window)
+    ds = cg.coarse_grain(files, opts, quiet=True)
     m["snapshots_averaged"] = int(len(ds.attrs["times"]))
     d = float(ds.attrs["mean_diameter"])
     rs = setup.geometry.split_radius
@@ -369,60 +474,26 @@ def measure(run, setup):
     law = setup.law
     kn = float(law.k)
     # the window's snapshots, read once: the contact network, the floor layer and the radii use them
-    snaps = [bulk.read_snapshot(p) for p in cg.snapshots_of(run)[-m["snapshots_averaged"]:]]
+    snaps = [bulk.read_snapshot(p) for p in files]
     radii = snaps[-1]["particles"]["radius"][snaps[-1]["particles"]["kind"] == 0]
     mass = float(np.mean(4 / 3 * math.pi * radii ** 3 * setup.density))
     m["mean_diameter"] = d
     m["kappa"] = mass * setup.gravity / (kn * d)  # eq. 6.8
     H = cg.surface_height(ds)
     m["surface_height"] = H
-    band = cg.fit_band(ds, surface=H)  # heights above the surface are not fitted
-    ok = band.ok
+    band, b, bnotes = _band_of(ds, H, rs)
+    m.update(b)
+    notes += bnotes
     with _files.written(os.path.join(run, "band.csv"), "w") as f:  # eq. 2.1 at each height
         f.write("z,centre,centre_err,width,width_err,a1,a2,ok\n")
         for k in range(band.z.size):
             f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
-                    f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(ok[k])}\n")
-    for k in ("centre_top", "centre_top_err", "width_top", "width_top_err", "shift_top", "beta_centre",
-              "beta_centre_err", "w_top", "w_top_err", "gamma", "gamma_err"):
-        m[k] = nan
-    if ok.any():
-        top = np.flatnonzero(ok).max()
-        m.update(centre_top=band.centre[top], centre_top_err=band.centre_err[top], width_top=band.width[top],
-                 width_top_err=band.width_err[top], shift_top=rs - band.centre[top], height_top=band.z[top])
-        try:
-            wf = cg.fit_width_profile(band.z[ok], band.width[ok], H, band.width_err[ok])
-            m.update(w_top=wf.w_top, w_top_err=wf.w_top_err, gamma=wf.gamma, gamma_err=wf.gamma_err)
-        except (ValueError, RuntimeError) as e:
-            notes.append(f"W(h) fit: {e}")
-        try:
-            b, be = fit_centre_profile(band.z[ok], band.centre[ok], H, rs, band.centre_err[ok])
-            m.update(beta_centre=b, beta_centre_err=be)
-        except (ValueError, RuntimeError) as e:
-            notes.append(f"centre fit: {e}")
-    else:
-        notes.append("no resolved band below the surface")
-    # the band: gamma_dot above 0.08 1/s scaled with Omega (eq. 6.4), inside the packing
-    thr = 0.08 / (2 * math.pi * 0.01) * abs(om)
-    gd = np.nan_to_num(ds["shear_rate"].values)
-    zz = np.broadcast_to(ds["z"].values[None, :], gd.shape)
-    inside = (gd > thr) & np.isfinite(ds["pressure"].values) & (ds["pressure"].values > 0) & (zz < H - d) & (zz > d)
-    m["band_cells"] = int(inside.sum())
-    names = {"mu": "friction", "p_star": "p_star", "inertial_number": "inertial_number", "nu": "volume_fraction",
-             "F_v": "fabric_volumetric", "F_dev": "fabric_deviatoric", "pressure": "pressure",
-             "shear_rate": "shear_rate"}
-    for k, f in names.items():
-        m[f"{k}_band"] = float(np.nanmedian(ds[f].values[inside])) if inside.any() else nan
-    if inside.any():  # the global friction (eq. 6.7): the slope of tau = mu_global p through the band's cells
-        tau, p = ds["shear_stress"].values[inside], ds["pressure"].values[inside]
-        m["mu_global"] = float(np.nansum(tau * p) / np.nansum(p * p))
-    else:
-        m["mu_global"] = nan
-    rr = np.broadcast_to(ds["r"].values[:, None], gd.shape)
+                    f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(band.ok[k])}\n")
+    inside, rh = _rheology_of(ds, H, d, om)
+    m.update(rh)
     with _files.written(os.path.join(run, "local.csv"), "w") as f:
-        f.write("r,z," + ",".join(names) + "\n")
-        for idx in zip(*np.nonzero(inside)):
-            f.write(f"{rr[idx]:.6g},{zz[idx]:.6g}," + ",".join(f"{ds[v].values[idx]:.6g}" for v in names.values()) + "\n")
+        f.write("r,z," + ",".join(LOCAL_FIELDS) + "\n")
+        f.writelines(row + "\n" for row in _local_rows(ds, inside))
     # contact network in the band, global Bond number (eq. 5.1, 5.3)
     normal = law.normal
     pair = mc.Pair(d / 2, setup.density)
@@ -431,9 +502,12 @@ def measure(run, setup):
     if cohesive:
         f_max = float(normal.max_attraction(pair, 10 * normal.delta_max_p(pair)))
     m["f_max"] = f_max
+
+    def network(snapshots, dataset):
+        return cg.contact_network(snapshots, dataset, f_max=f_max or None, law=normal if cohesive else None)
+
     try:
-        net = cg.contact_network(snaps, ds, f_max=f_max or None,
-                                 law=normal if cohesive else None)
+        net = network(snaps, ds)
         m.update(mean_force_band=net.mean_normal_force, mean_force_eq_5_7=net.mean_force_eq_5_7,
                  strong_share_deviatoric=net.strong_share_deviatoric, strong_share_fabric=net.strong_share_fabric,
                  contacts_band=net.counts["all"])
@@ -457,6 +531,40 @@ def measure(run, setup):
             np.savetxt(f, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.6g")
     except ValueError as e:
         notes.append(f"contact network: {e}")
+    # the blocks: each measured alone at the whole window's surface height
+    nb = block_count(len(files))
+    edges = np.linspace(0, len(files), nb + 1).astype(int) if nb else []
+    values, rows = [], []
+    for k in range(nb):
+        part = slice(edges[k], edges[k + 1])
+        dsb = cg.coarse_grain(files[part], opts, quiet=True)
+        v = {}
+        _, bb, _ = _band_of(dsb, H, rs)
+        v.update(bb)
+        ib, rb = _rheology_of(dsb, H, d, om)
+        v.update(rb)
+        rows += _local_rows(dsb, ib, block=k)
+        try:
+            nt = network(snaps[part], dsb)
+            v.update(mean_force_band=nt.mean_normal_force, mean_force_eq_5_7=nt.mean_force_eq_5_7,
+                     strong_share_deviatoric=nt.strong_share_deviatoric,
+                     tail_f0=nt.tail_fit.f0 if nt.tail_fit else nan, tail_alpha=nt.tail_fit.alpha if nt.tail_fit else nan)
+        except ValueError:
+            pass
+        values.append([v.get(q, nan) for q in BLOCKED])
+    err, lag1 = block_errors(values) if nb else (np.full(len(BLOCKED), nan), nan)
+    for q, e in zip(BLOCKED, err):
+        m[f"{q}_block_err"] = float(e)
+    m["blocks"] = int(nb)
+    m["block_snapshots"] = int(len(files) // nb) if nb else 0
+    m["block_lag1"] = float(lag1)
+    if nb and np.isfinite(lag1) and lag1 > 0.5:
+        notes.append(f"the blocks are correlated (lag-1 autocorrelation {lag1:.2f}): their errors are too small")
+    if not nb:
+        notes.append(f"{len(files)} snapshots: too few for block errors")
+    with _files.written(os.path.join(run, "local_blocks.csv"), "w") as f:
+        f.write("block,r,z," + ",".join(LOCAL_FIELDS) + "\n")
+        f.writelines(row + "\n" for row in rows)
     m["mean_force_layer"] = _layer_mean_force(snaps, d)
     m["bond_number"] = f_max / m["mean_force_layer"] if m["mean_force_layer"] > 0 else nan  # eq. 5.3
     m["mobile_particles"] = int(radii.size)
@@ -538,7 +646,7 @@ def fit_centre_profile(z, centre, H, split_radius, centre_err=None):
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="mesocontact study", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("study", help="the study file (TOML or JSON)")
+    ap.add_argument("study", nargs="+", help="the study file (TOML or JSON); with --results-table, several")
     ap.add_argument("--output", help="the output folder (default: the study's)")
     ap.add_argument("--analyse-only", action="store_true", help="skip the points not done; table and plots of the rest")
     ap.add_argument("--remeasure", action="store_true", help="measure the points done again from their stored runs")
@@ -549,8 +657,20 @@ def main(argv=None):
     ap.add_argument("--list", action="store_true", help="print the points and their states (new, started, failed, done, "
                                                          "stale) and stop")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
+    ap.add_argument("--results-table", metavar="README",
+                    help="rewrite README's results table (between its marker lines) from the headline rows of the "
+                         "studies' fits.csv (mesocontact.verdicts), run nothing")
     a = ap.parse_args(argv)
-    st = Study(a.study, output=a.output)
+    if a.results_table:
+        from . import verdicts
+
+        folders = [Study(f).output for f in a.study]
+        changed = verdicts.update_readme(a.results_table, folders)
+        print(f"{a.results_table}: the results table of {len(folders)} studies " + ("rewritten" if changed else "unchanged"))
+        return 0
+    if len(a.study) != 1:
+        ap.error(f"one study file at a time (got {len(a.study)}); several only with --results-table")
+    st = Study(a.study[0], output=a.output)
     import shlex
 
     st.command = "mesocontact study " + " ".join(shlex.quote(x) for x in (sys.argv[2:] if argv is None else argv))

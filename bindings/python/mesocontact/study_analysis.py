@@ -20,6 +20,8 @@ import numpy as np
 
 from . import _files
 from ._labels import typeset
+from . import verdicts
+from .verdicts import Constant, combine, verdict  # noqa: F401  (the one rule; re-exported)
 
 # The thesis's constants (spec: ring-shear.md sec. 4-5; thesis eq. and Table 5.1).
 THESIS = {
@@ -46,51 +48,23 @@ THESIS = {
 }
 
 
-@dataclass
-class Constant:
-    """One measured constant beside the thesis's: ``verdict`` is "agrees" when they differ by less
-    than twice the fit's standard error, "disagrees" otherwise, or a trend statement."""
-    study: str
-    quantity: str
-    equation: str
-    measured: float
-    error: float
-    thesis: float
-    verdict: str
-    note: str = ""
-
-
-def _verdict(m, e, t):
-    if not (np.isfinite(m) and np.isfinite(t)):
-        return "not measured"
-    if np.isfinite(e) and e > abs(m):
-        return "not constrained (error above the value)"
-    if np.isfinite(e) and abs(m - t) <= 2 * e:
-        return "agrees within 2 sigma"
-    return "disagrees"
-
-
-def combine(values, errors):
-    """The weighted mean of values with standard errors, and its error scaled by the Birge ratio
-    sqrt(chi^2/(n - 1)) when the values scatter more than their errors allow (so that mutually
-    inconsistent points do not give a falsely precise mean)."""
-    v, e = np.asarray(values, float), np.asarray(errors, float)
-    ok = np.isfinite(v) & np.isfinite(e) & (e > 0)
-    v, e = v[ok], e[ok]
-    if not v.size:
-        return float("nan"), float("nan"), 0
-    w = 1 / e ** 2
-    mean = float(np.sum(w * v) / w.sum())
-    err = 1 / math.sqrt(w.sum())
-    if v.size > 1:
-        chi2 = float(np.sum(w * (v - mean) ** 2))
-        err *= max(1.0, math.sqrt(chi2 / (v.size - 1)))
-    return mean, err, int(v.size)
-
-
-def constant(study, key, m, e, note=""):
+def constant(study, key, m, e, note="", kind="fit", headline=False, error_source="fit", quantity=None):
+    """A Constant of the thesis's constant ``key`` (`THESIS`: its value and equation)."""
     t, eq = THESIS[key]
-    return Constant(study, key, eq, float(m), float(e), t, _verdict(m, e, t), note)
+    return Constant(study, quantity or key, eq, float(m), float(e), t, kind, note, headline, error_source)
+
+
+def point_errors(t, col):
+    """(errors, source) of a table column's values: the larger of their block errors (the spread
+    of independent blocks of the averaging window, `mesocontact.study.block_errors`: the time
+    noise) and the fit's own errors ``<col>_err`` (the misfit of one fit to the whole window),
+    source "blocks" where the points measured blocks, else "fit"; NaN where neither exists."""
+    n = len(t["point"])
+    be = np.asarray(t.get(col + "_block_err", np.full(n, np.nan)), float)
+    fe = np.asarray(t.get(col + "_err", np.full(n, np.nan)), float)
+    if np.isfinite(be).any():
+        return np.fmax(be, fe), "blocks"
+    return fe, "fit" if np.isfinite(fe).any() else "none"
 
 
 @dataclass
@@ -159,47 +133,71 @@ def _fit(f, x, y, p0, sigma=None, bounds=(-np.inf, np.inf)):
 
 # ---- ch. 2: the filling height ----
 
-def fit_filling_height(r):
-    """Surface shift R_s - R_c = c H^alpha (eq. 2.2) over the points, W_top against H (linear),
-    and the points' own W(h) (eq. 2.3) and centre (eq. 5.5) exponents."""
+# Which H a row means: the surface height each point measured (cg.surface_height: where the
+# packing's density falls to half its bulk value), not the nominal fill_height of its set-up; the
+# thesis's H of Table 5.1 and fig. 2.3 is its filling height, the height of the settled surface.
+H_MEANING = "H: each point's measured surface height"
+
+
+def fit_filling_height(r, former_range=0.040):
+    """Surface shift R_s - R_c = c H^alpha (eq. 2.2) over the points, weighted by their block
+    errors, over all of them and over H <= ``former_range`` [m] (the studies' former reach) side by
+    side; the same with alpha held at 5/2 (a constrained fit); W_top against H (linear), and the
+    points' own W(h) (eq. 2.3) and centre (eq. 5.5) exponents."""
     from .cg import fit_surface_position
 
     t = r.table
     H, rc, wt = t["surface_height"], t["centre_top"], t["width_top"]
+    rc_e, src = point_errors(t, "centre_top")
     rs = r.split_radius
     out = []
-    ok = np.isfinite(rc) & (rs - rc > 0)
+    ok = np.isfinite(rc) & (rs - rc > 0) & np.isfinite(rc_e)
+    span = f"H = {np.nanmin(H[ok]) * 1e3:.0f}-{np.nanmax(H[ok]) * 1e3:.0f} mm" if ok.any() else ""
     if ok.sum() >= 3:
-        f = fit_surface_position(H[ok], rc[ok], rs)
+        f = fit_surface_position(H[ok], rc[ok], rs, centre_err=rc_e[ok])
         out.append(constant(r.name, "surface_exponent", f.exponent, f.exponent_err,
-                            f"R_s - R_c = c H^alpha over {ok.sum()} filling heights, c = {f.c:.3g}"))
-        f5 = fit_surface_position(H[ok], rc[ok], rs, exponent=2.5)
-        t5 = rs ** -1.5
+                            f"R_s - R_c = c H^alpha over {ok.sum()} points, {span}, c = {f.c:.3g}; {H_MEANING}",
+                            headline=True, error_source=src, quantity=f"surface_exponent ({span})"))
+        low = ok & (H <= former_range)
+        if 3 <= low.sum() < ok.sum():
+            fl = fit_surface_position(H[low], rc[low], rs, centre_err=rc_e[low])
+            span_l = f"H = {np.nanmin(H[low]) * 1e3:.0f}-{np.nanmax(H[low]) * 1e3:.0f} mm"
+            out.append(constant(r.name, "surface_exponent", fl.exponent, fl.exponent_err,
+                                f"the same over the {low.sum()} points up to {former_range * 1e3:.0f} mm, {span_l}",
+                                headline=True, error_source=src, quantity=f"surface_exponent ({span_l})"))
+        f5 = fit_surface_position(H[ok], rc[ok], rs, exponent=2.5, centre_err=rc_e[ok])
         out.append(Constant(r.name, "surface law amplitude c at alpha = 5/2 [m^-1.5]",
-                            "eq. 2.2: R_s - R_c = R_s (H/R_s)^(5/2), c = R_s^(-3/2)", f5.c, f5.c_err, t5,
-                            _verdict(f5.c, f5.c_err, t5), "the exponent held at 5/2"))
-    okw = np.isfinite(wt)
-    if okw.sum() >= 2:
-        p = np.polyfit(H[okw], wt[okw], 1, cov=okw.sum() > 3)
-        (a, b), cov = (p if okw.sum() > 3 else (p, np.full((2, 2), np.nan)))
+                            "eq. 2.2: R_s - R_c = R_s (H/R_s)^(5/2), c = R_s^(-3/2)", f5.c, f5.c_err, rs ** -1.5,
+                            "constrained", f"the exponent held at 5/2; {span}", True, src))
+    wt_e, wsrc = point_errors(t, "width_top")
+    okw = np.isfinite(wt) & np.isfinite(wt_e) & (wt_e > 0)
+    if okw.sum() >= 3:
+        (a, b), cov = np.polyfit(H[okw], wt[okw], 1, w=1 / wt_e[okw], cov="unscaled")
+        chi2 = float(np.sum(((wt[okw] - (a * H[okw] + b)) / wt_e[okw]) ** 2))
+        cov = cov * max(1.0, chi2 / max(1, okw.sum() - 2))
         w365 = a * 0.0365 + b
         e365 = math.sqrt(max(0.0, cov[0, 0] * 0.0365 ** 2 + 2 * cov[0, 1] * 0.0365 + cov[1, 1]))
         out.append(constant(r.name, "w_top_at_H_0.0365", w365, e365,
-                            f"the surface width W(H) = {a:.3g} H + {b * 1e3:.3g} mm, read at H = 0.0365 m"))
-    for key, col, what in (("width_exponent_gamma", "gamma", "eq. 2.3"), ("centre_exponent_beta", "beta_centre",
-                                                                            "our eq. 5.5 reading")):
-        m, e, k = combine(t[col], t[col + "_err"])
+                            f"the surface width W(H) = {a:.3g} H + {b * 1e3:.3g} mm over {okw.sum()} points, read at "
+                            f"H = 0.0365 m", headline=True, error_source=wsrc))
+    for key, col, what in (("width_exponent_gamma", "gamma", "eq. 2.3"),
+                           ("centre_exponent_beta", "beta_centre", "our eq. 5.5 reading")):
+        e, esrc = point_errors(t, col)
+        m, me, k = combine(t[col], e)
         if k:
             vals = ", ".join(f"{x:.2f}" for x in t[col])
-            out.append(constant(r.name, key, m, e, f"mean over {k} filling heights of {what} fitted at each H "
-                                                   f"(per H: {vals}; error scaled by the scatter)"))
+            out.append(constant(r.name, key, m, me, f"mean over {k} points of {what} fitted at each H (per H: {vals}; "
+                                                    f"error scaled by the scatter)", kind="mean", headline=True,
+                                error_source=esrc))
     # the point nearest Table 5.1's H = 0.0365 m, compared one to one
-    k = int(np.nanargmin(np.abs(H - 0.0365)))
-    for key, col in (("centre_exponent_beta", "beta_centre"), ("w_top_at_H_0.0365", "w_top"),
-                     ("width_exponent_gamma", "gamma")):
-        out.append(constant(r.name, key if key.startswith("w_top") else key, t[col][k], t[col + "_err"][k],
-                            f"the single point at H = {H[k] * 1e3:.1f} mm (Table 5.1: H = 36.5 mm)"))
-    out[-2].quantity = f"w_top at H = {H[k] * 1e3:.1f} mm"
+    if np.isfinite(H).any():
+        k = int(np.nanargmin(np.abs(H - 0.0365)))
+        for key, col in (("centre_exponent_beta", "beta_centre"), ("w_top_at_H_0.0365", "w_top"),
+                         ("width_exponent_gamma", "gamma")):
+            e, esrc = point_errors(t, col)
+            out.append(constant(r.name, key, t[col][k], e[k], f"the single point at H = {H[k] * 1e3:.1f} mm (Table 5.1: "
+                                                             f"H = 36.5 mm)", kind="point", error_source=esrc,
+                                quantity=f"{key.replace('_at_H_0.0365', '')} at H = {H[k] * 1e3:.1f} mm"))
     return out
 
 
@@ -324,42 +322,44 @@ def _label(r, k):
 # ---- ch. 4: friction ----
 
 def fit_friction(r):
-    """mu(mu_p) = mu_inf - (mu_inf - mu_0) exp(-mu_p / m_c): m_c the saturation scale (the thesis:
-    saturation above mu_p ~ 0.3); mu at mu_p = 0 non-zero; F_v falling; the strong share."""
+    """mu(mu_p) = mu_inf - (mu_inf - mu_0) exp(-mu_p / m_c) weighted by the block errors: m_c the
+    saturation scale (the thesis: saturation above mu_p ~ 0.3, read as m_c <= 0.3: 95% of the rise
+    by 3 m_c); mu at mu_p = 0 non-zero; F_v falling and F_dev rising with mu_p (rank
+    correlations); the strong sub-network's share of the deviatoric stress ("almost all", read as
+    at least 0.9)."""
     t = r.table
     mp, mu = r.swept("law.mu"), t["mu_global"]
+    mu_e, src = point_errors(t, "mu_global")
     out = []
     ok = np.isfinite(mu)
     if ok.sum() >= 4:
+        sig = mu_e[ok] if np.isfinite(mu_e[ok]).all() and (mu_e[ok] > 0).all() else None
         try:
             p, e = _fit(lambda x, a, b, c: a - (a - b) * np.exp(-x / c), mp[ok], mu[ok], (mu[ok].max(), mu[ok].min(), 0.1),
-                        bounds=([0, 0, 1e-3], [5, 5, 10]))
+                        sigma=sig, bounds=([0, 0, 1e-3], [5, 5, 10]))
             out.append(Constant(r.name, "friction saturation scale m_c", "ch. 4: saturation above mu_p ~ 0.3",
-                                p[2], e[2], 0.3, "agrees in trend" if p[2] < 0.3 else "disagrees",
-                                f"mu = {p[0]:.3f} - ({p[0]:.3f} - {p[1]:.3f}) exp(-mu_p/m_c); 3 m_c is 95% of saturation"))
+                                p[2], e[2], 0.3, "upper",
+                                f"mu = {p[0]:.3f} - ({p[0]:.3f} - {p[1]:.3f}) exp(-mu_p/m_c); 3 m_c is 95% of saturation",
+                                True, src if sig is not None else "fit"))
         except (RuntimeError, ValueError):
             pass
     if np.any(mp == 0) and np.isfinite(mu[mp == 0]).any():
-        m0 = float(mu[mp == 0][0])
-        out.append(Constant(r.name, "mu at mu_p = 0", "ch. 4: non-zero", m0, float("nan"), float("nan"),
-                            "agrees in trend" if m0 > 0.02 else "disagrees", "geometric friction of frictionless spheres"))
-    fv = t["F_v_band"]
-    okv = np.isfinite(fv)
-    if okv.sum() >= 3:
-        rho = _spearman(mp[okv], fv[okv])
-        out.append(Constant(r.name, "F_v against mu_p (rank correlation)", "ch. 4: F_v falls with mu_p", rho,
-                            float("nan"), -1.0, "agrees in trend" if rho < -0.5 else "disagrees"))
-    fd = t["F_dev_band"]
-    okd = np.isfinite(fd)
-    if okd.sum() >= 3:
-        rho = _spearman(mp[okd], fd[okd])
-        out.append(Constant(r.name, "F_dev against mu_p (rank correlation)", "ch. 4: F_dev rises with mu_p", rho,
-                            float("nan"), 1.0, "agrees in trend" if rho > 0.5 else "disagrees"))
+        k0 = int(np.flatnonzero(mp == 0)[0])
+        out.append(Constant(r.name, "mu at mu_p = 0", "ch. 4: non-zero", float(mu[k0]), float(mu_e[k0]), 1.0, "trend",
+                            "geometric friction of frictionless spheres", True, src))
+    for col, sign, what in (("F_v_band", -1.0, "F_v falls with mu_p"), ("F_dev_band", 1.0, "F_dev rises with mu_p")):
+        okv = np.isfinite(t[col])
+        if okv.sum() >= 3:
+            rho = _spearman(mp[okv], t[col][okv])
+            out.append(Constant(r.name, f"{col[:-5]} against mu_p (rank correlation)", f"ch. 4: {what}", rho,
+                                float("nan"), sign, "rank", f"{okv.sum()} points", True, "none"))
     ss = t["strong_share_deviatoric"]
-    if np.isfinite(ss).any():
-        out.append(Constant(r.name, "strong share of the deviatoric stress", "ch. 4: almost all (about 1)",
-                            float(np.nanmean(ss)), float(np.nanstd(ss)), 1.0,
-                            "agrees" if np.nanmin(ss) > 0.85 else "disagrees", "mean and spread over the points"))
+    se, ssrc = point_errors(t, "strong_share_deviatoric")
+    m, e, k = combine(ss, se) if np.isfinite(se).any() else (float(np.nanmean(ss)), float(np.nanstd(ss)), 0)
+    if np.isfinite(m):
+        out.append(Constant(r.name, "strong share of the deviatoric stress", "ch. 4: almost all", m, e, 0.9, "lower",
+                            "weighted mean over the points; 'almost all' read as at least 0.9", True,
+                            ssrc if k else "points"))
     return out
 
 
@@ -403,60 +403,69 @@ def plot_strong_share(r, ax=None, key="law.mu"):
 
 # ---- ch. 5: cohesion ----
 
+def _ratio(a, ea, b, eb):
+    """a/b and its error (independent errors)."""
+    q = a / b
+    return q, abs(q) * np.hypot(ea / a, eb / b)
+
+
 def fit_cohesion(r):
-    """Band position and width against the Bond number (eq. 5.3), the force PDF tail (5.8) for
-    Bo < 1, <f> against eq. 5.7, and the exponents of Table 5.1 at the smallest and largest Bo."""
+    """Band position and width against the Bond number (eq. 5.3): their slopes over Bo < 1
+    (independent of cohesion: 0) and the change for Bo > 1; the force PDF tail (5.8) for Bo < 1;
+    <f> against eq. 5.7; the exponents of Table 5.1 at the smallest and largest Bo. Errors: the
+    points' block errors."""
     t = r.table
     bo = t["bond_number"]
     out = []
     weak = np.isfinite(bo) & (bo < 1)
     for key, col in (("tail_f0", "tail_f0"), ("tail_alpha", "tail_alpha")):
-        m, e, k = combine(t[col][weak], t[col + "_err"][weak])
+        e, src = point_errors(t, col)
+        m, me, k = combine(t[col][weak], e[weak])
         if k:
-            out.append(constant(r.name, key, m, e, f"mean over the {k} points with Bo < 1 (error scaled by the scatter)"))
-    ratio = t["mean_force_band"] / t["mean_force_eq_5_7"]
-    if np.isfinite(ratio).any():
+            out.append(constant(r.name, key, m, me, f"weighted mean over the {k} points with Bo < 1 (error scaled by the "
+                                                    f"scatter)", kind="mean", headline=True, error_source=src))
+    fe, src_f = point_errors(t, "mean_force_band")
+    ee, _ = point_errors(t, "mean_force_eq_5_7")
+    q, qe = _ratio(t["mean_force_band"], fe, t["mean_force_eq_5_7"], ee)
+    m, me, k = combine(q, qe)
+    if k:
         out.append(Constant(r.name, "<f> / eq. 5.7", "eq. 5.7: <f> = 4 pi <a^2> p/(C nu), independent of cohesion",
-                            float(np.nanmean(ratio)), float(np.nanstd(ratio)), 1.0,
-                            "agrees" if abs(np.nanmean(ratio) - 1) < 0.15 else "disagrees",
-                            f"mean and spread over {np.isfinite(ratio).sum()} points"))
-    rc = t["centre_top"]
-    if weak.sum() >= 2 and np.isfinite(rc[weak]).sum() >= 2:
-        spread = float(np.nanmax(rc[weak]) - np.nanmin(rc[weak]))
-        err = float(np.nanmax(t["centre_top_err"][weak]))
-        out.append(Constant(r.name, "spread of R_c(top) over Bo < 1 [m]", "ch. 5: independent of cohesion for Bo < 1",
-                            spread, err, 0.0, "agrees" if spread < max(3 * err, 0.1 * np.nanmean(t["width_top"][weak]))
-                            else "disagrees", "largest minus smallest surface centre"))
+                            m, me, 1.0, "mean", f"weighted mean over {k} points (per point: "
+                            + ", ".join(f"{x:.3f}" for x in q) + ")", True, src_f))
+    for col, name in (("centre_top", "R_c(top)"), ("width_top", "W(top)")):
+        e, src = point_errors(t, col)
+        ok = weak & np.isfinite(t[col]) & np.isfinite(e) & (e > 0)
+        if ok.sum() >= 3 and np.ptp(bo[ok]) > 0:
+            (slope, icpt), cov = np.polyfit(bo[ok], t[col][ok], 1, w=1 / e[ok], cov="unscaled")
+            chi2 = float(np.sum(((t[col][ok] - slope * bo[ok] - icpt) / e[ok]) ** 2))
+            err = math.sqrt(cov[0, 0] * max(1.0, chi2 / max(1, ok.sum() - 2)))
+            out.append(Constant(r.name, f"d {name}/d Bo over Bo < 1 [m]", "ch. 5: independent of cohesion for Bo < 1",
+                                slope, err, 0.0, "fit", f"weighted line over {ok.sum()} points, Bo = {bo[ok].min():.2f}"
+                                f"-{bo[ok].max():.2f}", True, src))
     strong = np.isfinite(bo) & (bo > 1)
-    if strong.any() and weak.any():
-        d_rc = float(np.nanmean(rc[strong]) - np.nanmean(rc[weak]))
-        d_w = float(np.nanmean(t["width_top"][strong]) - np.nanmean(t["width_top"][weak]))
-        out.append(Constant(r.name, "R_c(top), Bo > 1 minus Bo < 1 [m]", "ch. 5: moves in (negative) for Bo > 1",
-                            d_rc, float("nan"), float("nan"), "agrees in trend" if d_rc < 0 else "disagrees"))
-        out.append(Constant(r.name, "W(top), Bo > 1 minus Bo < 1 [m]", "ch. 5: wider for Bo > 1", d_w,
-                            float("nan"), float("nan"), "agrees in trend" if d_w > 0 else "disagrees"))
+    for col, name, sign, what in (("centre_top", "R_c(top)", -1.0, "moves in"), ("width_top", "W(top)", 1.0, "widens")):
+        e, src = point_errors(t, col)
+        ms, es, ks = combine(t[col][strong], e[strong])
+        mw, ew, kw = combine(t[col][weak], e[weak])
+        if ks and kw:
+            out.append(Constant(r.name, f"{name}, Bo > 1 minus Bo < 1 [m]", f"ch. 5: {what} for Bo > 1", ms - mw,
+                                math.hypot(es, ew), sign, "trend", f"weighted means over {ks} and {kw} points", True, src))
     # Table 5.1 as ratios, strongest cohesion over none (the thesis: Bo = 2.85 against Bo = 0)
     if np.isfinite(bo).sum() >= 2 and np.any(bo == 0):
         k0, k1 = int(np.flatnonzero(bo == 0)[0]), int(np.nanargmax(bo))
         for name, col, thesis in (("centre exponent beta", "beta_centre", 2.26 / 2.52), ("W_top", "w_top", 0.016 / 0.0117),
                                   ("width exponent gamma", "gamma", 0.713 / 0.507)):
-            a, b = t[col][k1], t[col][k0]
-            ea, eb = t[col + "_err"][k1], t[col + "_err"][k0]
-            ratio = a / b
-            err = abs(ratio) * math.hypot(ea / a, eb / b)
+            e, src = point_errors(t, col)
+            ratio, err = _ratio(t[col][k1], e[k1], t[col][k0], e[k0])
             out.append(Constant(r.name, f"{name}: Bo = {bo[k1]:.2f} over Bo = 0", "Table 5.1: Bo = 2.85 over Bo = 0",
-                                ratio, err, thesis, _verdict(ratio, err, thesis)
-                                + ("" if _verdict(ratio, err, thesis).startswith("agrees")
-                                   else " (unchanged)" if abs(ratio - 1) <= 2 * err
-                                   else " (same direction)" if (ratio - 1) * (thesis - 1) > 0 else " (opposite direction)"),
-                                f"{a:.4g} against {b:.4g}"))
+                                float(ratio), float(err), thesis, "ratio", f"{t[col][k1]:.4g} against {t[col][k0]:.4g}",
+                                True, src))
     for k in range(len(bo)):
         for key, col in (("centre_exponent_beta", "beta_centre"), ("width_exponent_gamma", "gamma")):
-            v, e = t[col][k], t[col + "_err"][k]
-            thesis_bo0 = THESIS[key][0]
-            if np.isfinite(v) and bo[k] < 1:
-                out.append(Constant(r.name, f"{key} at Bo = {bo[k]:.2f}", THESIS[key][1], v, e, thesis_bo0,
-                                    _verdict(v, e, thesis_bo0)))
+            e, src = point_errors(t, col)
+            if np.isfinite(t[col][k]) and bo[k] < 1:
+                out.append(constant(r.name, key, t[col][k], e[k], kind="point", error_source=src,
+                                    quantity=f"{key} at Bo = {bo[k]:.2f}"))
     return out
 
 
@@ -508,11 +517,12 @@ def plot_force_against_pressure(r, ax=None):
 
 # ---- ch. 6: softness, gravity, rate ----
 
-def local_cells(r, points=None):
-    """The band cells of the points (local.csv), pooled: dict of arrays plus ``point``."""
+def local_cells(r, points=None, name="local"):
+    """The band cells of the points (``local.csv``; ``name="local_blocks"``: each block's, with
+    its ``block`` column), pooled: dict of arrays plus ``point``."""
     cols = {}
     for k in (range(len(r.points)) if points is None else points):
-        c = r.point_csv(k, "local")
+        c = r.point_csv(k, name)
         if not c:
             continue
         n = len(next(iter(c.values())))
@@ -528,70 +538,124 @@ def _quasi_static(r):
     return [k for k in range(len(r.points)) if om[k] <= om.min() * 1.0001]
 
 
-def fit_rheology(r):
-    """Eq. 6.9 (global friction against kappa), 6.12, 6.15, 6.16, 6.17 on the quasi-static
-    points' band cells with I < 0.02, and the I slopes of 6.18-6.20 on all cells."""
-    out = []
-    t = r.table
-    qs = _quasi_static(r)
-    kap, mug = t["kappa"][qs], t["mu_global"][qs]
-    ok = np.isfinite(kap) & np.isfinite(mug)
-    if ok.sum() >= 3:
-        rho = _spearman(kap[ok], mug[ok])
-        out.append(Constant(r.name, "mu_global against kappa (rank correlation)", "eq. 6.9: falls with kappa", rho,
-                            float("nan"), -1.0, "agrees in trend" if rho < -0.5 else "disagrees",
-                            f"{ok.sum()} quasi-static points: mu_global {mug[ok].max():.3f} to {mug[ok].min():.3f} over "
-                            f"kappa {kap[ok].min():.2g} to {kap[ok].max():.2g}"))
-    if ok.sum() >= 4:
-        try:
-            p, e = _fit(lambda k, mr, k0, a: mr - (k / k0) ** a, kap[ok], mug[ok], (mug[ok].max() + 0.02, 1.0, 0.4),
-                        bounds=([0, 1e-8, 0.05], [2, 1e6, 3]))
-            out.append(constant(r.name, "kappa_alpha", p[2], e[2], f"mu_global = {p[0]:.3f} - (kappa/kappa0)^alpha"))
-            out.append(constant(r.name, "kappa0", p[1], e[1], "eq. 6.9 over the quasi-static points"))
-        except (RuntimeError, ValueError):
-            pass
-    c = local_cells(r, qs)
-    if not c:
-        return out
+def _cell_fits(c):
+    """Eq. 6.12, 6.16, 6.17, 6.15 on band cells (dict of arrays): {constant: (value, fit error)}."""
+    out = {}
     sel = np.isfinite(c["p_star"]) & (c["p_star"] > 0) & (c["inertial_number"] < 0.02)
     if sel.sum() < 10:
         sel = np.isfinite(c["p_star"]) & (c["p_star"] > 0)
     ps, mu, fd, nu = c["p_star"][sel], c["mu"][sel], c["F_dev"][sel], c["nu"][sel]
+    out["cells"] = (int(sel.sum()), float("nan"))
     try:
         p, e = _fit(lambda x, m0, p0, b: m0 - (x / p0) ** b, ps, mu, (0.17, 10.0, 0.5), bounds=([0, 1e-6, 0.05], [2, 1e6, 3]))
-        out += [constant(r.name, "mu0", p[0], e[0], f"{sel.sum()} band cells"), constant(r.name, "beta1", p[2], e[2]),
-                constant(r.name, "p0_star", p[1], e[1])]
+        out.update(mu0=(p[0], e[0]), beta1=(p[2], e[2]), p0_star=(p[1], e[1]))
     except (RuntimeError, ValueError):
         pass
     try:
         p, e = _fit(lambda x, f0, pf, b: f0 - (x / pf) ** b, ps, fd, (0.1, 26.0, 0.5), bounds=([0, 1e-6, 0.05], [2, 1e8, 3]))
-        out += [constant(r.name, "beta2", p[2], e[2], f"F_dev = {p[0]:.3f} - (p*/pF*)^beta2"),
-                constant(r.name, "pF_star", p[1], e[1])]
+        out.update(beta2=(p[2], e[2]), pF_star=(p[1], e[1]), F0=(p[0], e[0]))
     except (RuntimeError, ValueError):
         pass
     okf = np.isfinite(fd) & np.isfinite(mu)
     if okf.sum() >= 3:
         (b, a), cov = np.polyfit(fd[okf], mu[okf], 1, cov=True)
-        out += [constant(r.name, "mu_iso", a, math.sqrt(cov[1, 1]), "mu = mu_iso + b F_dev over the band cells"),
-                constant(r.name, "b_mu_Fdev", b, math.sqrt(cov[0, 0]))]
+        out.update(mu_iso=(a, math.sqrt(cov[1, 1])), b_mu_Fdev=(b, math.sqrt(cov[0, 0])))
     okn = np.isfinite(nu)
     if okn.sum() >= 3:
-        (s, i0), cov = np.polyfit(ps[okn], nu[okn], 1, cov=True)
-        out += [constant(r.name, "nu_c", i0, math.sqrt(cov[1, 1]), "nu = nu_c + p*/a* (our reading of eq. 6.15)"),
-                constant(r.name, "a_star", 1 / s, math.sqrt(cov[0, 0]) / s ** 2)]
-    # the rate: 6.18-6.20 slopes against I after the p* dependence (a linear p* term), all points
-    a = local_cells(r)
-    oka = np.isfinite(a["p_star"]) & np.isfinite(a["inertial_number"])
+        (sl, i0), cov = np.polyfit(ps[okn], nu[okn], 1, cov=True)
+        out.update(nu_c=(i0, math.sqrt(cov[1, 1])), a_star=(1 / sl, math.sqrt(cov[0, 0]) / sl ** 2))
+    return out
+
+
+def _rate_fits(a):
+    """The I slopes of eq. 6.18-6.20 after the p* dependence (field = c0 + c1 ln p* + b I) on band
+    cells: {constant: (value, fit error)}."""
+    out = {}
+    oka = np.isfinite(a["p_star"]) & (a["p_star"] > 0) & np.isfinite(a["inertial_number"])
     for key, col in (("b_nu_I", "nu"), ("b_mu_I", "mu"), ("b_Fdev_I", "F_dev")):
         y = a[col][oka]
         X = np.c_[np.ones(oka.sum()), np.log(a["p_star"][oka]), a["inertial_number"][oka]]
         ok2 = np.isfinite(y)
-        coef, res, *_ = np.linalg.lstsq(X[ok2], y[ok2], rcond=None)
+        if ok2.sum() < 4:
+            continue
+        coef, *_ = np.linalg.lstsq(X[ok2], y[ok2], rcond=None)
         dof = max(1, ok2.sum() - 3)
         s2 = float(np.sum((y[ok2] - X[ok2] @ coef) ** 2) / dof)
-        cov = s2 * np.linalg.inv(X[ok2].T @ X[ok2])
-        out.append(constant(r.name, key, coef[2], math.sqrt(cov[2, 2]),
-                            f"{col} = c0 + c1 ln p* + b I over {ok2.sum()} band cells of all points"))
+        cov = s2 * np.linalg.pinv(X[ok2].T @ X[ok2])
+        out[key] = (coef[2], math.sqrt(max(0.0, cov[2, 2])))
+    return out
+
+
+def _block_spread(fits, blocks):
+    """{constant: standard error} from the same fit on each block index's cells (pooled over the
+    points): std(ddof=1)/sqrt(n) over the blocks where the fit converged (at least 3)."""
+    per = {}
+    for b in blocks:
+        for k, (v, _) in fits(b).items():
+            per.setdefault(k, []).append(v)
+    return {k: float(np.std(v, ddof=1) / math.sqrt(len(v))) for k, v in per.items() if len(v) >= 3}
+
+
+def fit_rheology(r):
+    """Eq. 6.9 (global friction against kappa), 6.12, 6.15, 6.16, 6.17 on the quasi-static
+    points' band cells with I < 0.02, and the I slopes of 6.18-6.20 on all cells. Errors: the larger
+    of the same fits' spread over the blocks of the points' windows (``local_blocks.csv``) and the
+    fit's own error (the misfit, the same in every block); the fit's own where there are no blocks."""
+    out = []
+    t = r.table
+    qs = _quasi_static(r)
+    kap, mug = t["kappa"][qs], t["mu_global"][qs]
+    mue, src = point_errors(t, "mu_global")
+    mue = mue[qs]
+    ok = np.isfinite(kap) & np.isfinite(mug)
+    if ok.sum() >= 3:
+        rho = _spearman(kap[ok], mug[ok])
+        out.append(Constant(r.name, "mu_global against kappa (rank correlation)", "eq. 6.9: falls with kappa", rho,
+                            float("nan"), -1.0, "rank",
+                            f"{ok.sum()} quasi-static points: mu_global {mug[ok].max():.3f} to {mug[ok].min():.3f} over "
+                            f"kappa {kap[ok].min():.2g} to {kap[ok].max():.2g}", True, "none"))
+    if ok.sum() >= 4:
+        sig = mue[ok] if np.isfinite(mue[ok]).all() and (mue[ok] > 0).all() else None
+        try:
+            p, e = _fit(lambda k, mr, k0, a: mr - (k / k0) ** a, kap[ok], mug[ok], (mug[ok].max() + 0.02, 1.0, 0.4),
+                        sigma=sig, bounds=([0, 1e-8, 0.05], [2, 1e6, 3]))
+            esrc = src if sig is not None else "fit"
+            out.append(constant(r.name, "kappa_alpha", p[2], e[2], f"mu_global = {p[0]:.3f} - (kappa/kappa0)^alpha",
+                                headline=True, error_source=esrc))
+            out.append(constant(r.name, "kappa0", p[1], e[1], "eq. 6.9 over the quasi-static points", headline=True,
+                                error_source=esrc))
+        except (RuntimeError, ValueError):
+            pass
+    c = local_cells(r, qs)
+    if not c:
+        return out
+    blocks_qs = local_cells(r, qs, name="local_blocks")
+    blocks_all = local_cells(r, name="local_blocks")
+
+    def block_of(cells, b):
+        return {k: v[cells["block"] == b] for k, v in cells.items()}
+
+    fits = _cell_fits(c)
+    spread = _block_spread(lambda b: _cell_fits(block_of(blocks_qs, b)), np.unique(blocks_qs.get("block", []))) \
+        if blocks_qs else {}
+    n_cells = fits.pop("cells")[0]
+    notes = {"mu0": f"{n_cells} band cells with I < 0.02", "beta2": "F_dev = F0 - (p*/pF*)^beta2",
+             "mu_iso": "mu = mu_iso + b F_dev over the band cells", "nu_c": "nu = nu_c + p*/a* (our reading of eq. 6.15)"}
+    for key in ("mu0", "beta1", "p0_star", "beta2", "pF_star", "mu_iso", "b_mu_Fdev", "nu_c", "a_star"):
+        if key in fits:
+            v, fe = fits[key]
+            e, esrc = (max(spread[key], fe), "blocks") if key in spread else (fe, "fit")
+            out.append(constant(r.name, key, v, e, notes.get(key, ""), headline=True, error_source=esrc))
+    a = local_cells(r)
+    rates = _rate_fits(a)
+    rspread = _block_spread(lambda b: _rate_fits(block_of(blocks_all, b)), np.unique(blocks_all.get("block", []))) \
+        if blocks_all else {}
+    for key, col in (("b_nu_I", "nu"), ("b_mu_I", "mu"), ("b_Fdev_I", "F_dev")):
+        if key in rates:
+            v, fe = rates[key]
+            e, esrc = (max(rspread[key], fe), "blocks") if key in rspread else (fe, "fit")
+            out.append(constant(r.name, key, v, e, f"{col} = c0 + c1 ln p* + b I over the band cells of all points",
+                                headline=True, error_source=esrc))
     return out
 
 
@@ -660,15 +724,133 @@ def plot_global_friction(r, ax=None):
     return ax
 
 
+# ---- attribution: one scaled choice at a time ----
+
+def _choices(r):
+    """Each point's label: the swept keys where it differs from point 0 (the base), in words."""
+    keys = [c[6:] for c in r.table if c.startswith("swept:")]
+    out = []
+    for k in range(len(r.points)):
+        diff = [describe_value(key, r.swept(key)[k]) for key in keys if key != "output_interval"
+                and not np.isclose(r.swept(key)[k], r.swept(key)[0], rtol=1e-9, atol=0)]
+        out.append(", ".join(diff) or "base")
+    return out
+
+
+def _point_comparisons(t, k, rs):
+    """(quantity, equation, measured, error, error source, thesis, kind) of every per-point
+    constant of point k against the thesis (the eq. 6.12, 6.15, 6.17 values at the point's own p*
+    and F_dev)."""
+    def v(col):
+        e, src = point_errors(t, col)
+        return float(t[col][k]), float(e[k]), src
+
+    H = float(t["surface_height"][k])
+    ps = float(t["p_star_band"][k])
+    rows = []
+    for q, eq, col, th, kind in (
+            ("W_top [m]", "Table 5.1 at H = 36.5 mm", "w_top", 0.0117, "point"),
+            ("width exponent gamma", "eq. 2.3", "gamma", 0.5, "point"),
+            ("centre exponent beta", "eq. 5.5, our reading", "beta_centre", 2.5, "point"),
+            ("R_s - R_c at the surface [m]", "eq. 2.2 at the point's H: R_s (H/R_s)^(5/2)", "shift_top",
+             rs * (H / rs) ** 2.5, "point"),
+            ("force PDF tail f0", "eq. 5.8", "tail_f0", 1.44, "point"),
+            ("force PDF tail alpha", "eq. 5.8", "tail_alpha", 1.6, "point"),
+            ("strong share of the deviatoric stress", "ch. 4: almost all", "strong_share_deviatoric", 0.9, "lower"),
+            ("mu in the band", "eq. 6.12 at the band's p*", "mu_band", 0.172 - (ps / 10.08) ** 0.54, "point"),
+            ("nu in the band", "eq. 6.15 (our reading) at the band's p*", "nu_band", 0.642 + ps / 0.48, "point"),
+            ("mu in the band, against F_dev", "eq. 6.17 at the band's F_dev", "mu_band",
+             0.014 + 1.38 * float(t["F_dev_band"][k]), "point")):
+        if col in t:
+            m, e, src = v(col)
+            rows.append((q, eq, m, e, src, th, kind))
+    if "mean_force_band" in t and "mean_force_eq_5_7" in t:
+        (a, ea, src), (b, eb, _) = v("mean_force_band"), v("mean_force_eq_5_7")
+        q, qe = _ratio(a, ea, b, eb)
+        rows.append(("<f> / eq. 5.7", "eq. 5.7", float(q), float(qe), src, 1.0, "point"))
+    return rows
+
+
+def fit_attribution(r):
+    """Every per-point constant at each point (`_point_comparisons`), its label the choice that
+    point changed from the base (point 0); `attribution_matrix` sets them side by side."""
+    out = []
+    rs = r.split_radius
+    for k, choice in enumerate(_choices(r)):
+        for q, eq, m, e, src, th, kind in _point_comparisons(r.table, k, rs):
+            out.append(Constant(r.name, f"{q} [{choice}]", eq, m, e, th, kind, f"point {k}", False, src))
+    return out
+
+
+def attribution_matrix(r, consts=None):
+    """The attribution table as Markdown: one row per constant, one column per choice (value +-
+    block error; beside the base's value, the shift from it in combined errors, and "->" where the
+    choice brings a disagreeing constant into agreement), and the seed-to-seed spread (the sample
+    standard deviation over the points that differ from the base only by their seed)."""
+    consts = consts if consts is not None else fit_attribution(r)
+    choices = _choices(r)
+    by = {}
+    for c in consts:
+        q, choice = c.quantity.rsplit(" [", 1)
+        by.setdefault(q, {})[choice[:-1]] = c
+    seeds = [ch for ch in choices if ch.startswith("seed")]
+    head = ["constant", "thesis"] + choices + (["seed-to-seed spread"] if seeds else [])
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for q, row in by.items():
+        base = row.get("base")
+        cells = [q, f"{base.thesis:.4g}" if base is not None else ""]
+        for ch in choices:
+            c = row.get(ch)
+            if c is None or not np.isfinite(c.measured):
+                cells.append("")
+                continue
+            txt = f"{c.measured:.4g} +- {c.error:.2g}" if np.isfinite(c.error) else f"{c.measured:.4g}"
+            txt += f" ({c.verdict})"
+            if base is not None and ch != "base" and np.isfinite(base.measured):
+                z = (c.measured - base.measured) / math.hypot(c.error, base.error)
+                if np.isfinite(z):
+                    txt += f", {z:+.1f} sigma"
+                if not base.verdict.startswith("agrees") and c.verdict.startswith("agrees"):
+                    txt += " ->"
+            cells.append(txt)
+        if seeds:
+            vals = [row[ch].measured for ch in ["base"] + seeds if ch in row]
+            cells.append(f"{np.std(vals, ddof=1):.2g}" if len(vals) >= 2 else "")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def plot_attribution(r, ax=None):
+    """Each constant's value over the choices, scaled by the thesis's (1: the thesis)."""
+    ax = _ax(ax, (7, 4))
+    consts = fit_attribution(r)
+    choices = _choices(r)
+    by = {}
+    for c in consts:
+        q, choice = c.quantity.rsplit(" [", 1)
+        by.setdefault(q, {})[choice[:-1]] = c
+    x = np.arange(len(choices))
+    for q, row in by.items():
+        y = [row[ch].measured / row[ch].thesis if ch in row and row[ch].thesis else np.nan for ch in choices]
+        e = [row[ch].error / abs(row[ch].thesis) if ch in row and row[ch].thesis else np.nan for ch in choices]
+        ax.errorbar(x, y, yerr=e, marker="o", ms=3, lw=0.8, capsize=2, label=q)
+    ax.axhline(1, color="k", lw=0.6)
+    ax.set_xticks(x, choices, rotation=30, ha="right", fontsize=7)
+    ax.set_ylabel("measured / thesis")
+    ax.legend(fontsize=5, ncol=2)
+    return ax
+
+
 # ---- the study's output ----
 
 FITS = {"filling_height": fit_filling_height, "friction": fit_friction, "cohesion": fit_cohesion,
-        "rheology": fit_rheology}
+        "rheology": fit_rheology, "attribution": fit_attribution}
 PANELS = {
     "filling_height": (plot_surface_shift, plot_width_top, plot_width_profiles, plot_centre_profiles),
     "friction": (plot_friction, plot_strong_share, plot_force_pdfs, plot_width_profiles),
     "cohesion": (plot_band_against_bond, plot_force_pdfs, plot_force_against_pressure, plot_centre_profiles),
     "rheology": (plot_global_friction, plot_mu_pstar, plot_mu_fdev, plot_against_inertial_number),
+    "attribution": (plot_attribution, plot_width_profiles, plot_centre_profiles, plot_force_pdfs),
 }
 
 
@@ -682,12 +864,10 @@ def analyse(study, quiet=False):
     folder = study if isinstance(study, str) else study.output
     r = load(folder)
     consts = FITS[r.analysis](r)
-    with _files.written(os.path.join(folder, "fits.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["study", "quantity", "equation", "measured", "error", "thesis", "verdict", "note"])
-        for c in consts:
-            w.writerow([c.study, c.quantity, c.equation, f"{c.measured:.4g}", f"{c.error:.2g}", f"{c.thesis:.4g}",
-                        c.verdict, c.note])
+    verdicts.write_csv(os.path.join(folder, "fits.csv"), consts)
+    if r.analysis == "attribution":
+        with _files.written(os.path.join(folder, "attribution.md"), "w") as f:
+            f.write(f"# {r.name}: constant x choice\n\n" + attribution_matrix(r, consts) + "\n")
     fig, axes = plt.subplots(2, 2, figsize=(11, 8))
     for ax, fn in zip(axes.flat, PANELS[r.analysis]):
         try:
@@ -744,30 +924,29 @@ def report(r, consts, study_file=None):
             bad = list(csv.DictReader(f))
         for b in bad:
             lines.append(f"| {b['point']} (failed) | {b['swept']} |" + " |" * (len(keys) + 4))
-    lines += ["", "Fits (`fits.csv`; verdict: within twice the fit's standard error, which is statistical only, "
-              "or a trend):", "", "| quantity | equation | measured | thesis | verdict | note |", "|---|---|---|---|---|---|"]
-    for c in consts:
-        m = f"{c.measured:.4g}" + ("" if not np.isfinite(c.error) else f" +- {c.error:.2g}")
-        th = "" if not np.isfinite(c.thesis) else f"{c.thesis:.4g}"
-        lines.append(f"| {c.quantity} | {c.equation} | {m} | {th} | {c.verdict} | {c.note} |")
+    blocks = np.asarray(t.get("blocks", np.full(n, np.nan)), float)
+    if np.isfinite(blocks).any():
+        nb = f"{int(np.nanmin(blocks))}" + ("" if np.nanmin(blocks) == np.nanmax(blocks) else f"-{int(np.nanmax(blocks))}")
+        lines += ["", f"Errors: each point's averaging window split into {nb} "
+                  "consecutive blocks, each measured alone (`block_err` columns of `table.csv`: the standard error of "
+                  "the blocks' mean; `block_lag1`, their lag-1 autocorrelation, "
+                  + ", ".join(f"{x:.2f}" for x in t["block_lag1"]) + ")."]
+    lines += ["", "Fits (`fits.csv`; the verdicts by one rule, `mesocontact.verdicts`: within two standard errors; a "
+              "constrained fit, a bound or a trend says so):", "", verdicts.markdown(consts)]
+    if r.analysis == "attribution":
+        lines += ["", "Attribution (`attribution.md`): each constant at each choice, its verdict, its shift from the base "
+                  "in combined errors, and `->` where the choice brings a disagreeing constant into agreement:", "",
+                  attribution_matrix(r, consts)]
     lines += ["", "Files: `table.csv` (one row per point), `fits.csv`, `summary.png`; per point in `points/NN/`: "
               "`config.toml` (the point's resolved set-up: `build/mesocontact ringshear points/NN/config.toml` "
-              "runs it again), `measured.json`, `band.csv` (eq. 2.1 per height), `local.csv` (the band's cells), "
+              "runs it again), `measured.json`, `band.csv` (eq. 2.1 per height), `local.csv` (the band's cells; "
+              "`local_blocks.csv`: each block's), "
               "`force_pdf.csv`, `force_pressure.csv`, `profile.csv`, `fields.png`. The snapshots are not "
               "committed.", "", "![summary](summary.png)", ""]
     return "\n".join(lines)
 
 
 def markdown_table(folders):
-    """The fits of several study folders as one Markdown table (the README's results)."""
-    lines = ["| study | quantity | equation | measured | thesis | verdict |", "|---|---|---|---|---|---|"]
-    for folder in folders:
-        p = os.path.join(folder, "fits.csv")
-        if not os.path.exists(p):
-            continue
-        with open(p) as f:
-            for row in csv.DictReader(f):
-                m = row["measured"] + ("" if row["error"] in ("nan", "") else f" +- {row['error']}")
-                th = "" if row["thesis"] == "nan" else row["thesis"]
-                lines.append(f"| {row['study']} | {row['quantity']} | {row['equation']} | {m} | {th} | {row['verdict']} |")
-    return "\n".join(lines)
+    """The headline fits of several study folders as one Markdown table (the README's results;
+    `mesocontact.verdicts.results_table`)."""
+    return verdicts.results_table(folders)

@@ -1,0 +1,249 @@
+"""The verdict machinery (mesocontact.verdicts, the fits of mesocontact.study_analysis, the block
+errors of mesocontact.study): known constants recovered from synthetic tables with noise, errors
+that are as large as the scatter they claim, and "disagrees" where the data say so."""
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+from mesocontact import study, study_analysis as sa, verdicts
+from mesocontact.verdicts import Constant, verdict
+
+RS = 0.085  # the split radius of the synthetic cells [m]
+
+
+# ---- the one rule ----
+
+@pytest.mark.parametrize("args, expected", [
+    ((2.4, 0.1, 2.5), "agrees"),
+    ((2.2, 0.1, 2.5), "disagrees"),
+    ((2.69, 0.1, 2.5), "agrees"),
+    ((2.71, 0.1, 2.5), "disagrees"),
+    ((0.0002, 0.001, 0.0), "agrees"),       # a null test: an error above the value is the agreement
+    ((1.0, 3.0, 2.5), "not constrained (error above the value)"),
+    ((math.nan, 0.1, 2.5), "not measured"),
+    ((2.5, math.nan, 2.5), "no error estimate"),
+    ((0.17, 0.01, 0.3, "upper"), "agrees"),
+    ((0.35, 0.01, 0.3, "upper"), "disagrees"),
+    ((0.88, 0.02, 0.9, "lower"), "agrees"),
+    ((0.80, 0.02, 0.9, "lower"), "disagrees"),
+    ((39.0, 1.0, 40.4, "constrained"), "agrees (constrained fit)"),
+    ((30.0, 1.0, 40.4, "constrained"), "disagrees (constrained fit)"),
+    ((-0.002, 0.0008, -1, "trend"), "agrees in trend"),
+    ((-0.001, 0.0008, -1, "trend"), "not resolved (within 2 errors of 0)"),
+    ((0.003, 0.0008, -1, "trend"), "disagrees in trend"),
+    ((0.138, math.nan, 1, "trend"), "no error estimate"),
+    ((-0.9, math.nan, -1, "rank"), "agrees in trend"),
+    ((-0.3, math.nan, -1, "rank"), "disagrees in trend"),
+    ((0.7, math.nan, -1, "rank"), "disagrees in trend"),
+])
+def test_the_one_rule(args, expected):
+    assert verdict(*args) == expected
+
+
+def test_the_rule_refuses_what_it_cannot_judge():
+    with pytest.raises(ValueError, match="verdict kind must be one of"):
+        verdict(1.0, 0.1, 1.0, "roughly")
+    with pytest.raises(ValueError, match=r"thesis value is its sign, \+1 or -1, got 0.3"):
+        verdict(0.5, 0.1, 0.3, "trend")
+    with pytest.raises(ValueError, match="Constant kind must be one of"):
+        Constant("s", "q", "eq", 1.0, 0.1, 1.0, "vague")
+
+
+def test_a_verdict_is_never_stored_only_computed(tmp_path):
+    # fits.csv's verdict column is what the rule says of its numbers; reading recomputes it
+    c = [Constant("s", "x", "eq. 1", 2.4, 0.1, 2.5, "fit", "n", True, "blocks"),
+         Constant("s", "c", "eq. 2", 30.0, 1.0, 40.4, "constrained", "held", True, "fit")]
+    p = str(tmp_path / "fits.csv")
+    verdicts.write_csv(p, c)
+    back = verdicts.read_csv(p)
+    assert [b.verdict for b in back] == ["agrees", "disagrees (constrained fit)"]
+    assert [b.headline for b in back] == [True, True] and back[0].error_source == "blocks"
+    table = verdicts.markdown(back)
+    assert "| x | eq. 1 | 2.5 | 2.4 +- 0.1 (blocks) | fit | agrees | n |" in table
+    assert "constrained | disagrees (constrained fit)" in table
+
+
+def test_the_readme_block_is_the_table_of_the_fits(tmp_path):
+    d = tmp_path / "st"
+    d.mkdir()
+    verdicts.write_csv(str(d / "fits.csv"), [Constant("st", "x", "eq. 1", 2.4, 0.1, 2.5, headline=True),
+                                             Constant("st", "y", "eq. 2", 1.0, 0.1, 2.0)])
+    readme = tmp_path / "README.md"
+    readme.write_text(f"intro\n{verdicts.BEGIN}\nold rows\n{verdicts.END}\nrest\n")
+    assert verdicts.update_readme(str(readme), [str(d)])
+    text = readme.read_text()
+    assert "old rows" not in text and "| st | x | eq. 1 |" in text and "| st | y |" not in text  # headline rows only
+    assert text.startswith("intro\n") and text.endswith(f"{verdicts.END}\nrest\n")
+    assert not verdicts.update_readme(str(readme), [str(d)])  # unchanged the second time
+    (tmp_path / "bare.md").write_text("no block\n")
+    with pytest.raises(ValueError, match="has no results block"):
+        verdicts.update_readme(str(tmp_path / "bare.md"), [str(d)])
+
+
+# ---- combine and the block errors ----
+
+def test_combine_weights_and_scales_by_the_scatter():
+    m, e, n = verdicts.combine([1.0, 3.0], [1.0, 1.0])
+    # chi^2 = 2 on one degree of freedom: the error 1/sqrt(2) scaled by sqrt(2)
+    assert (m, n) == (2.0, 2) and e == pytest.approx(1.0)
+    m, e, n = verdicts.combine([1.0, 1.1, np.nan], [0.1, 0.2, 0.1])
+    assert n == 2 and m == pytest.approx((1.0 / 0.01 + 1.1 / 0.04) / (1 / 0.01 + 1 / 0.04))
+    assert e == pytest.approx(1 / math.sqrt(1 / 0.01 + 1 / 0.04))  # consistent: not scaled
+    with pytest.raises(ValueError, match="differ in shape"):
+        verdicts.combine([1.0, 2.0], [0.1])
+
+
+def test_block_errors_are_the_spread_of_independent_blocks():
+    rng = np.random.default_rng(1)
+    v = rng.normal(0.0, 1.0, size=(6, 400))  # 6 independent blocks of 400 quantities
+    err, lag1 = study.block_errors(v)
+    assert err == pytest.approx(np.std(v, axis=0, ddof=1) / math.sqrt(6))
+    assert abs(lag1 + 1 / 6) < 0.05  # independent blocks: only the estimator's bias -1/n
+    walk = np.cumsum(rng.normal(size=(6, 400)), axis=0)  # a drifting series: correlated blocks
+    assert study.block_errors(walk)[1] > 0.2  # far from the independent -1/6 (the pooled estimate: +- 0.02)
+    assert np.isnan(study.block_errors(np.array([[1.0], [2.0]]))[0][0])  # fewer than 3 blocks: no error
+    assert [study.block_count(n) for n in (5, 6, 12, 20, 40)] == [0, 3, 3, 5, 6]
+    with pytest.raises(ValueError, match="2-d array"):
+        study.block_errors([1.0, 2.0, 3.0])
+
+
+# ---- the fits on synthetic studies ----
+
+def synthetic(tmp_path, analysis, table, local=None, local_blocks=None, swept=None):
+    """A study folder of ``len(table['point'])`` points with the given table columns."""
+    n = len(table["point"])
+    pts = []
+    for k in range(n):
+        d = tmp_path / "points" / f"{k:02d}"
+        d.mkdir(parents=True, exist_ok=True)
+        (d / "setup.json").write_text(json.dumps({"geometry": {"split_radius": RS}}))
+        for name, cells in (("local", local), ("local_blocks", local_blocks)):
+            if cells is not None:
+                c = cells(k)
+                keys = list(c)
+                np.savetxt(d / f"{name}.csv", np.column_stack([c[x] for x in keys]), delimiter=",",
+                           header=",".join(keys), comments="")
+        pts.append(str(d))
+    t = {k: np.asarray(v, float) for k, v in table.items()}
+    for key, v in (swept or {}).items():
+        t[f"swept:{key}"] = np.asarray(v, float)
+    return sa.StudyResults(name="synthetic", analysis=analysis, why="", table=t, folder=str(tmp_path), points=pts)
+
+
+def ch2_table(rng, alpha, sigma=2e-4, heights=(0.018, 0.027, 0.036, 0.045, 0.053, 0.061)):
+    H = np.asarray(heights)
+    shift = RS * (H / RS) ** alpha  # eq. 2.2 at c = R_s^(-3/2) when alpha = 5/2
+    n = H.size
+    e = np.full(n, sigma)
+    gamma = 0.5 + rng.normal(0, 0.03, n)
+    beta = 2.5 + rng.normal(0, 0.1, n)
+    wt = 0.3 * H + 0.002 + rng.normal(0, 3e-4, n)
+    return {"point": np.arange(n), "surface_height": H, "centre_top": RS - shift + rng.normal(0, sigma, n),
+            "centre_top_block_err": e, "width_top": wt, "width_top_block_err": np.full(n, 3e-4),
+            "gamma": gamma, "gamma_err": np.full(n, 0.005), "gamma_block_err": np.full(n, 0.03),
+            "beta_centre": beta, "beta_centre_err": np.full(n, 0.02), "beta_centre_block_err": np.full(n, 0.1),
+            "w_top": wt, "w_top_block_err": np.full(n, 3e-4)}
+
+
+def rows(consts):
+    return {c.quantity: c for c in consts}
+
+
+def test_the_filling_height_fit_recovers_eq_2_2_and_its_errors_are_honest(tmp_path):
+    rng = np.random.default_rng(7)
+    pulls = []
+    for trial in range(200):
+        r = synthetic(tmp_path, "filling_height", ch2_table(rng, 2.5))
+        c = rows(sa.fit_filling_height(r))
+        ex = c["surface_exponent (H = 18-61 mm)"]
+        pulls.append((ex.measured - 2.5) / ex.error)
+        assert ex.error_source == "blocks" and ex.headline
+    pulls = np.asarray(pulls)
+    # the exponent's error is what its scatter over 200 noisy tables is (within the statistics of 200)
+    assert abs(np.mean(pulls)) < 0.25 and 0.8 < np.std(pulls) < 1.25
+    assert np.mean(np.abs(pulls) <= 2) > 0.9  # "agrees" for about 95% of tables of the true law
+    c = rows(sa.fit_filling_height(synthetic(tmp_path, "filling_height", ch2_table(rng, 2.5))))
+    assert c["surface law amplitude c at alpha = 5/2 [m^-1.5]"].kind == "constrained"
+    assert c["surface law amplitude c at alpha = 5/2 [m^-1.5]"].thesis == pytest.approx(RS ** -1.5)
+    assert c["width_exponent_gamma"].kind == "mean" and abs(c["width_exponent_gamma"].measured - 0.5) < 0.06
+    assert c["w_top_at_H_0.0365"].measured == pytest.approx(0.3 * 0.0365 + 0.002, abs=1e-3)
+    # the former range is fitted on its own, beside the whole range
+    assert "surface_exponent (H = 18-36 mm)" in c
+
+
+def test_the_filling_height_fit_says_disagrees_for_another_law(tmp_path):
+    rng = np.random.default_rng(8)
+    c = rows(sa.fit_filling_height(synthetic(tmp_path, "filling_height", ch2_table(rng, 1.35))))
+    ex = c["surface_exponent (H = 18-61 mm)"]
+    assert ex.measured == pytest.approx(1.35, abs=0.1) and ex.verdict == "disagrees"
+    # the amplitude with the exponent held at 5/2 cannot rescue it
+    assert c["surface law amplitude c at alpha = 5/2 [m^-1.5]"].verdict == "disagrees (constrained fit)"
+
+
+def test_the_friction_fit_recovers_the_saturation_scale(tmp_path):
+    rng = np.random.default_rng(9)
+    mp = np.array([0.0, 0.01, 0.03, 0.1, 0.3, 0.6, 1.0])
+    n = mp.size
+    for mc_true, expected in ((0.15, "agrees"), (0.8, "disagrees")):
+        mu = 0.42 - (0.42 - 0.14) * np.exp(-mp / mc_true) + rng.normal(0, 0.003, n)
+        t = {"point": np.arange(n), "mu_global": mu, "mu_global_block_err": np.full(n, 0.003),
+             "F_v_band": 1.3 - 0.2 * mp, "F_dev_band": 0.1 + 0.05 * mp, "strong_share_deviatoric": np.full(n, 0.92),
+             "strong_share_deviatoric_block_err": np.full(n, 0.02)}
+        c = rows(sa.fit_friction(synthetic(tmp_path, "friction", t, swept={"law.mu": mp})))
+        m = c["friction saturation scale m_c"]
+        assert abs(m.measured - mc_true) < 3 * m.error + 1e-9 and m.verdict == expected
+        assert c["mu at mu_p = 0"].verdict == "agrees in trend"
+        assert c["F_v against mu_p (rank correlation)"].verdict == "agrees in trend"
+        assert c["F_dev against mu_p (rank correlation)"].verdict == "agrees in trend"
+        assert c["strong share of the deviatoric stress"].verdict == "agrees"
+
+
+def test_the_cohesion_fit_tells_independence_from_a_trend(tmp_path):
+    rng = np.random.default_rng(10)
+    bo = np.array([0.0, 0.2, 0.4, 0.8, 1.5, 3.0])
+    n = bo.size
+    for slope, expected in ((0.0, "agrees"), (-0.004, "disagrees")):
+        rc = 0.08 + slope * np.minimum(bo, 1) - 0.004 * (bo > 1) + rng.normal(0, 2e-4, n)
+        t = {"point": np.arange(n), "bond_number": bo, "centre_top": rc, "centre_top_block_err": np.full(n, 2e-4),
+             "width_top": 0.011 + 0.003 * (bo > 1), "width_top_block_err": np.full(n, 2e-4),
+             "tail_f0": 1.44 + rng.normal(0, 0.05, n), "tail_f0_block_err": np.full(n, 0.05),
+             "tail_alpha": 1.6 + rng.normal(0, 0.05, n), "tail_alpha_block_err": np.full(n, 0.05),
+             "mean_force_band": np.full(n, 1e-3), "mean_force_band_block_err": np.full(n, 1e-5),
+             "mean_force_eq_5_7": np.full(n, 1e-3), "mean_force_eq_5_7_block_err": np.full(n, 1e-5),
+             "beta_centre": np.full(n, 2.5), "beta_centre_err": np.full(n, 0.1), "gamma": np.full(n, 0.5),
+             "gamma_err": np.full(n, 0.02), "w_top": np.full(n, 0.012), "w_top_err": np.full(n, 1e-4)}
+        c = rows(sa.fit_cohesion(synthetic(tmp_path, "cohesion", t)))
+        assert c["d R_c(top)/d Bo over Bo < 1 [m]"].verdict == expected
+        assert c["R_c(top), Bo > 1 minus Bo < 1 [m]"].verdict == "agrees in trend"
+        assert c["W(top), Bo > 1 minus Bo < 1 [m]"].verdict == "agrees in trend"
+        assert c["tail_f0"].verdict == "agrees" and c["tail_alpha"].verdict == "agrees"
+        assert c["<f> / eq. 5.7"].measured == pytest.approx(1.0) and c["<f> / eq. 5.7"].verdict == "agrees"
+
+
+def test_the_rheology_fit_recovers_eq_6_12_and_6_15_with_block_errors(tmp_path):
+    rng = np.random.default_rng(11)
+
+    def cells(k, block=None, n=300):
+        ps = 10 ** rng.uniform(-4, -1.2, n)
+        c = {"r": np.zeros(n), "z": np.zeros(n), "mu": 0.172 - (ps / 10.08) ** 0.54 + rng.normal(0, 0.004, n),
+             "p_star": ps, "inertial_number": np.full(n, 1e-3), "nu": 0.642 + ps / 0.48 + rng.normal(0, 1e-3, n),
+             "F_v": np.full(n, 1.3), "F_dev": 0.1 + rng.normal(0, 0.01, n), "pressure": np.ones(n),
+             "shear_rate": np.ones(n)}
+        if block is not None:
+            c = {"block": np.repeat(np.arange(5), n // 5), **c}
+        return c
+
+    n = 5
+    t = {"point": np.arange(n), "kappa": np.array([1e-4, 3e-4, 1e-3, 3e-3, 1e-2]),
+         "mu_global": np.array([0.17, 0.165, 0.155, 0.14, 0.12]), "mu_global_block_err": np.full(n, 0.003)}
+    r = synthetic(tmp_path, "rheology", t, local=cells, local_blocks=lambda k: cells(k, block=True),
+                  swept={"geometry.rotation_rate": np.full(n, 0.314)})
+    c = rows(sa.fit_rheology(r))
+    for key, true in (("mu0", 0.172), ("beta1", 0.54), ("nu_c", 0.642), ("a_star", 0.48)):
+        assert c[key].error_source == "blocks"
+        assert abs(c[key].measured - true) < 3 * c[key].error, (key, c[key])
+        assert c[key].verdict == "agrees"
+    assert c["mu_global against kappa (rank correlation)"].verdict == "agrees in trend"

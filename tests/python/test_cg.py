@@ -318,6 +318,16 @@ def test_local_bond_numbers_of_a_known_network():
     assert np.all(bo.analytical > 0)
     # without a law only the simulation's
     assert cg.contact_network([snap], ds, shear_rate_threshold=0.5).local_bond_number.analytical is None
+    # the signs in the same bins (figs. 5.9, 5.10): every contact pushes or pulls; the one pull of each half
+    # is that half's mean attractive force, its bins' repulsive mean the half's
+    p, pos, neg, fpos, fneg = net.sign_against_pressure
+    np.testing.assert_array_equal(p, bo.pressure)
+    np.testing.assert_allclose(fpos + fneg, 1.0, rtol=1e-12)
+    for half, pull, sel in ((lo, 0.2, zc < 0.005), (hi, 0.9, zc > 0.005)):
+        assert np.nanmin(neg[half]) == pytest.approx(-pull, rel=1e-12) and np.sum(np.isfinite(neg[half])) == 1
+        assert np.mean(pos[half]) == pytest.approx(fn[sel & (fn > 0)].mean(), rel=0.02)
+        assert np.sum(fneg[half] * (n // 2) / half.sum()) == pytest.approx(1.0, rel=1e-12)  # one pull per half
+    assert set(net.tangential_by_direction) == {"compressive", "tensile", "neutral"}
 
 
 def test_mesh_and_direct_methods_agree_on_a_run(ci_run):

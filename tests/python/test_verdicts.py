@@ -247,3 +247,19 @@ def test_the_rheology_fit_recovers_eq_6_12_and_6_15_with_block_errors(tmp_path):
         assert abs(c[key].measured - true) < 3 * c[key].error, (key, c[key])
         assert c[key].verdict == "agrees"
     assert c["mu_global against kappa (rank correlation)"].verdict == "agrees in trend"
+
+
+def test_the_project_readme_shows_the_studies_fits_by_the_one_rule():
+    # one source of verdicts: the README's results table is what the committed fits.csv say, by the rule
+    root = os.path.join(os.path.dirname(__file__), "..", "..")
+    files = sorted(f for f in os.listdir(os.path.join(root, "studies")) if f.startswith("ch") and f.endswith(".toml"))
+    folders = [study.Study(os.path.join(root, "studies", f)).output for f in files]
+    with open(os.path.join(root, "README.md")) as f:
+        readme = f.read()
+    assert verdicts.results_table(folders) in readme
+    for folder in folders:  # and every fits.csv verdict is the rule's (read_csv recomputes them)
+        import csv
+
+        with open(os.path.join(folder, "fits.csv")) as f:
+            stored = [row["verdict"] for row in csv.DictReader(f)]
+        assert stored == [c.verdict for c in verdicts.read_csv(os.path.join(folder, "fits.csv"))]

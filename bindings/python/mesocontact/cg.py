@@ -894,6 +894,12 @@ class ContactNetwork:
         and eq. 5.7 [N] per bin (fig. 5.8).
     local_bond_number : LocalBondNumber or None
         The local Bond numbers of those pressure bins (sec. 5.2, appendix 5.A).
+    tangential_by_direction : dict
+        As ``pdf_by_direction`` for f_t/<f_t> (figs. 4.10, 4.12).
+    sign_against_pressure : (p, mean_positive, mean_negative, fraction_positive, fraction_negative)
+        In the same pressure bins: the mean repulsive (f_n > 0) and attractive (f_n < 0) normal
+        force [N] and the fractions of the contacts that are so (figs. 5.9, 5.10); NaN where a bin
+        has none of a sign.
     """
     mean_normal_force: float
     pdf_normal: tuple
@@ -907,6 +913,8 @@ class ContactNetwork:
     mean_force_eq_5_7: float = float("nan")
     force_against_pressure: tuple = ()
     local_bond_number: object = None
+    tangential_by_direction: dict = field(default_factory=dict)
+    sign_against_pressure: tuple = ()
 
     def __repr__(self):
         return (f"ContactNetwork({self.counts.get('all', 0)} contacts, <f_n> = {self.mean_normal_force:.4g} N "
@@ -1070,6 +1078,15 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
     order = np.argsort(pc[ok57])
     groups = np.array_split(order, min(8, max(1, ok57.sum() // 50)))
     fvp = tuple(np.array([v[ok57][g].mean() for g in groups]) for v in (pc, fn, f57))
+
+    def signed(g, sign):
+        x = fn[ok57][g]
+        x = x[x * sign > 0]
+        return (float(x.mean()) if x.size else float("nan")), x.size / max(1, len(g))
+
+    pos, neg = [signed(g, 1) for g in groups], [signed(g, -1) for g in groups]
+    sign_p = (fvp[0], np.array([m for m, _ in pos]), np.array([m for m, _ in neg]), np.array([q for _, q in pos]),
+              np.array([q for _, q in neg]))
     # local Bond numbers per pressure bin: realised largest attraction, and the law's (5.9-5.11)
     fa_sim = np.array([max(0.0, float(-fn[ok57][g].min())) if len(g) else float("nan") for g in groups])
     fa_law = bo_a = None
@@ -1105,7 +1122,9 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
                 "tensile": int((k == 1).sum()), "neutral": int((k == 2).sum())},
         tail_fit=tail, bond_number=(f_max / mf) if f_max else float("nan"),
         mean_force_eq_5_7=float(f57[ok57].mean()) if ok57.any() else float("nan"), force_against_pressure=fvp,
-        local_bond_number=local_bo)
+        local_bond_number=local_bo, sign_against_pressure=sign_p,
+        tangential_by_direction={nm: pdf(ft[k == i] / mt if mt > 0 else ft[k == i])
+                                 for i, nm in enumerate(("compressive", "tensile", "neutral"))})
 
 
 # ---- output: plots, CSV, VTK ----

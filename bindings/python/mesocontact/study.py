@@ -516,14 +516,19 @@ def measure(run, setup):
                  tail_alpha_err=t.alpha_err if t else nan)
         pd = net.pdf_by_direction
         with _files.written(os.path.join(run, "force_pdf.csv"), "w") as f:
+            td = net.tangential_by_direction
             np.savetxt(f, np.c_[net.pdf_normal[0], net.pdf_normal[1], net.pdf_tangential[1], pd["compressive"][1],
-                                pd["tensile"][1], pd["neutral"][1]], delimiter=",",
-                       header="f_over_mean,pdf_normal,pdf_tangential,pdf_compressive,pdf_tensile,pdf_neutral",
+                                pd["tensile"][1], pd["neutral"][1], td["compressive"][1], td["tensile"][1],
+                                td["neutral"][1]], delimiter=",",
+                       header="f_over_mean,pdf_normal,pdf_tangential,pdf_compressive,pdf_tensile,pdf_neutral,"
+                              "pdf_tangential_compressive,pdf_tangential_tensile,pdf_tangential_neutral",
                        comments="", fmt="%.6g")
         lb = net.local_bond_number
+        sp = net.sign_against_pressure
         cols = [net.force_against_pressure[0], net.force_against_pressure[1], net.force_against_pressure[2],
-                lb.max_attraction, lb.simulation]
-        header = "pressure,mean_force,mean_force_eq_5_7,max_attraction,bond_local_simulation"
+                lb.max_attraction, lb.simulation, sp[1], sp[2], sp[3], sp[4]]
+        header = ("pressure,mean_force,mean_force_eq_5_7,max_attraction,bond_local_simulation,mean_positive,mean_negative,"
+                  "fraction_positive,fraction_negative")
         if lb.analytical is not None:
             cols += [lb.max_attraction_law, lb.analytical]
             header += ",max_attraction_law,bond_local_analytical"

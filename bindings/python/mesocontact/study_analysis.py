@@ -460,6 +460,7 @@ def fit_cohesion(r):
             out.append(Constant(r.name, f"{name}: Bo = {bo[k1]:.2f} over Bo = 0", "Table 5.1: Bo = 2.85 over Bo = 0",
                                 float(ratio), float(err), thesis, "ratio", f"{t[col][k1]:.4g} against {t[col][k0]:.4g}",
                                 True, src))
+    out += _cohesive_half(r)
     for k in range(len(bo)):
         for key, col in (("centre_exponent_beta", "beta_centre"), ("width_exponent_gamma", "gamma")):
             e, src = point_errors(t, col)
@@ -486,17 +487,36 @@ def plot_band_against_bond(r, ax=None):
     return ax
 
 
-def plot_force_pdfs(r, ax=None):
-    """P(f/<f>) of the band's contacts for each point (log), with eq. 5.8 at the thesis's f0, alpha."""
+def plot_force_pdfs(r, ax=None, column="pdf_normal"):
+    """P(f/<f>) of the band's contacts for each point (log), with eq. 5.8 at the thesis's f0, alpha.
+    ``column``: a force_pdf.csv column, "pdf_normal" (fig. 4.6), "pdf_tangential" (4.9), or one
+    direction's, e.g. "pdf_compressive", "pdf_tangential_tensile" (figs. 4.7-4.12, 5.17-5.18)."""
     ax = _ax(ax)
     for k in range(len(r.points)):
         p = r.point_csv(k, "force_pdf")
-        if p:
-            ok = p["pdf_normal"] > 0
-            ax.semilogy(p["f_over_mean"][ok], p["pdf_normal"][ok], ".-", ms=3, label=_label(r, k))
+        if p and column in p:
+            ok = p[column] > 0
+            ax.semilogy(p["f_over_mean"][ok], p[column][ok], ".-", ms=3, label=_label(r, k))
     f = np.linspace(1, 6, 50)
     ax.semilogy(f, 1.2 * np.exp(-(f / 1.44) ** 1.6), "k--", label="eq. 5.8, f0 = 1.44, alpha = 1.6 (shape)")
-    ax.set_xlabel("f / <f>"), ax.set_ylabel("P(f / <f>), normal forces in the band")
+    what = column[4:].replace("_", ", ")
+    ax.set_xlabel("f / <f>"), ax.set_ylabel(f"P(f / <f>), {what} forces in the band")
+    ax.legend(fontsize=6)
+    return ax
+
+
+def plot_force_signs(r, ax=None):
+    """The mean repulsive (f > 0, filled) and attractive (f < 0, open) normal force in the band
+    against p for each point (fig. 5.9; force_pressure.csv)."""
+    ax = _ax(ax)
+    for k in range(len(r.points)):
+        p = r.point_csv(k, "force_pressure")
+        if p and "mean_positive" in p:
+            (line,) = ax.plot(p["pressure"], p["mean_positive"] * 1e3, "o-", ms=3, lw=0.8, label=_label(r, k))
+            if np.isfinite(p["mean_negative"]).any():
+                ax.plot(p["pressure"], p["mean_negative"] * 1e3, "o--", ms=3, lw=0.8, mfc="none", color=line.get_color())
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_xlabel("p [Pa]"), ax.set_ylabel("mean f > 0 (filled), f < 0 (open) [mN]")
     ax.legend(fontsize=6)
     return ax
 
@@ -511,6 +531,86 @@ def plot_force_against_pressure(r, ax=None):
             ax.plot(p["pressure"], p["mean_force_eq_5_7"] * 1e3, "k-", lw=0.6,
                     label="eq. 5.7 at each point's C, nu" if k == 0 else None)
     ax.set_xlabel("p [Pa]"), ax.set_ylabel("<f> [mN]")
+    ax.legend(fontsize=6)
+    return ax
+
+
+def _field_at(c, field, p_c):
+    """A band field ("tau": mu p, or a local.csv column) of cells, from a straight line against p
+    through them, at the pressure p_c [Pa]; NaN with fewer than 5 cells."""
+    p = c["pressure"]
+    y = c["mu"] * p if field == "tau" else c[field]
+    ok = np.isfinite(p) & np.isfinite(y)
+    if ok.sum() < 5 or np.ptp(p[ok]) == 0:
+        return float("nan")
+    b, a = np.polyfit(p[ok], y[ok], 1)
+    return float(a + b * p_c)
+
+
+def _cohesive_half(r):
+    """Sec. 4.3.4 (figs. 4.13-4.15) on the cohesion study's band cells: the shear stress's
+    intercept tau0 (tau = tau0 + mu p through the cells) rises with cohesion; F_v at the common
+    pressure (the median of all cells) does not change with it (the curves collapse); F_dev there
+    falls. Each as the weighted slope against Bo (eq. 5.3), errors from the points' blocks."""
+    t = r.table
+    bo = t["bond_number"]
+    cells = local_cells(r)
+    if not cells or "pressure" not in cells:
+        return []
+    p_c = float(np.nanmedian(cells["pressure"]))
+    out = []
+    for field, at, sign, what in (("tau", 0.0, 1.0, "tau0 (tau = tau0 + mu p) rises with cohesion"),
+                                  ("F_v", p_c, 0.0, "F_v against p collapses: independent of cohesion"),
+                                  ("F_dev", p_c, -1.0, "F_dev against p falls with cohesion")):
+        vals, errs = [], []
+        for k in range(len(r.points)):
+            c = r.point_csv(k, "local")
+            vals.append(_field_at(c, field, at) if c else float("nan"))
+            b = r.point_csv(k, "local_blocks")
+            per = [_field_at({q: v[b["block"] == j] for q, v in b.items()}, field, at) for j in np.unique(b["block"])] if b \
+                else []
+            per = [x for x in per if np.isfinite(x)]
+            errs.append(float(np.std(per, ddof=1) / math.sqrt(len(per))) if len(per) >= 3 else float("nan"))
+        v, e = np.asarray(vals), np.asarray(errs)
+        ok = np.isfinite(v) & np.isfinite(e) & (e > 0) & np.isfinite(bo)
+        if ok.sum() < 3 or np.ptp(bo[ok]) == 0:
+            continue
+        (slope, icpt), cov = np.polyfit(bo[ok], v[ok], 1, w=1 / e[ok], cov="unscaled")
+        chi2 = float(np.sum(((v[ok] - slope * bo[ok] - icpt) / e[ok]) ** 2))
+        err = math.sqrt(cov[0, 0] * max(1.0, chi2 / max(1, ok.sum() - 2)))
+        where = "at p = 0" if field == "tau" else f"at p = {p_c:.3g} Pa"
+        unit = " [Pa]" if field == "tau" else ""
+        order = np.argsort(bo[ok])
+        per = ", ".join(f"{v[ok][j]:.3g}" for j in order)
+        if sign == 0:  # a null test: the weighted slope against Bo
+            out.append(Constant(r.name, f"d {field}/d Bo {where}{unit}", f"sec. 4.3.4: {what}", slope, err, 0.0, "fit",
+                                f"weighted line over {ok.sum()} points; by rising Bo: {per}", True, "blocks"))
+        else:  # a direction: the rank correlation with Bo (the rise need not be linear)
+            out.append(Constant(r.name, f"{field} {where}{unit} against Bo (rank correlation)", f"sec. 4.3.4: {what}",
+                                _spearman(bo[ok], v[ok]), float("nan"), sign, "rank",
+                                f"{ok.sum()} points, by rising Bo: {per}; weighted slope {slope:.3g} +- {err:.2g}", True,
+                                "none"))
+    return out
+
+
+def plot_cohesive_half(r, ax=None, field="tau"):
+    """tau = mu p, F_v or F_dev against p in the band, one line per point (figs. 4.13-4.15): the
+    band cells' medians in pressure bins."""
+    ax = _ax(ax)
+    cells = local_cells(r)
+    if not cells:
+        return ax
+    edges = np.quantile(cells["pressure"][np.isfinite(cells["pressure"])], np.linspace(0, 1, 11))
+    for k in range(len(r.points)):
+        c = r.point_csv(k, "local")
+        if not c:
+            continue
+        y = c["mu"] * c["pressure"] if field == "tau" else c[field]
+        idx = np.digitize(c["pressure"], edges[1:-1])
+        xm = [np.nanmedian(c["pressure"][idx == b]) for b in range(10) if np.any(idx == b)]
+        ym = [np.nanmedian(y[idx == b]) for b in range(10) if np.any(idx == b)]
+        ax.plot(xm, ym, "o-", ms=3, lw=0.8, label=_label(r, k))
+    ax.set_xlabel("p [Pa]"), ax.set_ylabel({"tau": "tau [Pa]"}.get(field, field))
     ax.legend(fontsize=6)
     return ax
 
@@ -847,8 +947,12 @@ FITS = {"filling_height": fit_filling_height, "friction": fit_friction, "cohesio
         "rheology": fit_rheology, "attribution": fit_attribution}
 PANELS = {
     "filling_height": (plot_surface_shift, plot_width_top, plot_width_profiles, plot_centre_profiles),
-    "friction": (plot_friction, plot_strong_share, plot_force_pdfs, plot_width_profiles),
-    "cohesion": (plot_band_against_bond, plot_force_pdfs, plot_force_against_pressure, plot_centre_profiles),
+    "friction": (plot_friction, plot_strong_share, plot_force_pdfs, plot_width_profiles,
+                 lambda r, ax=None: plot_force_pdfs(r, ax, "pdf_compressive"),
+                 lambda r, ax=None: plot_force_pdfs(r, ax, "pdf_tangential_compressive")),
+    "cohesion": (plot_band_against_bond, plot_force_pdfs, plot_force_against_pressure, plot_force_signs,
+                 plot_centre_profiles, plot_cohesive_half, lambda r, ax=None: plot_cohesive_half(r, ax, field="F_v"),
+                 lambda r, ax=None: plot_cohesive_half(r, ax, field="F_dev")),
     "rheology": (plot_global_friction, plot_mu_pstar, plot_mu_fdev, plot_against_inertial_number),
     "attribution": (plot_attribution, plot_width_profiles, plot_centre_profiles, plot_force_pdfs),
 }
@@ -868,8 +972,10 @@ def analyse(study, quiet=False):
     if r.analysis == "attribution":
         with _files.written(os.path.join(folder, "attribution.md"), "w") as f:
             f.write(f"# {r.name}: constant x choice\n\n" + attribution_matrix(r, consts) + "\n")
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
-    for ax, fn in zip(axes.flat, PANELS[r.analysis]):
+    panels = PANELS[r.analysis]
+    cols = max(2, math.ceil(len(panels) / 2))
+    fig, axes = plt.subplots(2, cols, figsize=(5.5 * cols, 8))
+    for ax, fn in zip(axes.flat, panels):
         try:
             fn(r, ax=ax)
         except Exception as e:  # noqa: BLE001  one failed panel should not lose the others

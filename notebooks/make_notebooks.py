@@ -406,7 +406,7 @@ for c in consts:
 BAND = [
     ("md", """# Velocity profiles and the shear band (thesis ch. 2)
 
-The split-bottom ring shear cell at four filling heights H (study `studies/ch2-filling-height.toml`,
+The split-bottom ring shear cell at six filling heights over the thesis's 18-61 mm (study `studies/ch2-filling-height.toml`,
 stored in `results/ch2-filling-height/`; rerun with `build/mesocontact study studies/ch2-filling-height.toml`).
 Each point's steady state is coarse-grained (Gaussian kernel of one mean diameter, cut off C2 at 3 w) and
 the scaled angular velocity omega(r) is fitted at each height with omega = A1 + A2 erf((r - R_c)/W) (eq. 2.1).
@@ -432,8 +432,10 @@ ax.axvline(r.split_radius * 1e3, color="r", lw=0.6); ax.set_xlabel("r [mm]"); ax
 plt.show()"""),
     ("md", """## Reading
 
-See `results/README.md` for the verdicts beside the thesis's constants and the reasons the scaled
-preset differs (a 15 deg wedge, Omega five times the thesis's, seconds instead of 50 s)."""),
+See the README's results table for the verdicts beside the thesis's constants (by one rule,
+`mesocontact.verdicts`, with block errors), and `results/attribution/` for what each scaled choice
+of the preset (a 15 deg wedge, Omega five times the thesis's, seconds instead of 50 s) measurably
+moves."""),
 ]
 
 FRICTION = [

@@ -24,6 +24,7 @@ RS = 0.085  # the split radius of the synthetic cells [m]
     ((0.0002, 0.001, 0.0), "agrees"),       # a null test: an error above the value is the agreement
     ((1.0, 3.0, 2.5), "not constrained (error above the value)"),
     ((math.nan, 0.1, 2.5), "not measured"),
+    ((0.9, 0.01, math.nan, "mean"), "no thesis value"),
     ((2.5, math.nan, 2.5), "no error estimate"),
     ((0.17, 0.01, 0.3, "upper"), "agrees"),
     ((0.35, 0.01, 0.3, "upper"), "disagrees"),
@@ -252,11 +253,12 @@ def test_the_rheology_fit_recovers_eq_6_12_and_6_15_with_block_errors(tmp_path):
 def test_the_project_readme_shows_the_studies_fits_by_the_one_rule():
     # one source of verdicts: the README's results table is what the committed fits.csv say, by the rule
     root = os.path.join(os.path.dirname(__file__), "..", "..")
-    files = sorted(f for f in os.listdir(os.path.join(root, "studies")) if f.startswith("ch") and f.endswith(".toml"))
-    folders = [study.Study(os.path.join(root, "studies", f)).output for f in files]
+    files = sorted(os.path.join(root, "studies", f) for f in os.listdir(os.path.join(root, "studies"))
+                   if f.endswith(".toml"))
+    folders, causes = study.results_sources(files)
     with open(os.path.join(root, "README.md")) as f:
         readme = f.read()
-    assert verdicts.results_table(folders) in readme
+    assert verdicts.results_table(folders, causes) in readme
     for folder in folders:  # and every fits.csv verdict is the rule's (read_csv recomputes them)
         import csv
 

@@ -573,9 +573,26 @@ def measure(run, setup):
     m["mean_force_layer"] = _layer_mean_force(snaps, d)
     m["bond_number"] = f_max / m["mean_force_layer"] if m["mean_force_layer"] > 0 else nan  # eq. 5.3
     m["mobile_particles"] = int(radii.size)
+    m["settle_kinetic_energy"] = _settled(run)
+    if m["settle_kinetic_energy"] > 1e-3:
+        notes.append(f"not at rest when the shearing started: kinetic energy per mobile particle "
+                     f"{m['settle_kinetic_energy']:.3g} <m> g <d>")
     _plot_point(ds, band, os.path.join(run, "fields.png"), setup.name)
     m["notes"] = "; ".join(notes)
     return m
+
+
+def _settled(run):
+    """The kinetic energy per mobile particle [<m> g <d>] when the run's shearing started, as its
+    run.log says it (NaN for a run that did not log it)."""
+    import re
+
+    try:
+        with open(os.path.join(run, "run.log")) as f:
+            found = re.findall(r"settled at t = \S+ s: kinetic energy per mobile particle (\S+) <m> g <d>", f.read())
+    except OSError:
+        return float("nan")
+    return float(found[-1]) if found else float("nan")
 
 
 def _plot_point(ds, band, path, title):
@@ -648,6 +665,17 @@ def fit_centre_profile(z, centre, H, split_radius, centre_err=None):
     return float(p[0]), float(math.sqrt(cov[0, 0]))
 
 
+def results_sources(study_files):
+    """What the project README's results table is made of (`mesocontact.verdicts.results_table`):
+    the output folders of the studies that are not of analysis "attribution", and the causes
+    (`study_analysis.attribution_causes`) from those that are."""
+    from .study_analysis import attribution_causes
+
+    studies = [Study(f) for f in study_files]
+    return ([s.output for s in studies if s.analysis != "attribution"],
+            attribution_causes([s.output for s in studies if s.analysis == "attribution"]))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="mesocontact study", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -664,13 +692,14 @@ def main(argv=None):
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     ap.add_argument("--results-table", metavar="README",
                     help="rewrite README's results table (between its marker lines) from the headline rows of the "
-                         "studies' fits.csv (mesocontact.verdicts), run nothing")
+                         "studies' fits.csv (mesocontact.verdicts), with what the attribution-type studies among them "
+                         "measured of each row; run nothing")
     a = ap.parse_args(argv)
     if a.results_table:
         from . import verdicts
 
-        folders = [Study(f).output for f in a.study]
-        changed = verdicts.update_readme(a.results_table, folders)
+        folders, causes = results_sources(a.study)
+        changed = verdicts.update_readme(a.results_table, folders, causes)
         print(f"{a.results_table}: the results table of {len(folders)} studies " + ("rewritten" if changed else "unchanged"))
         return 0
     if len(a.study) != 1:

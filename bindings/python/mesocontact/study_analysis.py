@@ -189,6 +189,13 @@ def fit_filling_height(r, former_range=0.040):
             out.append(constant(r.name, key, m, me, f"mean over {k} points of {what} fitted at each H (per H: {vals}; "
                                                     f"error scaled by the scatter)", kind="mean", headline=True,
                                 error_source=esrc))
+    # the one conversion between the two H's: the measured surface height over the nominal fill_height
+    if "swept:fill_height" in t:
+        q = H / r.swept("fill_height")
+        if np.isfinite(q).sum() >= 2:
+            out.append(Constant(r.name, "surface height / nominal fill_height", "the settled packing is denser than "
+                                "the nominal solid fraction", float(np.nanmean(q)), float(np.nanstd(q, ddof=1)), float("nan"),
+                                "mean", "per point: " + ", ".join(f"{x:.3f}" for x in q), False, "points"))
     # the point nearest Table 5.1's H = 0.0365 m, compared one to one
     if np.isfinite(H).any():
         k = int(np.nanargmin(np.abs(H - 0.0365)))
@@ -461,6 +468,7 @@ def fit_cohesion(r):
                                 float(ratio), float(err), thesis, "ratio", f"{t[col][k1]:.4g} against {t[col][k0]:.4g}",
                                 True, src))
     out += _cohesive_half(r)
+    out += _signed_forces(r, weak)
     for k in range(len(bo)):
         for key, col in (("centre_exponent_beta", "beta_centre"), ("width_exponent_gamma", "gamma")):
             e, src = point_errors(t, col)
@@ -591,6 +599,35 @@ def _cohesive_half(r):
                                 f"{ok.sum()} points, by rising Bo: {per}; weighted slope {slope:.3g} +- {err:.2g}", True,
                                 "none"))
     return out
+
+
+def _signed_forces(r, weak):
+    """Fig. 5.9: the mean repulsive force in the band grows linearly with p, independently of
+    cohesion below Bo = 1: each point's slope d<f+>/dp (a line through its pressure bins, the error
+    from their scatter), and the weighted slope of those against Bo over the points with Bo < 1 (a
+    null test)."""
+    bo = r.table["bond_number"]
+    slopes, errs = [], []
+    for k in range(len(r.points)):
+        p = r.point_csv(k, "force_pressure")
+        if not p or "mean_positive" not in p or np.sum(np.isfinite(p["mean_positive"])) < 4:
+            slopes.append(np.nan), errs.append(np.nan)
+            continue
+        ok = np.isfinite(p["mean_positive"]) & np.isfinite(p["pressure"])
+        (b, a), cov = np.polyfit(p["pressure"][ok], p["mean_positive"][ok], 1, cov=True)
+        slopes.append(b), errs.append(math.sqrt(cov[0, 0]))
+    v, e = np.asarray(slopes), np.asarray(errs)
+    ok = weak & np.isfinite(v) & np.isfinite(e) & (e > 0)
+    if ok.sum() < 3 or np.ptp(bo[ok]) == 0:
+        return []
+    (slope, icpt), cov = np.polyfit(bo[ok], v[ok], 1, w=1 / e[ok], cov="unscaled")
+    chi2 = float(np.sum(((v[ok] - slope * bo[ok] - icpt) / e[ok]) ** 2))
+    err = math.sqrt(cov[0, 0] * max(1.0, chi2 / max(1, ok.sum() - 2)))
+    mean = float(np.average(v[ok], weights=1 / e[ok] ** 2))
+    return [Constant(r.name, "d(d<f+>/dp)/d Bo over Bo < 1 [N/Pa]", "fig. 5.9: <f+> linear in p, independent of "
+                     "cohesion below Bo = 1", slope, err, 0.0, "fit",
+                     f"weighted line over {ok.sum()} points of their slopes d<f+>/dp (mean {mean:.3g} N/Pa); per point "
+                     "by rising Bo: " + ", ".join(f"{x:.3g}" for x in v[ok][np.argsort(bo[ok])]), True, "fit")]
 
 
 def plot_cohesive_half(r, ax=None, field="tau"):
@@ -941,6 +978,68 @@ def plot_attribution(r, ax=None):
     return ax
 
 
+# which per-point constant of an attribution study stands for a headline row of the results table
+ATTRIBUTED = (("w_top", "W_top [m]"), ("width_exponent_gamma", "width exponent gamma"),
+              ("centre_exponent_beta", "centre exponent beta"), ("surface law amplitude", "R_s - R_c at the surface [m]"),
+              ("surface_exponent", "R_s - R_c at the surface [m]"), ("tail_f0", "force PDF tail f0"),
+              ("tail_alpha", "force PDF tail alpha"), ("<f> / eq. 5.7", "<f> / eq. 5.7"),
+              ("strong share", "strong share of the deviatoric stress"), ("mu0", "mu in the band"),
+              ("beta1", "mu in the band"), ("p0_star", "mu in the band"), ("nu_c", "nu in the band"),
+              ("a_star", "nu in the band"), ("mu_iso", "mu in the band, against F_dev"),
+              ("b_mu_Fdev", "mu in the band, against F_dev"))
+
+
+def attribution_causes(folders):
+    """A function of a headline Constant giving what the attribution studies (``folders``: study
+    folders of analysis "attribution", with fits.csv) measured of its per-point constant
+    (`ATTRIBUTED`): the base point's value and verdict, each choice that moves it by more than two
+    combined errors (and whether it then agrees), the seed-to-seed spread; for a one-point study
+    (the thesis preset), its value. "not measured" where no attribution point stands for it."""
+    tables = []
+    for folder in folders:
+        p = os.path.join(folder, "fits.csv")
+        if not os.path.exists(p):
+            continue
+        by = {}
+        for c in verdicts.read_csv(p):
+            q, choice = c.quantity.rsplit(" [", 1)
+            by.setdefault(q, {})[choice[:-1]] = c
+        tables.append((os.path.basename(os.path.normpath(folder)), by))
+
+    def fmt(c):
+        return f"{c.measured:.3g} +- {c.error:.2g}" if np.isfinite(c.error) else f"{c.measured:.3g}"
+
+    def cause(c):
+        q = next((a for key, a in ATTRIBUTED if c.quantity.startswith(key)), None)
+        if q is None:
+            return "not measured"
+        parts = []
+        for name, by in tables:
+            row = by.get(q)
+            if not row or "base" not in row:
+                continue
+            base = row["base"]
+            if len(row) == 1:
+                parts.append(f"{name}: {fmt(base)} ({base.verdict})")
+                continue
+            moved = []
+            seeds = [x.measured for ch, x in row.items() if ch == "base" or ch.startswith("seed")]
+            for ch, x in row.items():
+                if ch == "base" or ch.startswith("seed"):
+                    continue
+                z = (x.measured - base.measured) / math.hypot(x.error, base.error)
+                if np.isfinite(z) and abs(z) > 2:
+                    moved.append(f"{ch}: {fmt(x)} ({z:+.1f} sigma{', ' + x.verdict if x.verdict != base.verdict else ''})")
+            text = f"{name} ({q}): base {fmt(base)} ({base.verdict}); " + ("; ".join(moved) if moved else
+                                                                           "no choice run moves it beyond 2 sigma")
+            if len(seeds) >= 2:
+                text += f"; seed spread {np.std(seeds, ddof=1):.2g}"
+            parts.append(text + f" ({len(row)} points)")
+        return "; ".join(parts) or "not measured"
+
+    return cause
+
+
 # ---- the study's output ----
 
 FITS = {"filling_height": fit_filling_height, "friction": fit_friction, "cohesion": fit_cohesion,
@@ -1013,14 +1112,16 @@ def report(r, consts, study_file=None):
     cores = sorted({int(c) for c in np.asarray(t.get("cores", []), float) if np.isfinite(c)})
     lines += [f"{n} points, {wall / 60:.0f} min of wall time in all (summed over the points' runs"
               + (f"; the machine had {', '.join(map(str, cores))} cores" if cores else "") + ").", "",
-              "| point | " + " | ".join(k[6:] for k in keys) + " | particles | steady (band stopped moving) from [s] | "
-              "averaged [s] | threads | wall [s] |",
-              "|---" * (len(keys) + 6) + "|"]
+              "| point | " + " | ".join(k[6:] for k in keys) + " | particles | settled (E_kin per particle at the "
+              "shear start [<m> g <d>]) | steady (band stopped moving) from [s] | averaged [s] | threads | wall [s] |",
+              "|---" * (len(keys) + 7) + "|"]
     for k in range(n):
         vals = " | ".join(f"{t[c][k]:g}" for c in keys)
         th = np.asarray(t.get("threads", np.full(n, np.nan)), float)[k]
         threads = f"{th:.0f}" if np.isfinite(th) else "not recorded"
-        lines.append(f"| {int(t['point'][k])} | {vals} | {t['mobile_particles'][k]:.0f} | "
+        ek = np.asarray(t.get("settle_kinetic_energy", np.full(n, np.nan)), float)[k]
+        settled = "not logged" if not np.isfinite(ek) else f"{ek:.2g}" + (" (not at rest)" if ek > 1e-3 else "")
+        lines.append(f"| {int(t['point'][k])} | {vals} | {t['mobile_particles'][k]:.0f} | {settled} | "
                      f"{('%.2f' % t['steady_from'][k]) if t['steady'][k] and 'steady_from' in t else 'not steady'} | "
                      f"{t['window_start'][k]:.2f}-{t['window_end'][k]:.2f} | {threads} | "
                      f"{t['wall_seconds'][k]:.0f} |")
@@ -1029,7 +1130,7 @@ def report(r, consts, study_file=None):
         with open(fail) as f:
             bad = list(csv.DictReader(f))
         for b in bad:
-            lines.append(f"| {b['point']} (failed) | {b['swept']} |" + " |" * (len(keys) + 4))
+            lines.append(f"| {b['point']} (failed) | {b['swept']} |" + " |" * (len(keys) + 5))
     blocks = np.asarray(t.get("blocks", np.full(n, np.nan)), float)
     if np.isfinite(blocks).any():
         nb = f"{int(np.nanmin(blocks))}" + ("" if np.nanmin(blocks) == np.nanmax(blocks) else f"-{int(np.nanmax(blocks))}")

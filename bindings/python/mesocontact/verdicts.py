@@ -21,7 +21,8 @@ rank           a rank correlation over the points whose sign the thesis gives: "
                from |rho| >= 0.5 with that sign, "disagrees in trend" otherwise
 =============  =====================================================================================
 
-Before any of these: a value that is not finite is "not measured"; an error that is not finite
+Before any of these: a value that is not finite is "not measured", a row without a thesis value
+(a measured conversion, say) is "no thesis value"; an error that is not finite
 is "no error estimate"; an error above the value's magnitude is "not constrained", except where
 the thesis's value is 0 (a test of independence, which the 2-error rule judges). The errors
 are, where a row says "blocks", the larger of the spread of independent blocks of the points'
@@ -59,6 +60,8 @@ def verdict(measured, error, thesis, kind="fit"):
     m, e, t = float(measured), float(error), float(thesis)
     if not math.isfinite(m):
         return "not measured"
+    if not math.isfinite(t):
+        return "no thesis value"
     if kind in ("trend", "rank") and t not in (1.0, -1.0):
         raise ValueError(f"a {kind}'s thesis value is its sign, +1 or -1, got {thesis!r}")
     if kind == "rank":
@@ -157,36 +160,40 @@ def _thesis(c):
     return f"{c.thesis:.4g}"
 
 
-def markdown(consts, headline_only=False, study_column=False):
+def markdown(consts, headline_only=False, study_column=False, causes=None):
     """The verdict table of Constants as Markdown rows (the study READMEs and the project README
-    use this one function)."""
+    use this one function). ``causes``: a function of a Constant giving the text of a last column,
+    "what moves it (measured)" (the attribution study's, `study_analysis.attribution_causes`)."""
     head = (["study"] if study_column else []) + ["quantity", "equation", "thesis", "measured", "kind", "verdict", "note"]
+    head += ["what moves it (measured)"] if causes else []
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for c in consts:
         if headline_only and not c.headline:
             continue
         cells = ([c.study] if study_column else []) + [c.quantity, c.equation, _thesis(c), _value(c), c.kind, c.verdict,
                                                       c.note]
+        cells += [causes(c)] if causes else []
         lines.append("| " + " | ".join(x.replace("|", "/") for x in cells) + " |")
     return "\n".join(lines)
 
 
-def results_table(folders):
-    """The project README's results table: the headline rows of each study folder's fits.csv."""
+def results_table(folders, causes=None):
+    """The project README's results table: the headline rows of each study folder's fits.csv
+    (``causes``: as `markdown`'s)."""
     consts = []
     for folder in folders:
         p = os.path.join(folder, "fits.csv")
         if not os.path.exists(p):
             raise ValueError(f"{folder} has no fits.csv: run its study (or `--analyse-only`) first")
         consts += read_csv(p)
-    return markdown(consts, headline_only=True, study_column=True)
+    return markdown(consts, headline_only=True, study_column=True, causes=causes)
 
 
 BEGIN = "<!-- results table: made by `mesocontact study --results-table README.md` from results/*/fits.csv -->"
 END = "<!-- end of the results table -->"
 
 
-def update_readme(path, folders):
+def update_readme(path, folders, causes=None):
     """Rewrite the block between `BEGIN` and `END` of a README with `results_table`; returns
     whether it changed. ValueError when the README has no such block."""
     with open(path) as f:
@@ -194,7 +201,7 @@ def update_readme(path, folders):
     if BEGIN not in text or END not in text or text.index(BEGIN) > text.index(END):
         raise ValueError(f"{path} has no results block (a line {BEGIN!r}, later a line {END!r})")
     a, b = text.index(BEGIN) + len(BEGIN), text.index(END)
-    new = text[:a] + "\n" + results_table(folders) + "\n" + text[b:]
+    new = text[:a] + "\n" + results_table(folders, causes) + "\n" + text[b:]
     if new == text:
         return False
     from . import _files

@@ -265,3 +265,27 @@ def test_the_project_readme_shows_the_studies_fits_by_the_one_rule():
         with open(os.path.join(folder, "fits.csv")) as f:
             stored = [row["verdict"] for row in csv.DictReader(f)]
         assert stored == [c.verdict for c in verdicts.read_csv(os.path.join(folder, "fits.csv"))]
+
+
+def test_attribution_names_the_choice_that_moves_a_constant(tmp_path):
+    # four points: the base, two more seeds, and a wedge that brings W_top from 14 mm to the thesis's 11.7
+    n = 4
+    w = np.array([0.0140, 0.0141, 0.0139, 0.0118])
+    t = {"point": np.arange(n), "surface_height": np.full(n, 0.0365), "w_top": w, "w_top_block_err": np.full(n, 3e-4),
+         "gamma": np.full(n, 0.50), "gamma_block_err": np.full(n, 0.03), "p_star_band": np.full(n, 3e-3),
+         "F_dev_band": np.full(n, 0.1), "mu_band": np.full(n, 0.15), "mu_band_block_err": np.full(n, 0.003)}
+    r = synthetic(tmp_path / "attribution", "attribution", t,
+                  swept={"seed": [1, 2, 3, 1], "geometry.wedge_angle": [0.2618, 0.2618, 0.2618, 0.5236]})
+    consts = sa.fit_attribution(r)
+    assert sa._choices(r) == ["base", "seed = 2", "seed = 3", "wedge = 30 deg"]
+    c = {x.quantity: x for x in consts}
+    assert c["W_top [m] [base]"].verdict == "disagrees" and c["W_top [m] [wedge = 30 deg]"].verdict == "agrees"
+    matrix = sa.attribution_matrix(r, consts)
+    row = next(line for line in matrix.splitlines() if line.startswith("| W_top [m] |"))
+    assert "(agrees), -5.2 sigma ->" in row and row.rstrip(" |").endswith("0.0001")  # the seeds' spread
+    verdicts.write_csv(str(tmp_path / "attribution" / "fits.csv"), consts)
+    cause = sa.attribution_causes([str(tmp_path / "attribution")])
+    text = cause(Constant("ch2", "w_top_at_H_0.0365", "Table 5.1", 0.0146, 0.0005, 0.0117, headline=True))
+    assert "base 0.014 +- 0.0003 (disagrees)" in text and "wedge = 30 deg: 0.0118 +- 0.0003 (-5.2 sigma, agrees)" in text
+    assert "seed spread 0.0001" in text
+    assert cause(Constant("ch6", "b_nu_I", "eq. 6.18", -0.3, 0.01, -0.9)) == "not measured"

@@ -201,13 +201,13 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
             elif not quiet:
                 print(f"[{i + 1}/{n}] {label}: done before with this configuration, skipped", flush=True)
             continue
-        if analyse_only:
-            continue
-        if state == "failed" and not retry_failed:
+        if state == "failed" and (analyse_only or not retry_failed):  # listed in failures.csv in either case
             with open(os.path.join(d, "failed.txt")) as f:
                 failed.append((i, label, f.read().strip()))
             if not quiet:
                 print(f"[{i + 1}/{n}] {label}: failed before (see {d}/failed.txt; --retry-failed runs it again)", flush=True)
+            continue
+        if analyse_only:
             continue
         ckpt = os.path.join(d, "checkpoint.bin")
         resume = ckpt if (state == "started" and os.path.exists(ckpt)
@@ -317,6 +317,11 @@ def table(study):
         if study.done(i):  # measured, and with this study's configuration of the point
             with open(p) as f:
                 m = json.load(f)
+            # the swept values as the study now names them (a key swept since the point ran: its value then,
+            # which the done-state check found equal), and how settled its run was (its run.log)
+            m.update({f"swept:{k}": v for k, v in study.swept[i].items()})
+            if m.get("settle_kinetic_energy") is None:
+                m["settle_kinetic_energy"] = _settled(study.point_dir(i))
             rows.append({"point": i, **{k: (float("nan") if v is None else v) for k, v in m.items()}})
     if rows:
         cols = list(dict.fromkeys(k for r in rows for k in r))

@@ -1109,6 +1109,17 @@ def report(r, consts, study_file=None):
     else:
         lines += ["The points' runs did not record their command (they ran before runs recorded it); the study "
                   f"file is `{study_file or 'STUDY.toml'}`.", ""]
+    presets = []
+    for d in r.points:
+        try:
+            from .config import load
+
+            presets.append(str(load(os.path.join(d, "config.toml")).get("preset", "none")))
+        except (OSError, ValueError):
+            presets.append("not recorded")
+    if presets:
+        lines += ["Preset (each point's `config.toml`): " + ", ".join(f"`{p}`" for p in sorted(set(presets)))
+                  + (" (every point)" if len(set(presets)) == 1 else ""), ""]
     cores = sorted({int(c) for c in np.asarray(t.get("cores", []), float) if np.isfinite(c)})
     lines += [f"{n} points, {wall / 60:.0f} min of wall time in all (summed over the points' runs"
               + (f"; the machine had {', '.join(map(str, cores))} cores" if cores else "") + ").", "",

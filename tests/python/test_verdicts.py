@@ -282,7 +282,7 @@ def test_attribution_names_the_choice_that_moves_a_constant(tmp_path):
     assert c["W_top [m] [base]"].verdict == "disagrees" and c["W_top [m] [wedge = 30 deg]"].verdict == "agrees"
     matrix = sa.attribution_matrix(r, consts)
     row = next(line for line in matrix.splitlines() if line.startswith("| W_top [m] |"))
-    assert "(agrees), -5.2 sigma ->" in row and row.rstrip(" |").endswith("0.0001")  # the seeds' spread
+    assert "(agrees), -5.2 sigma ->" in row and "+0.2 sigma ->" not in row and row.rstrip(" |").endswith("0.0001")  # the seeds' spread
     verdicts.write_csv(str(tmp_path / "attribution" / "fits.csv"), consts)
     cause = sa.attribution_causes([str(tmp_path / "attribution")])
     text = cause(Constant("ch2", "w_top_at_H_0.0365", "Table 5.1", 0.0146, 0.0005, 0.0117, headline=True))

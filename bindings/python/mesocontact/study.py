@@ -594,7 +594,9 @@ def _settled(run):
 
     try:
         with open(os.path.join(run, "run.log")) as f:
-            found = re.findall(r"settled at t = \S+ s: kinetic energy per mobile particle (\S+) <m> g <d>", f.read())
+            # (the first runs that logged it wrote "shearing from t = ... s; kinetic energy ...")
+            found = re.findall(r"(?:settled at|shearing from) t = \S+ s[:;] kinetic energy per mobile particle (\S+) <m> g <d>",
+                               f.read())
     except OSError:
         return float("nan")
     return float(found[-1]) if found else float("nan")

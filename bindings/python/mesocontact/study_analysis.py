@@ -54,6 +54,16 @@ def constant(study, key, m, e, note="", kind="fit", headline=False, error_source
     return Constant(study, quantity or key, eq, float(m), float(e), t, kind, note, headline, error_source)
 
 
+def _steady_points(t):
+    """The table with the values of the points whose band was not steady (`cg.steady_window`: it
+    still drifted at the end of the run) set to NaN: a fit takes steady states only."""
+    steady = np.asarray(t.get("steady", np.ones(len(t["point"]))), float) > 0
+    if steady.all():
+        return t
+    return {k: (np.where(steady, v, np.nan) if isinstance(v, np.ndarray) and v.dtype.kind == "f" and k != "point"
+                and not k.startswith("swept:") else v) for k, v in t.items()}
+
+
 def point_errors(t, col):
     """(errors, source) of a table column's values: the larger of their block errors (the spread
     of independent blocks of the averaging window, `mesocontact.study.block_errors`: the time
@@ -140,13 +150,13 @@ H_MEANING = "H: each point's measured surface height"
 
 
 def fit_filling_height(r, former_range=0.040):
-    """Surface shift R_s - R_c = c H^alpha (eq. 2.2) over the points, weighted by their block
+    """Surface shift R_s - R_c = c H^alpha (eq. 2.2) over the steady points, weighted by their block
     errors, over all of them and over H <= ``former_range`` [m] (the studies' former reach) side by
     side; the same with alpha held at 5/2 (a constrained fit); W_top against H (linear), and the
     points' own W(h) (eq. 2.3) and centre (eq. 5.5) exponents."""
     from .cg import fit_surface_position
 
-    t = r.table
+    t = _steady_points(r.table)
     H, rc, wt = t["surface_height"], t["centre_top"], t["width_top"]
     rc_e, src = point_errors(t, "centre_top")
     rs = r.split_radius
@@ -921,9 +931,11 @@ def fit_attribution(r):
 
 def attribution_matrix(r, consts=None):
     """The attribution table as Markdown: one row per constant, one column per choice (value +-
-    block error; beside the base's value, the shift from it in combined errors, and "->" where the
-    choice brings a disagreeing constant into agreement), and the seed-to-seed spread (the sample
-    standard deviation over the points that differ from the base only by their seed)."""
+    block error and its verdict against the thesis's value at that point; beside the base's value,
+    the shift from it in combined errors, and "->" where the choice moves a disagreeing constant by
+    more than two of them into agreement), and the seed-to-seed spread (the sample standard
+    deviation over the points that differ from the base only by their seed). The thesis column is
+    the base point's value (eq. 6.12, 6.15, 6.17 are evaluated at each point's own p* and F_dev)."""
     consts = consts if consts is not None else fit_attribution(r)
     choices = _choices(r)
     by = {}
@@ -947,7 +959,7 @@ def attribution_matrix(r, consts=None):
                 z = (c.measured - base.measured) / math.hypot(c.error, base.error)
                 if np.isfinite(z):
                     txt += f", {z:+.1f} sigma"
-                if not base.verdict.startswith("agrees") and c.verdict.startswith("agrees"):
+                if abs(z) > 2 and not base.verdict.startswith("agrees") and c.verdict.startswith("agrees"):
                     txt += " ->"
             cells.append(txt)
         if seeds:

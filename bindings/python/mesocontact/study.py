@@ -44,6 +44,7 @@ import numpy as np
 from . import _files
 
 from . import config as _config
+from .verdicts import standard_error
 
 ANALYSES = ("filling_height", "friction", "cohesion", "rheology", "attribution")
 
@@ -379,8 +380,8 @@ def block_errors(values):
     num = den = 0.0
     for j in range(v.shape[1]):
         x = v[:, j][np.isfinite(v[:, j])]
+        err[j] = standard_error(x)
         if x.size >= 3:
-            err[j] = float(np.std(x, ddof=1) / math.sqrt(x.size))
             d = x - x.mean()
             if np.sum(d * d) > 0:
                 num += float(np.sum(d[:-1] * d[1:]))
@@ -470,16 +471,16 @@ def measure(run, setup):
     half = setup.settle_time + 0.5 * setup.run_time
     window = (max(sw.window[0], half), sw.window[1])
     m.update(steady=bool(sw.steady), steady_from=sw.window[0], window_start=window[0], window_end=window[1])
-    files = cg.snapshots_in(cg.snapshots_of(run), window)
-    ds = cg.coarse_grain(files, opts, quiet=True)
+    # the window's snapshots, read once: the fields (the whole window's and each block's), the contact
+    # network, the floor layer and the radii use them
+    snaps = [bulk.read_snapshot(p) for p in cg.snapshots_in(cg.snapshots_of(run), window)]
+    ds = cg.coarse_grain(snaps, opts, quiet=True)
     m["snapshots_averaged"] = int(len(ds.attrs["times"]))
     d = float(ds.attrs["mean_diameter"])
     rs = setup.geometry.split_radius
     om = setup.geometry.rotation_rate
     law = setup.law
     kn = float(law.k)
-    # the window's snapshots, read once: the contact network, the floor layer and the radii use them
-    snaps = [bulk.read_snapshot(p) for p in files]
     radii = snaps[-1]["particles"]["radius"][snaps[-1]["particles"]["kind"] == 0]
     mass = float(np.mean(4 / 3 * math.pi * radii ** 3 * setup.density))
     m["mean_diameter"] = d
@@ -509,16 +510,18 @@ def measure(run, setup):
     m["f_max"] = f_max
 
     def network(snapshots, dataset):
-        return cg.contact_network(snapshots, dataset, f_max=f_max or None, law=normal if cohesive else None)
+        """The band's contact network and its scalars (the whole window's and each block's)."""
+        net = cg.contact_network(snapshots, dataset, f_max=f_max or None, law=normal if cohesive else None)
+        t = net.tail_fit
+        return net, dict(mean_force_band=net.mean_normal_force, mean_force_eq_5_7=net.mean_force_eq_5_7,
+                         strong_share_deviatoric=net.strong_share_deviatoric,
+                         strong_share_fabric=net.strong_share_fabric, contacts_band=net.counts["all"],
+                         tail_f0=t.f0 if t else nan, tail_f0_err=t.f0_err if t else nan,
+                         tail_alpha=t.alpha if t else nan, tail_alpha_err=t.alpha_err if t else nan)
 
     try:
-        net = network(snaps, ds)
-        m.update(mean_force_band=net.mean_normal_force, mean_force_eq_5_7=net.mean_force_eq_5_7,
-                 strong_share_deviatoric=net.strong_share_deviatoric, strong_share_fabric=net.strong_share_fabric,
-                 contacts_band=net.counts["all"])
-        t = net.tail_fit
-        m.update(tail_f0=t.f0 if t else nan, tail_f0_err=t.f0_err if t else nan, tail_alpha=t.alpha if t else nan,
-                 tail_alpha_err=t.alpha_err if t else nan)
+        net, scalars = network(snaps, ds)
+        m.update(scalars)
         pd = net.pdf_by_direction
         with _files.written(os.path.join(run, "force_pdf.csv"), "w") as f:
             td = net.tangential_by_direction
@@ -542,12 +545,12 @@ def measure(run, setup):
     except ValueError as e:
         notes.append(f"contact network: {e}")
     # the blocks: each measured alone at the whole window's surface height
-    nb = block_count(len(files))
-    edges = np.linspace(0, len(files), nb + 1).astype(int) if nb else []
+    nb = block_count(len(snaps))
+    edges = np.linspace(0, len(snaps), nb + 1).astype(int) if nb else []
     values, rows = [], []
     for k in range(nb):
         part = slice(edges[k], edges[k + 1])
-        dsb = cg.coarse_grain(files[part], opts, quiet=True)
+        dsb = cg.coarse_grain(snaps[part], opts, quiet=True)
         v = {}
         _, bb, _ = _band_of(dsb, H, rs)
         v.update(bb)
@@ -555,10 +558,7 @@ def measure(run, setup):
         v.update(rb)
         rows += _local_rows(dsb, ib, block=k)
         try:
-            nt = network(snaps[part], dsb)
-            v.update(mean_force_band=nt.mean_normal_force, mean_force_eq_5_7=nt.mean_force_eq_5_7,
-                     strong_share_deviatoric=nt.strong_share_deviatoric,
-                     tail_f0=nt.tail_fit.f0 if nt.tail_fit else nan, tail_alpha=nt.tail_fit.alpha if nt.tail_fit else nan)
+            v.update(network(snaps[part], dsb)[1])
         except ValueError:
             pass
         values.append([v.get(q, nan) for q in BLOCKED])
@@ -566,12 +566,12 @@ def measure(run, setup):
     for q, e in zip(BLOCKED, err):
         m[f"{q}_block_err"] = float(e)
     m["blocks"] = int(nb)
-    m["block_snapshots"] = int(len(files) // nb) if nb else 0
+    m["block_snapshots"] = int(len(snaps) // nb) if nb else 0
     m["block_lag1"] = float(lag1)
     if nb and np.isfinite(lag1) and lag1 > 0.5:
         notes.append(f"the blocks are correlated (lag-1 autocorrelation {lag1:.2f}): their errors are too small")
     if not nb:
-        notes.append(f"{len(files)} snapshots: too few for block errors")
+        notes.append(f"{len(snaps)} snapshots: too few for block errors")
     with _files.written(os.path.join(run, "local_blocks.csv"), "w") as f:
         f.write("block,r,z," + ",".join(LOCAL_FIELDS) + "\n")
         f.writelines(row + "\n" for row in rows)

@@ -182,9 +182,7 @@ def fit_filling_height(r, former_range=0.040):
     wt_e, wsrc = point_errors(t, "width_top")
     okw = np.isfinite(wt) & np.isfinite(wt_e) & (wt_e > 0)
     if okw.sum() >= 3:
-        (a, b), cov = np.polyfit(H[okw], wt[okw], 1, w=1 / wt_e[okw], cov="unscaled")
-        chi2 = float(np.sum(((wt[okw] - (a * H[okw] + b)) / wt_e[okw]) ** 2))
-        cov = cov * max(1.0, chi2 / max(1, okw.sum() - 2))
+        a, b, cov = verdicts.weighted_line(H[okw], wt[okw], wt_e[okw])
         w365 = a * 0.0365 + b
         e365 = math.sqrt(max(0.0, cov[0, 0] * 0.0365 ** 2 + 2 * cov[0, 1] * 0.0365 + cov[1, 1]))
         out.append(constant(r.name, "w_top_at_H_0.0365", w365, e365,
@@ -453,9 +451,8 @@ def fit_cohesion(r):
         e, src = point_errors(t, col)
         ok = weak & np.isfinite(t[col]) & np.isfinite(e) & (e > 0)
         if ok.sum() >= 3 and np.ptp(bo[ok]) > 0:
-            (slope, icpt), cov = np.polyfit(bo[ok], t[col][ok], 1, w=1 / e[ok], cov="unscaled")
-            chi2 = float(np.sum(((t[col][ok] - slope * bo[ok] - icpt) / e[ok]) ** 2))
-            err = math.sqrt(cov[0, 0] * max(1.0, chi2 / max(1, ok.sum() - 2)))
+            slope, _, cov = verdicts.weighted_line(bo[ok], t[col][ok], e[ok])
+            err = math.sqrt(cov[0, 0])
             out.append(Constant(r.name, f"d {name}/d Bo over Bo < 1 [m]", "ch. 5: independent of cohesion for Bo < 1",
                                 slope, err, 0.0, "fit", f"weighted line over {ok.sum()} points, Bo = {bo[ok].min():.2f}"
                                 f"-{bo[ok].max():.2f}", True, src))
@@ -585,17 +582,14 @@ def _cohesive_half(r):
             c = r.point_csv(k, "local")
             vals.append(_field_at(c, field, at) if c else float("nan"))
             b = r.point_csv(k, "local_blocks")
-            per = [_field_at({q: v[b["block"] == j] for q, v in b.items()}, field, at) for j in np.unique(b["block"])] if b \
-                else []
-            per = [x for x in per if np.isfinite(x)]
-            errs.append(float(np.std(per, ddof=1) / math.sqrt(len(per))) if len(per) >= 3 else float("nan"))
+            errs.append(verdicts.standard_error([_field_at(_block(b, j), field, at) for j in np.unique(b["block"])])
+                        if b else float("nan"))
         v, e = np.asarray(vals), np.asarray(errs)
         ok = np.isfinite(v) & np.isfinite(e) & (e > 0) & np.isfinite(bo)
         if ok.sum() < 3 or np.ptp(bo[ok]) == 0:
             continue
-        (slope, icpt), cov = np.polyfit(bo[ok], v[ok], 1, w=1 / e[ok], cov="unscaled")
-        chi2 = float(np.sum(((v[ok] - slope * bo[ok] - icpt) / e[ok]) ** 2))
-        err = math.sqrt(cov[0, 0] * max(1.0, chi2 / max(1, ok.sum() - 2)))
+        slope, _, cov = verdicts.weighted_line(bo[ok], v[ok], e[ok])
+        err = math.sqrt(cov[0, 0])
         where = "at p = 0" if field == "tau" else f"at p = {p_c:.3g} Pa"
         unit = " [Pa]" if field == "tau" else ""
         order = np.argsort(bo[ok])
@@ -630,9 +624,8 @@ def _signed_forces(r, weak):
     ok = weak & np.isfinite(v) & np.isfinite(e) & (e > 0)
     if ok.sum() < 3 or np.ptp(bo[ok]) == 0:
         return []
-    (slope, icpt), cov = np.polyfit(bo[ok], v[ok], 1, w=1 / e[ok], cov="unscaled")
-    chi2 = float(np.sum(((v[ok] - slope * bo[ok] - icpt) / e[ok]) ** 2))
-    err = math.sqrt(cov[0, 0] * max(1.0, chi2 / max(1, ok.sum() - 2)))
+    slope, _, cov = verdicts.weighted_line(bo[ok], v[ok], e[ok])
+    err = math.sqrt(cov[0, 0])
     mean = float(np.average(v[ok], weights=1 / e[ok] ** 2))
     return [Constant(r.name, "d(d<f+>/dp)/d Bo over Bo < 1 [N/Pa]", "fig. 5.9: <f+> linear in p, independent of "
                      "cohesion below Bo = 1", slope, err, 0.0, "fit",
@@ -677,6 +670,11 @@ def local_cells(r, points=None, name="local"):
             cols.setdefault(key, []).append(v)
         cols.setdefault("point", []).append(np.full(n, k))
     return {k: np.concatenate(v) for k, v in cols.items()}
+
+
+def _block(cells, b):
+    """The cells of block ``b`` of a ``local_blocks.csv``-like dict of arrays (its ``block`` column)."""
+    return {k: v[cells["block"] == b] for k, v in cells.items()}
 
 
 def _quasi_static(r):
@@ -740,7 +738,7 @@ def _block_spread(fits, blocks):
     for b in blocks:
         for k, (v, _) in fits(b).items():
             per.setdefault(k, []).append(v)
-    return {k: float(np.std(v, ddof=1) / math.sqrt(len(v))) for k, v in per.items() if len(v) >= 3}
+    return {k: verdicts.standard_error(v) for k, v in per.items() if len(v) >= 3}
 
 
 def fit_rheology(r):
@@ -779,11 +777,8 @@ def fit_rheology(r):
     blocks_qs = local_cells(r, qs, name="local_blocks")
     blocks_all = local_cells(r, name="local_blocks")
 
-    def block_of(cells, b):
-        return {k: v[cells["block"] == b] for k, v in cells.items()}
-
     fits = _cell_fits(c)
-    spread = _block_spread(lambda b: _cell_fits(block_of(blocks_qs, b)), np.unique(blocks_qs.get("block", []))) \
+    spread = _block_spread(lambda b: _cell_fits(_block(blocks_qs, b)), np.unique(blocks_qs.get("block", []))) \
         if blocks_qs else {}
     n_cells = fits.pop("cells")[0]
     notes = {"mu0": f"{n_cells} band cells with I < 0.02", "beta2": "F_dev = F0 - (p*/pF*)^beta2",
@@ -795,7 +790,7 @@ def fit_rheology(r):
             out.append(constant(r.name, key, v, e, notes.get(key, ""), headline=True, error_source=esrc))
     a = local_cells(r)
     rates = _rate_fits(a)
-    rspread = _block_spread(lambda b: _rate_fits(block_of(blocks_all, b)), np.unique(blocks_all.get("block", []))) \
+    rspread = _block_spread(lambda b: _rate_fits(_block(blocks_all, b)), np.unique(blocks_all.get("block", []))) \
         if blocks_all else {}
     for key, col in (("b_nu_I", "nu"), ("b_mu_I", "mu"), ("b_Fdev_I", "F_dev")):
         if key in rates:
@@ -918,6 +913,15 @@ def _point_comparisons(t, k, rs):
     return rows
 
 
+def _by_constant(consts):
+    """Attribution rows ("<constant> [<choice>]") as {constant: {choice: Constant}}."""
+    by = {}
+    for c in consts:
+        q, choice = c.quantity.rsplit(" [", 1)
+        by.setdefault(q, {})[choice[:-1]] = c
+    return by
+
+
 def fit_attribution(r):
     """Every per-point constant at each point (`_point_comparisons`), its label the choice that
     point changed from the base (point 0); `attribution_matrix` sets them side by side."""
@@ -938,10 +942,7 @@ def attribution_matrix(r, consts=None):
     the base point's value (eq. 6.12, 6.15, 6.17 are evaluated at each point's own p* and F_dev)."""
     consts = consts if consts is not None else fit_attribution(r)
     choices = _choices(r)
-    by = {}
-    for c in consts:
-        q, choice = c.quantity.rsplit(" [", 1)
-        by.setdefault(q, {})[choice[:-1]] = c
+    by = _by_constant(consts)
     seeds = [ch for ch in choices if ch.startswith("seed")]
     head = ["constant", "thesis"] + choices + (["seed-to-seed spread"] if seeds else [])
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -974,10 +975,7 @@ def plot_attribution(r, ax=None):
     ax = _ax(ax, (7, 4))
     consts = fit_attribution(r)
     choices = _choices(r)
-    by = {}
-    for c in consts:
-        q, choice = c.quantity.rsplit(" [", 1)
-        by.setdefault(q, {})[choice[:-1]] = c
+    by = _by_constant(consts)
     x = np.arange(len(choices))
     for q, row in by.items():
         y = [row[ch].measured / row[ch].thesis if ch in row and row[ch].thesis else np.nan for ch in choices]
@@ -1012,11 +1010,7 @@ def attribution_causes(folders):
         p = os.path.join(folder, "fits.csv")
         if not os.path.exists(p):
             continue
-        by = {}
-        for c in verdicts.read_csv(p):
-            q, choice = c.quantity.rsplit(" [", 1)
-            by.setdefault(q, {})[choice[:-1]] = c
-        tables.append((os.path.basename(os.path.normpath(folder)), by))
+        tables.append((os.path.basename(os.path.normpath(folder)), _by_constant(verdicts.read_csv(p))))
 
     def fmt(c):
         return f"{c.measured:.3g} +- {c.error:.2g}" if np.isfinite(c.error) else f"{c.measured:.3g}"

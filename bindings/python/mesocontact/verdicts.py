@@ -229,3 +229,22 @@ def combine(values, errors):
         chi2 = float(np.sum(w * (v - mean) ** 2))
         err *= max(1.0, math.sqrt(chi2 / (v.size - 1)))
     return mean, err, int(v.size)
+
+
+def weighted_line(x, y, e):
+    """The straight line y = slope x + intercept through points with standard errors ``e``: the
+    weighted least-squares fit, its covariance scaled by the Birge ratio chi^2/(n - 2) when the
+    points scatter more than their errors allow (as `combine`). Returns (slope, intercept, cov)."""
+    x, y, e = (np.asarray(a, float) for a in (x, y, e))
+    (slope, intercept), cov = np.polyfit(x, y, 1, w=1 / e, cov="unscaled")
+    chi2 = float(np.sum(((y - slope * x - intercept) / e) ** 2))
+    return float(slope), float(intercept), cov * max(1.0, chi2 / max(1, x.size - 2))
+
+
+def standard_error(values):
+    """The standard error of the mean of the finite ``values``, std(ddof=1)/sqrt(n); NaN with fewer
+    than 3 (too few for an error to mean anything)."""
+    x = np.asarray(values, float)
+    x = x[np.isfinite(x)]
+    return float(np.std(x, ddof=1) / math.sqrt(x.size)) if x.size >= 3 else float("nan")
+

@@ -199,8 +199,8 @@ void check_fall(const RingShear& s, const Particles& p) {
   double top = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == Kind::mobile) top = std::max(top, p.position[i].z);
-  const double limit = settle_speed_limit(s);
   if (s.gravity == 0.0) return;  // nothing falls
+  const double limit = settle_speed_limit(s);
   const double fall = std::max(std::sqrt(2.0 * top / s.gravity), limit > 0.0 ? top / limit : 0.0);
   if (s.settle_time < fall) {
     char buf[400];
@@ -489,9 +489,8 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
     log.line(buf);
   }
   // the end of settling: how settled the packing is, its kinetic energy per mobile particle in units of <m> g <d>
-  bool settling_reported = sim.time() + 0.5 * dt >= t_shear;
+  bool shearing = sim.time() + 0.5 * dt >= t_shear;  // a run resumed after its settling has reported it
   auto report_settling = [&] {
-    settling_reported = true;
     const RadiusDistribution radius(s.mean_radius);
     const double unit = s.density * radius.mean_volume() * s.gravity * 2.0 * s.mean_radius;
     const double per_particle = mobile > 0 && unit > 0 ? sim.energies().kinetic / static_cast<double>(mobile) / unit : 0.0;
@@ -501,8 +500,9 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
     log.line(buf);
   };
   auto start_shearing = [&] {
+    shearing = true;
     sim.set_speed_limit(0.0);
-    if (!settling_reported) report_settling();
+    report_settling();
     if (s.geometry.rotation_rate != 0.0) sim.set_rotation_rate(s.geometry.rotation_rate);
   };
   try {
@@ -511,9 +511,7 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
         out.interrupted = true;
         break;
       }
-      if (sim.time() + 0.5 * dt >= t_shear && sim.config().geometry.rotation_rate == 0.0 && (sim.speed_limit() > 0.0 ||
-          s.geometry.rotation_rate != 0.0))
-        start_shearing();
+      if (!shearing && sim.time() + 0.5 * dt >= t_shear) start_shearing();
       const double target = sim.time() < t_shear ? std::min({t_shear, next_output, next_sample}) : next_output;
       const long chunk = std::clamp(static_cast<long>(std::ceil((target - sim.time()) / dt - 0.5)), 1L, 200L);
       sim.step(chunk);
@@ -573,16 +571,16 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
       RingShear bounded = s;
       bounded.settle_overlap = 0.3;
       const double v = settle_speed_limit(bounded);
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "(e.g. 0.3, the speed limit %.3g m/s here) and a settle_time long enough for it", v);
-      std::string advice = std::string(e.what()) + "; while settling with free fall from the filling lattice: set settle_overlap " + buf;
-      log.line("  " + advice.substr(std::string(e.what()).size() + 2));
-      throw std::runtime_error(advice);
+      char hint[240];
+      std::snprintf(hint, sizeof hint, "while settling with free fall from the filling lattice: set settle_overlap (e.g. 0.3, "
+                    "the speed limit %.3g m/s here) and a settle_time long enough for it", v);
+      log.line(std::string("  ") + hint);
+      throw std::runtime_error(std::string(e.what()) + "; " + hint);
     }
     throw;
   }
   if (o.handle_signals) std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
-  if (!settling_reported && !out.interrupted && sim.time() + 0.5 * dt >= t_shear) report_settling();  // run_time = 0
+  if (!shearing && !out.interrupted && sim.time() + 0.5 * dt >= t_shear) report_settling();  // run_time = 0
   sim.save(checkpoint);
   out.simulated_time = sim.time();
   out.steps = sim.steps();

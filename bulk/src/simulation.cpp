@@ -20,7 +20,6 @@ namespace mesocontact::bulk {
 
 struct Simulation::Impl {
   std::unique_ptr<detail::Engine> engine;
-  double speed_limit = 0.0;
 };
 
 using detail::get;
@@ -145,7 +144,7 @@ struct File {
 }  // namespace
 
 Simulation::Simulation(const Config& config, const Particles& particles)
-    : impl_(std::make_unique<Impl>(Impl{make_engine(config, particles, true), 0.0})) {}
+    : impl_(std::make_unique<Impl>(Impl{make_engine(config, particles, true)})) {}
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
@@ -242,9 +241,8 @@ void Simulation::set_speed_limit(double limit) {
   if (!(std::isfinite(limit) && limit >= 0.0))
     throw std::invalid_argument("bulk: the speed limit [m/s] must be finite and >= 0 (0: none), got " + num(limit));
   impl_->engine->set_speed_limit(limit);
-  impl_->speed_limit = limit;
 }
-double Simulation::speed_limit() const { return impl_->speed_limit; }
+double Simulation::speed_limit() const { return impl_->engine->speed_limit(); }
 
 // ---- snapshot: little-endian binary, layout in bulk/README.md ----
 void Simulation::write_snapshot(const std::string& path) const {
@@ -412,7 +410,7 @@ Simulation Simulation::load(const std::string& path, int threads) {
   engine->time = r.number("time");
   engine->steps = r.integer("steps");
   engine->load(r);
-  return Simulation(std::make_unique<Impl>(Impl{std::move(engine), 0.0}));
+  return Simulation(std::make_unique<Impl>(Impl{std::move(engine)}));
 }
 
 std::string name(Geometry::Kind k) {

@@ -50,6 +50,7 @@ struct Engine {
   virtual void load(const CheckpointReader& r) = 0;
   virtual void set_rotation_rate(double omega) = 0;
   virtual void set_speed_limit(double limit) = 0;  // of the mobile particles [m/s]; 0: none
+  [[nodiscard]] virtual double speed_limit() const = 0;
   virtual void refresh() = 0;  // after external changes of the kinematics
 };
 
@@ -161,6 +162,7 @@ class System final : public Engine {
       }
   }
   void set_speed_limit(double limit) override { speed_limit_ = limit; }
+  [[nodiscard]] double speed_limit() const override { return speed_limit_; }
   void refresh() override { compute_forces_only(); }
 
   double shortest_contact_time() const override {

@@ -472,6 +472,23 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   // the VTK series (ParaView opens vtk/snapshots.pvd as one), rebuilt from the files kept
   std::vector<std::pair<double, std::string>> vtk_files;
   if (!o.resume.empty()) detail::remove_snapshots_from(o.output_dir, snapshot);
+  // the second half's omega profile: a resumed run adds the snapshots kept from before its checkpoint
+  // first, in time order, as the uninterrupted run did (with a longer run_time, from its own half-time on)
+  auto add_to_profile = [&](double time, const Particles& particles) {
+    if (time >= t_shear + 0.5 * run_time) profile.add(cg::coarse_grain(cg::Snapshot{time, particles, {}}, band));
+  };
+  if (!o.resume.empty())
+    for (int k = 1; k < snapshot; ++k) {
+      char name[64];
+      std::snprintf(name, sizeof name, "snap_%06d.bin", k);
+      const fs::path p = dir / "snapshots" / name;
+      if (fs::exists(p)) {
+        const cg::Snapshot kept = cg::read_snapshot(p.string());
+        add_to_profile(kept.time, kept.particles);
+      }
+      else if (t_shear + k * interval >= t_shear + 0.5 * run_time)
+        log.line(std::string("  profile.csv: the kept snapshot ") + name + " is missing; the profile averages the others");
+    }
   if (o.vtk)
     for (int k = 1; k < snapshot; ++k) {
       char name[64];
@@ -525,8 +542,7 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
           vtk_files.emplace_back(t_shear + snapshot * interval, std::string(name) + ".vtu");
           detail::write_file_atomically((dir / "vtk" / "snapshots.pvd").string(), detail::pvd_collection(vtk_files));
         }
-        if (sim.time() >= t_shear + 0.5 * run_time)  // steady state: second half
-          profile.add(cg::coarse_grain(cg::Snapshot{sim.time(), sim.particles(), {}}, band));
+        add_to_profile(sim.time(), sim.particles());  // steady state: the second half
         sample();
         ++snapshot;
         next_output += interval;

@@ -63,17 +63,52 @@ def test_a_changed_study_never_reuses_its_points(tmp_path, capsys):
     assert config.resolve(str(tmp_path / "out" / "points" / "01" / "config.toml")).setup.law.mu == 0.5
     assert json.load(open(tmp_path / "out" / "points" / "01" / "measured.json"))["swept:law.mu"] == 0.5
     assert json.load(open(tmp_path / "out" / "study.json"))["points"][1] == {"law.mu": 0.5}
-    # a changed base run_time makes every point stale
-    path = _study_file(tmp_path, mu="[0.01, 0.5]", run_time=0.15)
+    # a shorter base run_time makes every point stale
+    path = _study_file(tmp_path, mu="[0.01, 0.5]", run_time=0.05)
     st = study.Study(path)
     assert [st.state(i)[0] for i in range(2)] == ["stale", "stale"]
-    assert st.state(0)[1] == [("run_time", 0.1, 0.15)]
-    with pytest.raises(ValueError, match="run_time = 0.1 there, 0.15 in the study"):
-        study.run_study(st, quiet=True)
+    assert st.state(0)[1] == [("run_time", 0.1, 0.05)]
+    with pytest.raises(ValueError, match="run_time = 0.1 there, 0.05 in the study"):
+        study.run_study(st, quiet=True, extend=True)
     # nor are stale points measured again or analysed
     with pytest.raises(ValueError, match="differs"):
         study.run_study(st, quiet=True, remeasure=True)
     assert study.table(st) == []
+    # a longer one is refused too unless the points are to be continued (test_a_longer_run_time_...)
+    st = study.Study(_study_file(tmp_path, mu="[0.01, 0.5]", run_time=0.15))
+    assert [st.state(i) for i in range(2)] == [("shorter", [("run_time", 0.1, 0.15)])] * 2
+    with pytest.raises(ValueError, match=r"2 point\(s\) ran with a shorter run_time .*point 0: run_time = 0.1 there, "
+                                         r"0.15 in the study.*--extend continues them"):
+        study.run_study(st, quiet=True)
+    assert study.table(st) == []
+
+
+def test_a_longer_run_time_continues_a_point_to_the_bits_of_the_longer_run(tmp_path, capsys):
+    # one point run 0.1 s, then continued to 0.15 s (--extend), against the same point run 0.15 s at once; the
+    # longer run's second half (from 0.075 s) holds a snapshot of the first run's (0.1 s): its profile adds it again
+    short = tmp_path / "short"
+    short.mkdir()
+    assert study.main([_study_file(short, mu="[0.3]", run_time=0.1), "--quiet"]) == 0
+    longer = _study_file(short, mu="[0.3]", run_time=0.15)
+    assert main(["study", longer, "--quiet"]) == 2  # refused without --extend, naming it
+    assert "--extend continues them" in capsys.readouterr().err
+    assert study.main([longer, "--extend"]) == 0
+    assert "[1/1] law.mu = 0.3: continuing to the longer run_time" in capsys.readouterr().out
+    whole = tmp_path / "whole"
+    whole.mkdir()
+    assert study.main([_study_file(whole, mu="[0.3]", run_time=0.15), "--quiet"]) == 0
+    a, b = (str(x / "out" / "points" / "00") for x in (short, whole))
+    names = sorted(os.listdir(os.path.join(b, "snapshots")))
+    assert sorted(os.listdir(os.path.join(a, "snapshots"))) == names and len(names) == 3
+    for name in names:  # the continued run is the longer run, to the bit
+        assert open(os.path.join(a, "snapshots", name), "rb").read() == open(os.path.join(b, "snapshots", name), "rb").read(), name
+    for name in ("profile.csv", "timeseries.csv", "checkpoint.bin"):  # the second half's profile included
+        assert open(os.path.join(a, name), "rb").read() == open(os.path.join(b, name), "rb").read(), name
+    assert config.resolve(os.path.join(a, "config.toml")).setup.run_time == 0.15
+    ta, tb = study.read_table(str(short / "out" / "table.csv")), study.read_table(str(whole / "out" / "table.csv"))
+    for k in ta:
+        if k not in ("wall_seconds", "command", "notes"):
+            np.testing.assert_array_equal(ta[k], tb[k], err_msg=k)  # measured over the whole longer run
 
 
 def test_a_run_folder_holds_one_run(tmp_path):

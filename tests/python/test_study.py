@@ -90,10 +90,15 @@ def test_an_interrupted_study_stops_with_130_and_a_changed_study_is_refused(tmp_
     log = p.communicate(timeout=120)[0]
     assert p.returncode == 130, log
     # the study file changed under the started point: refused, naming the point's file
-    (tmp_path / "int.toml").write_text(TINY.format(out="int").replace("run_time = 0.4", "run_time = 0.5"))
+    (tmp_path / "int.toml").write_text(TINY.format(out="int").replace("run_time = 0.4", "run_time = 0.3"))
     p = _run(path)
     log = p.communicate(timeout=120)[0]
     assert p.returncode == 2 and "differs from the study's point 0" in log, log
+    # a longer run_time is refused too, unless --extend continues the point
+    (tmp_path / "int.toml").write_text(TINY.format(out="int").replace("run_time = 0.4", "run_time = 0.5"))
+    p = _run(path)
+    log = p.communicate(timeout=120)[0]
+    assert p.returncode == 2 and "--extend continues them" in log, log
 
 
 @pytest.mark.parametrize("bad, match", [

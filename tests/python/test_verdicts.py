@@ -111,6 +111,26 @@ def test_block_errors_are_the_spread_of_independent_blocks():
         study.block_errors([1.0, 2.0, 3.0])
 
 
+def test_a_line_with_errors_in_both_is_not_flattened_by_the_scatter_of_x():
+    # x scattering as much as it ranges: least squares in y alone flattens the slope by the
+    # reliability var(x)/(var(x) + sx^2) = 1/2; the errors-in-both line does not, and its error is honest
+    rng = np.random.default_rng(3)
+    pulls, ols = [], []
+    for trial in range(300):
+        xt = np.linspace(0.09, 0.13, 12)
+        sx, sy = np.full(12, np.std(xt)), np.full(12, 0.002)
+        x, y = xt + rng.normal(0, sx), 0.014 + 1.38 * xt + rng.normal(0, sy)
+        slope, intercept, cov = verdicts.errors_in_both_line(x, y, sx, sy)
+        pulls.append((slope - 1.38) / math.sqrt(cov[0, 0]))
+        ols.append(np.polyfit(x, y, 1)[0])
+    assert abs(np.median(ols) / 1.38 - 0.5) < 0.1  # the dilution, as the reliability says
+    assert abs(np.median(pulls)) < 0.2 and 0.8 < np.std(np.clip(pulls, -6, 6)) < 1.3
+    with pytest.raises(ValueError, match="at least 3 points"):
+        verdicts.errors_in_both_line([1, 2], [1, 2], [1, 1], [1, 1])
+    with pytest.raises(ValueError, match="must be > 0"):
+        verdicts.errors_in_both_line([1, 2, 3], [1, 2, 3], [1, 0, 1], [1, 1, 1])
+
+
 # ---- the fits on synthetic studies ----
 
 def synthetic(tmp_path, analysis, table, local=None, local_blocks=None, swept=None):
@@ -224,6 +244,47 @@ def test_the_cohesion_fit_tells_independence_from_a_trend(tmp_path):
         assert c["<f> / eq. 5.7"].measured == pytest.approx(1.0) and c["<f> / eq. 5.7"].verdict == "agrees"
 
 
+def test_the_signed_force_rows_tell_a_straight_line_from_a_bend(tmp_path):
+    # fig. 5.9: <f+>(p) straight below Bo = 1 and bent above; fig. 5.10: attractive contacts rise with Bo
+    rng = np.random.default_rng(12)
+    bo = np.array([0.0, 0.4, 0.8, 2.0, 3.0, 3.7])
+    p = np.linspace(30.0, 240.0, 8)
+    bend_true = np.array([0.0, 0.0, 0.0, -0.5, -0.5, -0.5])  # c2 (p_max - p_min)/(slope at the mean p)
+    sd = 2e-6
+    for k in range(bo.size):
+        d = tmp_path / "points" / f"{k:02d}"
+        d.mkdir(parents=True, exist_ok=True)
+        b1 = 5e-6  # [N/Pa]
+        c2 = bend_true[k] * b1 / np.ptp(p)
+        c1 = b1 - 2 * c2 * p.mean()  # the slope at the mean pressure is b1
+        f = c1 * p + c2 * p ** 2 + rng.normal(0, sd, p.size)
+        neg = np.full(p.size, 0.03 + 0.1 * bo[k])
+        cols = {"pressure": p, "mean_positive": f, "mean_negative": -0.1 * f, "fraction_positive": 1 - neg,
+                "fraction_negative": neg}
+        np.savetxt(d / "force_pressure.csv", np.column_stack(list(cols.values())), delimiter=",",
+                   header=",".join(cols), comments="")
+    n = bo.size
+    r = synthetic(tmp_path, "cohesion", {"point": np.arange(n), "bond_number": bo})
+    got = [sa._curvature(p, r.point_csv(k, "force_pressure")["mean_positive"])[0] for k in range(n)]
+    assert np.allclose(got, bend_true, atol=0.06)  # the bend's definition, recovered
+    c = rows(sa._signed_forces(r, bo < 1))
+    assert c["bend of <f+>(p) over Bo < 1"].verdict == "agrees"
+    assert abs(c["bend of <f+>(p) over Bo < 1"].measured) < 2 * c["bend of <f+>(p) over Bo < 1"].error
+    assert c["magnitude of the bend of <f+>(p) over Bo > 1"].verdict == "agrees in trend"
+    assert c["magnitude of the bend of <f+>(p) over Bo > 1"].measured == pytest.approx(0.5, abs=0.06)
+    assert c["d(d<f+>/dp)/d Bo over Bo < 1 [N/Pa]"].verdict == "agrees"
+    assert c["fraction of attractive contacts in the band against Bo (rank correlation)"].measured == pytest.approx(1.0)
+    # a straight line everywhere: the bend above Bo = 1 is not resolved, never "agrees"
+    for k in range(n):
+        f = r.point_csv(k, "force_pressure")
+        np.savetxt(tmp_path / "points" / f"{k:02d}" / "force_pressure.csv",
+                   np.column_stack([f["pressure"], 5e-6 * p + rng.normal(0, sd, p.size), f["mean_negative"],
+                                    f["fraction_positive"], f["fraction_negative"]]), delimiter=",",
+                   header="pressure,mean_positive,mean_negative,fraction_positive,fraction_negative", comments="")
+    r = synthetic(tmp_path, "cohesion", {"point": np.arange(n), "bond_number": bo})
+    assert rows(sa._signed_forces(r, bo < 1))["magnitude of the bend of <f+>(p) over Bo > 1"].verdict.startswith("not resolved")
+
+
 def test_the_rheology_fit_recovers_eq_6_12_and_6_15_with_block_errors(tmp_path):
     rng = np.random.default_rng(11)
 
@@ -248,6 +309,14 @@ def test_the_rheology_fit_recovers_eq_6_12_and_6_15_with_block_errors(tmp_path):
         assert abs(c[key].measured - true) < 3 * c[key].error, (key, c[key])
         assert c[key].verdict == "agrees"
     assert c["mu_global against kappa (rank correlation)"].verdict == "agrees in trend"
+
+
+def test_pooled_blocks_are_the_ones_every_point_has():
+    # a point measured over six blocks beside points of five: its sixth block is not a pooled block
+    cells = {"point": np.r_[np.zeros(50), np.ones(60)], "block": np.r_[np.repeat(np.arange(5), 10),
+                                                                      np.repeat(np.arange(6), 10)]}
+    assert list(sa._common_blocks(cells)) == [0, 1, 2, 3, 4]
+    assert list(sa._common_blocks({})) == []
 
 
 def test_the_project_readme_shows_the_studies_fits_by_the_one_rule():

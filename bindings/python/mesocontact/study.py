@@ -23,7 +23,8 @@ when its recorded config.toml resolves to the study's configuration of that poin
 ``measured.json`` exists; a killed study resumes a point from its checkpoint and skips the points
 done. A point folder that ran another configuration (the study file changed since) is never
 reused: the study is refused, naming each changed key with both values, unless ``--force``
-clears and reruns it. Measured per point (`measure`): the steady window, the band at the surface and
+clears and reruns it; one whose only change is a longer run_time continues from its end-of-run
+checkpoint with ``--extend`` (to the bits of the longer run). Measured per point (`measure`): the steady window, the band at the surface and
 in the bulk (eq. 2.1-2.3, 5.5), the band-averaged rheology (mu, p*, I, nu, F_v, F_dev, eq. 6.4-6.20),
 the contact network (strong share, force PDF tail eq. 5.8, <f> against eq. 5.7) and the global
 Bond number (5.3); the cells inside the band go to ``points/NN/local.csv`` for the local rheology.
@@ -118,8 +119,10 @@ class Study:
     def state(self, i):
         """(state, differences) of point i's folder: "new" (nothing ran there), "started" (its run
         began: resumable or restarted), "failed" (its run blew up: ``failed.txt``), "done"
-        (measured) or "stale" (its recorded config.toml is not this study's point i; then
-        ``differences`` lists (key, value it ran with, value the study now gives))."""
+        (measured), "shorter" (it ran this configuration with a shorter run_time, and its
+        checkpoint at the end of that run is kept: `run_study` with ``extend`` continues it) or
+        "stale" (its recorded config.toml is not this study's point i); "shorter" and "stale" list
+        in ``differences`` (key, value it ran with, value the study now gives)."""
         d = self.point_dir(i)
         cfg = os.path.join(d, "config.toml")
         if not os.path.exists(cfg):
@@ -129,6 +132,8 @@ class Study:
         except ValueError as e:
             return "stale", [("config.toml", f"unreadable ({e})", "this study's point")]
         diffs = ran.differences(self.points[i])
+        if diffs and _only_longer(diffs) and _continuable(d):
+            return "shorter", diffs
         if diffs:
             return "stale", diffs
         if os.path.exists(os.path.join(d, "measured.json")):
@@ -145,21 +150,37 @@ class Study:
         return f"Study({self.name!r}, {len(self.points)} points over {', '.join(self.keys)}, analysis={self.analysis!r})"
 
 
-def _stale_message(study, stale):
+def _only_longer(diffs):
+    """Whether the only change is a longer run_time (a run continued from its end computes what the
+    longer run computes: the steps never depend on when the run ends)."""
+    return len(diffs) == 1 and diffs[0][0] == "run_time" and None not in diffs[0][1:] and diffs[0][2] > diffs[0][1]
+
+
+def _continuable(d):
+    return os.path.exists(os.path.join(d, "checkpoint.bin")) and os.path.isdir(os.path.join(d, "snapshots"))
+
+
+def _stale_message(study, stale, shorter=()):
+    if not stale:
+        which = "; ".join(f"point {i}: run_time = {_shown(a)} there, {_shown(b)} in the study"
+                          for i, [(_, a, b)] in shorter)
+        return (f"study {study.name}: {len(shorter)} point(s) ran with a shorter run_time than the study now gives "
+                f"({which}): --extend continues them from their checkpoints, --force reruns them (nothing was run)")
     lines = []
     for i, diffs in stale:
         what = "; ".join(f"{k} = {_shown(a)} there, {_shown(b)} in the study" for k, a, b in diffs)
         lines.append(f"  {os.path.join(study.point_dir(i), 'config.toml')} differs from the study's point {i}: {what}")
     return (f"study {study.name}: {len(stale)} point folder(s) hold runs of another configuration than the study "
             f"file now gives:\n" + "\n".join(lines) + "\nrun with --force to clear and rerun them, or give another "
-            "--output folder (nothing was run)")
+            "--output folder (nothing was run)" + ("; --extend continues the points whose only change is a longer "
+                                                   "run_time" if shorter else ""))
 
 
 def _shown(v):
     return "(absent)" if v is None else repr(v) if isinstance(v, str) else f"{v}"
 
 
-def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_failed=False, force=False):
+def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_failed=False, force=False, extend=False):
     """Runs the points not done yet (resuming a point from its checkpoint), measures each, then
     writes ``table.csv`` and the analysis's plots and fits. Returns the table (list of dicts).
 
@@ -170,15 +191,22 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
     anything runs (ValueError listing each key with both values), or with ``force`` is cleared
     and run again. ``remeasure`` measures the points done again from their stored snapshots. A
     point whose run fails (a blow-up) is recorded in its ``failed.txt`` and in ``failures.csv``
-    and skipped when the study runs again (``retry_failed`` runs it afresh); the others go on."""
+    and skipped when the study runs again (``retry_failed`` runs it afresh); the others go on.
+    ``extend``: a point that ran this configuration with a shorter run_time (state "shorter")
+    continues from the checkpoint its run left at its end, and is measured again over the longer
+    run (what a run of the longer run_time gives, to the bit: tested); without it such a point is
+    refused like a stale one (``force`` reruns it from the start)."""
     import shutil
 
     from . import bulk
 
     states = [study.state(i) for i in range(len(study.points))]
     stale = [(i, diffs) for i, (st, diffs) in enumerate(states) if st == "stale"]
-    if stale and not force:
-        raise ValueError(_stale_message(study, stale))
+    shorter = [(i, diffs) for i, (st, diffs) in enumerate(states) if st == "shorter"]
+    if (stale or (shorter and not extend)) and not force:
+        raise ValueError(_stale_message(study, stale, shorter))
+    if force and not extend:
+        stale += shorter
     for i, _ in stale:  # --force: the old runs go
         shutil.rmtree(study.point_dir(i))
         states[i] = ("new", [])
@@ -211,12 +239,16 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
         if analyse_only:
             continue
         ckpt = os.path.join(d, "checkpoint.bin")
-        resume = ckpt if (state == "started" and os.path.exists(ckpt)
-                          and os.path.isdir(os.path.join(d, "snapshots"))) else ""
+        if state == "shorter":  # measured again over the longer run; until then not done
+            for name in ("measured.json", "measure_error.txt"):
+                if os.path.exists(os.path.join(d, name)):
+                    os.remove(os.path.join(d, name))
+        resume = ckpt if (state in ("started", "shorter") and _continuable(d)) else ""
         if not resume and os.path.exists(os.path.join(d, "wall_seconds.txt")):
             os.remove(os.path.join(d, "wall_seconds.txt"))  # a fresh attempt's wall time starts at 0
         if not quiet:
-            print(f"[{i + 1}/{n}] {label}: {'resuming' if resume else 'running'} in {d}", flush=True)
+            verb = "continuing to the longer run_time" if state == "shorter" else "resuming" if resume else "running"
+            print(f"[{i + 1}/{n}] {label}: {verb} in {d}", flush=True)
         record = (f"# study {study.name}, point {i} ({label}): the resolved configuration it ran with; alone: "
                   f"mesocontact ringshear {os.path.join(d, 'config.toml')} --out DIR\n" + rc.to_toml())
         os.makedirs(d, exist_ok=True)
@@ -694,8 +726,11 @@ def main(argv=None):
     ap.add_argument("--force", action="store_true",
                     help="clear and rerun the point folders whose recorded configuration is not the study's (default: "
                          "such a study is refused, naming each changed key)")
+    ap.add_argument("--extend", action="store_true",
+                    help="continue the points whose only change is a longer run_time from the checkpoints their runs "
+                         "left, and measure them again (default: refused as changed)")
     ap.add_argument("--list", action="store_true", help="print the points and their states (new, started, failed, done, "
-                                                         "stale) and stop")
+                                                         "shorter, stale) and stop")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     ap.add_argument("--results-table", metavar="README",
                     help="rewrite README's results table (between its marker lines) from the headline rows of the "
@@ -723,7 +758,7 @@ def main(argv=None):
             print(f"  {i:2d} {state:7s} {v}{extra}")
         return 0
     rows = run_study(st, quiet=a.quiet, analyse_only=a.analyse_only, remeasure=a.remeasure,
-                     retry_failed=a.retry_failed, force=a.force)
+                     retry_failed=a.retry_failed, force=a.force, extend=a.extend)
     if rows is None:
         return 130
     if getattr(st, "failed", None):

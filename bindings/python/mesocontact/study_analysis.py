@@ -464,9 +464,11 @@ def fit_cohesion(r):
         if ks and kw:
             out.append(Constant(r.name, f"{name}, Bo > 1 minus Bo < 1 [m]", f"ch. 5: {what} for Bo > 1", ms - mw,
                                 math.hypot(es, ew), sign, "trend", f"weighted means over {ks} and {kw} points", True, src))
-    # Table 5.1 as ratios, strongest cohesion over none (the thesis: Bo = 2.85 against Bo = 0)
-    if np.isfinite(bo).sum() >= 2 and np.any(bo == 0):
-        k0, k1 = int(np.flatnonzero(bo == 0)[0]), int(np.nanargmax(bo))
+    # Table 5.1 as ratios: the point nearest the thesis's Bo = 2.85 over Bo = 0 (the strongest point
+    # is not the thesis's: at Bo = 3.7 the band's width jumps between neighbouring kc, 4.8 to 18 mm)
+    if np.isfinite(bo).sum() >= 2 and np.any(bo == 0) and np.any(bo > 1):
+        k0 = int(np.flatnonzero(bo == 0)[0])
+        k1 = int(np.nanargmin(np.where(bo > 1, np.abs(bo - 2.85), np.nan)))
         for name, col, thesis in (("centre exponent beta", "beta_centre", 2.26 / 2.52), ("W_top", "w_top", 0.016 / 0.0117),
                                   ("width exponent gamma", "gamma", 0.713 / 0.507)):
             e, src = point_errors(t, col)
@@ -520,19 +522,26 @@ def plot_force_pdfs(r, ax=None, column="pdf_normal"):
     return ax
 
 
-def plot_force_signs(r, ax=None):
-    """The mean repulsive (f > 0, filled) and attractive (f < 0, open) normal force in the band
-    against p for each point (fig. 5.9; force_pressure.csv)."""
+def _plot_signed(r, ax, positive, negative, scale, ylabel):
+    """Two force_pressure.csv columns against p for each point: the repulsive contacts' (filled)
+    and the attractive ones' (open, the same colour), times ``scale``."""
     ax = _ax(ax)
     for k in range(len(r.points)):
         p = r.point_csv(k, "force_pressure")
-        if p and "mean_positive" in p:
-            (line,) = ax.plot(p["pressure"], p["mean_positive"] * 1e3, "o-", ms=3, lw=0.8, label=_label(r, k))
-            if np.isfinite(p["mean_negative"]).any():
-                ax.plot(p["pressure"], p["mean_negative"] * 1e3, "o--", ms=3, lw=0.8, mfc="none", color=line.get_color())
-    ax.axhline(0, color="k", lw=0.5)
-    ax.set_xlabel("p [Pa]"), ax.set_ylabel("mean f > 0 (filled), f < 0 (open) [mN]")
+        if p and positive in p and negative in p:
+            (line,) = ax.plot(p["pressure"], p[positive] * scale, "o-", ms=3, lw=0.8, label=_label(r, k))
+            if np.isfinite(p[negative]).any():
+                ax.plot(p["pressure"], p[negative] * scale, "o--", ms=3, lw=0.8, mfc="none", color=line.get_color())
+    ax.set_xlabel("p [Pa]"), ax.set_ylabel(ylabel)
     ax.legend(fontsize=6)
+    return ax
+
+
+def plot_force_signs(r, ax=None):
+    """The mean repulsive (f > 0, filled) and attractive (f < 0, open) normal force in the band
+    against p for each point (fig. 5.9; force_pressure.csv)."""
+    ax = _plot_signed(r, ax, "mean_positive", "mean_negative", 1e3, "mean f > 0 (filled), f < 0 (open) [mN]")
+    ax.axhline(0, color="k", lw=0.5)
     return ax
 
 
@@ -605,32 +614,86 @@ def _cohesive_half(r):
     return out
 
 
+def _curvature(p, y):
+    """The bend of y(p) over its pressure range: y = c0 + c1 p + c2 p^2 through the bins, as
+    c2 (p_max - p_min) / (the slope at the mean pressure): the relative change of the slope across
+    the range (0: a straight line). Returns (value, its fit error); NaN with fewer than 5 bins."""
+    ok = np.isfinite(p) & np.isfinite(y)
+    if ok.sum() < 5 or np.ptp(p[ok]) == 0:
+        return float("nan"), float("nan")
+    c, cov = np.polyfit(p[ok], y[ok], 2, cov=True)
+    span, slope = float(np.ptp(p[ok])), float(c[1] + 2 * c[0] * np.mean(p[ok]))
+    return float(c[0] * span / slope), float(math.sqrt(cov[0, 0]) * span / abs(slope))
+
+
 def _signed_forces(r, weak):
-    """Fig. 5.9: the mean repulsive force in the band grows linearly with p, independently of
-    cohesion below Bo = 1: each point's slope d<f+>/dp (a line through its pressure bins, the error
-    from their scatter), and the weighted slope of those against Bo over the points with Bo < 1 (a
-    null test)."""
+    """Fig. 5.9 and 5.10 on the pressure bins of each point's band (force_pressure.csv). The mean
+    repulsive force <f+> grows linearly with p, independently of cohesion below Bo = 1: each
+    point's slope d<f+>/dp (a line through its bins, the error from their scatter) and the weighted
+    slope of those against Bo over Bo < 1 (a null test); its bend (`_curvature`) is 0 below Bo = 1
+    (a weighted mean) and non-zero above (the thesis gives no sign: the magnitude of the weighted
+    mean, judged as a value that must be non-zero). Fig. 5.10: the fraction of attractive contacts
+    in the band rises with cohesion (rank correlation of each point's mean over its bins with Bo).
+    Errors: the fits' own (the bins are not split into blocks)."""
     bo = r.table["bond_number"]
-    slopes, errs = [], []
+    slopes, errs, bends, bend_errs, attractive = [], [], [], [], []
     for k in range(len(r.points)):
         p = r.point_csv(k, "force_pressure")
         if not p or "mean_positive" not in p or np.sum(np.isfinite(p["mean_positive"])) < 4:
-            slopes.append(np.nan), errs.append(np.nan)
+            slopes.append(np.nan), errs.append(np.nan), bends.append(np.nan), bend_errs.append(np.nan)
+            attractive.append(np.nan)
             continue
         ok = np.isfinite(p["mean_positive"]) & np.isfinite(p["pressure"])
         (b, a), cov = np.polyfit(p["pressure"][ok], p["mean_positive"][ok], 1, cov=True)
         slopes.append(b), errs.append(math.sqrt(cov[0, 0]))
+        bend, bend_err = _curvature(p["pressure"], p["mean_positive"])
+        bends.append(bend), bend_errs.append(bend_err)
+        attractive.append(float(np.nanmean(p["fraction_negative"])) if "fraction_negative" in p else np.nan)
     v, e = np.asarray(slopes), np.asarray(errs)
+    out = []
     ok = weak & np.isfinite(v) & np.isfinite(e) & (e > 0)
-    if ok.sum() < 3 or np.ptp(bo[ok]) == 0:
-        return []
-    slope, _, cov = verdicts.weighted_line(bo[ok], v[ok], e[ok])
-    err = math.sqrt(cov[0, 0])
-    mean = float(np.average(v[ok], weights=1 / e[ok] ** 2))
-    return [Constant(r.name, "d(d<f+>/dp)/d Bo over Bo < 1 [N/Pa]", "fig. 5.9: <f+> linear in p, independent of "
-                     "cohesion below Bo = 1", slope, err, 0.0, "fit",
-                     f"weighted line over {ok.sum()} points of their slopes d<f+>/dp (mean {mean:.3g} N/Pa); per point "
-                     "by rising Bo: " + ", ".join(f"{x:.3g}" for x in v[ok][np.argsort(bo[ok])]), True, "fit")]
+    if ok.sum() >= 3 and np.ptp(bo[ok]) > 0:
+        slope, _, cov = verdicts.weighted_line(bo[ok], v[ok], e[ok])
+        err = math.sqrt(cov[0, 0])
+        mean = float(np.average(v[ok], weights=1 / e[ok] ** 2))
+        out.append(Constant(r.name, "d(d<f+>/dp)/d Bo over Bo < 1 [N/Pa]", "fig. 5.9: <f+> linear in p, independent of "
+                            "cohesion below Bo = 1", slope, err, 0.0, "fit",
+                            f"weighted line over {ok.sum()} points of their slopes d<f+>/dp (mean {mean:.3g} N/Pa); per "
+                            "point by rising Bo: " + ", ".join(f"{x:.3g}" for x in v[ok][np.argsort(bo[ok])]), True, "fit"))
+    bend, bend_err = np.asarray(bends), np.asarray(bend_errs)
+    strong = np.isfinite(bo) & (bo > 1)
+    for sel, below in ((weak, True), (strong, False)):
+        m, me, n = combine(bend[sel], bend_err[sel])
+        if not n:
+            continue
+        order = np.argsort(bo[sel])
+        per = ", ".join(f"{x:.2f} +- {y:.2f}" for x, y in zip(bend[sel][order], bend_err[sel][order]))
+        note = f"weighted mean over {n} points (error scaled by the scatter); by rising Bo: {per}"
+        if below:
+            out.append(Constant(r.name, "bend of <f+>(p) over Bo < 1", "fig. 5.9: <f+> linear in p below Bo = 1", m, me,
+                                0.0, "mean", "c2 (p_max - p_min)/(d<f+>/dp) of a parabola through the pressure bins; "
+                                + note, True, "fit"))
+        else:
+            out.append(Constant(r.name, "magnitude of the bend of <f+>(p) over Bo > 1", "fig. 5.9: <f+> non-linear in p above Bo = 1",
+                                abs(m), me, 1.0, "trend", f"the magnitude of the signed mean {m:.3g} (the thesis gives no "
+                                "sign); " + note, True, "fit"))
+    f = np.asarray(attractive)
+    okf = np.isfinite(f) & np.isfinite(bo)
+    if okf.sum() >= 3:
+        order = np.argsort(bo[okf])
+        out.append(Constant(r.name, "fraction of attractive contacts in the band against Bo (rank correlation)",
+                            "fig. 5.10: more attractive contacts with cohesion", _spearman(bo[okf], f[okf]), float("nan"),
+                            1.0, "rank", f"{okf.sum()} points, by rising Bo: "
+                            + ", ".join(f"{x:.3f}" for x in f[okf][order]) + " (each point's mean over its pressure bins)",
+                            True, "none"))
+    return out
+
+
+def plot_contact_fractions(r, ax=None):
+    """The fractions of repulsive (f > 0, filled) and attractive (f < 0, open) contacts in the band
+    against p for each point (fig. 5.10; force_pressure.csv)."""
+    return _plot_signed(r, ax, "fraction_positive", "fraction_negative", 1.0,
+                        "fraction of contacts: f > 0 (filled), f < 0 (open)")
 
 
 def plot_cohesive_half(r, ax=None, field="tau"):
@@ -731,6 +794,16 @@ def _rate_fits(a):
     return out
 
 
+def _common_blocks(cells):
+    """The block indices every point of pooled ``local_blocks`` cells has: a pooled block must hold
+    each point's cells, or the fit on it is another fit (a point with more blocks than the others
+    would make its last ones alone)."""
+    if not cells or "block" not in cells:
+        return np.array([], int)
+    per = [set(np.unique(cells["block"][cells["point"] == k]).tolist()) for k in np.unique(cells["point"])]
+    return np.array(sorted(set.intersection(*per)), int)
+
+
 def _block_spread(fits, blocks):
     """{constant: standard error} from the same fit on each block index's cells (pooled over the
     points): std(ddof=1)/sqrt(n) over the blocks where the fit converged (at least 3)."""
@@ -739,6 +812,27 @@ def _block_spread(fits, blocks):
         for k, (v, _) in fits(b).items():
             per.setdefault(k, []).append(v)
     return {k: verdicts.standard_error(v) for k, v in per.items() if len(v) >= 3}
+
+
+def _fdev_line_over_points(r, qs):
+    """Eq. 6.17, mu = mu_iso + b F_dev, through the quasi-static points' band medians (those with
+    I < 0.02 in the band) with their block errors in both mu and F_dev (`verdicts.errors_in_both_line`):
+    a point's median scatters far less than a cell's, and the fit carries what is left. [] with
+    fewer than 3 such points."""
+    t = r.table
+    if "F_dev_band" not in t or "mu_band" not in t:
+        return []
+    ex, src = point_errors(t, "F_dev_band")
+    ey, _ = point_errors(t, "mu_band")
+    k = np.asarray([j for j in qs if t["inertial_number_band"][j] < 0.02 and np.isfinite(t["mu_band"][j])
+                    and np.isfinite(t["F_dev_band"][j]) and ex[j] > 0 and ey[j] > 0], int)
+    if k.size < 3:
+        return []
+    slope, intercept, cov = verdicts.errors_in_both_line(t["F_dev_band"][k], t["mu_band"][k], ex[k], ey[k])
+    note = (f"through {k.size} quasi-static points' band medians (I < 0.02; points {', '.join(str(int(t['point'][j])) for j in k)}), "
+            "errors in both (orthogonal distance regression)")
+    return [constant(r.name, "mu_iso", intercept, math.sqrt(cov[1, 1]), note, headline=True, error_source=src),
+            constant(r.name, "b_mu_Fdev", slope, math.sqrt(cov[0, 0]), "", headline=True, error_source=src)]
 
 
 def fit_rheology(r):
@@ -778,19 +872,25 @@ def fit_rheology(r):
     blocks_all = local_cells(r, name="local_blocks")
 
     fits = _cell_fits(c)
-    spread = _block_spread(lambda b: _cell_fits(_block(blocks_qs, b)), np.unique(blocks_qs.get("block", []))) \
+    spread = _block_spread(lambda b: _cell_fits(_block(blocks_qs, b)), _common_blocks(blocks_qs)) \
         if blocks_qs else {}
     n_cells = fits.pop("cells")[0]
     notes = {"mu0": f"{n_cells} band cells with I < 0.02", "beta2": "F_dev = F0 - (p*/pF*)^beta2",
-             "mu_iso": "mu = mu_iso + b F_dev over the band cells", "nu_c": "nu = nu_c + p*/a* (our reading of eq. 6.15)"}
+             "mu_iso": "mu = mu_iso + b F_dev, least squares in mu over the band cells: biased towards a flat line, "
+                       "F_dev scattering over the cells about as much as it ranges (regression dilution)",
+             "nu_c": "nu = nu_c + p*/a* (our reading of eq. 6.15)"}
+    eq_6_17_points = _fdev_line_over_points(r, qs)
     for key in ("mu0", "beta1", "p0_star", "beta2", "pF_star", "mu_iso", "b_mu_Fdev", "nu_c", "a_star"):
         if key in fits:
             v, fe = fits[key]
             e, esrc = (max(spread[key], fe), "blocks") if key in spread else (fe, "fit")
-            out.append(constant(r.name, key, v, e, notes.get(key, ""), headline=True, error_source=esrc))
+            cells_only = key in ("mu_iso", "b_mu_Fdev") and eq_6_17_points
+            out.append(constant(r.name, key, v, e, notes.get(key, ""), headline=not cells_only, error_source=esrc,
+                                quantity=f"{key} (band cells, least squares in mu)" if cells_only else None))
+    out += eq_6_17_points
     a = local_cells(r)
     rates = _rate_fits(a)
-    rspread = _block_spread(lambda b: _rate_fits(_block(blocks_all, b)), np.unique(blocks_all.get("block", []))) \
+    rspread = _block_spread(lambda b: _rate_fits(_block(blocks_all, b)), _common_blocks(blocks_all)) \
         if blocks_all else {}
     for key, col in (("b_nu_I", "nu"), ("b_mu_I", "mu"), ("b_Fdev_I", "F_dev")):
         if key in rates:
@@ -802,10 +902,14 @@ def fit_rheology(r):
 
 
 def _scatter_by_point(ax, r, cells, x, y):
-    """Band cells (local_cells) of each point, y against log x, one colour per point."""
-    for k in np.unique(cells["point"]):
+    """Band cells (local_cells) of each point, y against log x, one colour per point (20 distinct
+    colours: a study of more than 10 points would repeat the default cycle's)."""
+    import matplotlib
+
+    colours = matplotlib.colormaps["tab20"].colors
+    for j, k in enumerate(np.unique(cells["point"])):
         s = cells["point"] == k
-        ax.semilogx(cells[x][s], cells[y][s], ".", ms=3, label=_label(r, int(k)))
+        ax.semilogx(cells[x][s], cells[y][s], ".", ms=3, color=colours[j % len(colours)], label=_label(r, int(k)))
 
 
 def plot_mu_pstar(r, ax=None, field="mu"):
@@ -1056,7 +1160,7 @@ PANELS = {
                  lambda r, ax=None: plot_force_pdfs(r, ax, "pdf_compressive"),
                  lambda r, ax=None: plot_force_pdfs(r, ax, "pdf_tangential_compressive")),
     "cohesion": (plot_band_against_bond, plot_force_pdfs, plot_force_against_pressure, plot_force_signs,
-                 plot_centre_profiles, plot_cohesive_half, lambda r, ax=None: plot_cohesive_half(r, ax, field="F_v"),
+                 plot_contact_fractions, plot_centre_profiles, plot_cohesive_half, lambda r, ax=None: plot_cohesive_half(r, ax, field="F_v"),
                  lambda r, ax=None: plot_cohesive_half(r, ax, field="F_dev")),
     "rheology": (plot_global_friction, plot_mu_pstar, plot_mu_fdev, plot_against_inertial_number),
     "attribution": (plot_attribution, plot_width_profiles, plot_centre_profiles, plot_force_pdfs),
@@ -1085,6 +1189,8 @@ def analyse(study, quiet=False):
             fn(r, ax=ax)
         except Exception as e:  # noqa: BLE001  one failed panel should not lose the others
             ax.text(0.5, 0.5, f"{fn.__name__}: {e}", ha="center", fontsize=7, transform=ax.transAxes)
+    for ax in list(axes.flat)[len(panels):]:  # the grid's spare cells
+        ax.set_visible(False)
     fig.suptitle(f"{r.name} ({len(r.points)} points)", fontsize=10)
     typeset(fig)  # the thesis's symbols in every label and legend
     fig.tight_layout()

@@ -241,6 +241,26 @@ def weighted_line(x, y, e):
     return float(slope), float(intercept), cov * max(1.0, chi2 / max(1, x.size - 2))
 
 
+def errors_in_both_line(x, y, ex, ey):
+    """The straight line y = slope x + intercept through points with standard errors in both
+    coordinates (``ex``, ``ey``): orthogonal distance regression (`scipy.odr`), which least squares
+    in y alone biases towards a flat line when x scatters comparably to its range (regression
+    dilution). Its covariance is scaled by the Birge ratio when the points scatter more than their
+    errors allow (as `weighted_line`). Returns (slope, intercept, cov)."""
+    from scipy import odr
+
+    x, y, ex, ey = (np.asarray(a, float) for a in (x, y, ex, ey))
+    if x.size < 3:
+        raise ValueError(f"a line with errors in both coordinates needs at least 3 points, got {x.size}")
+    if not (np.all(ex > 0) and np.all(ey > 0)):
+        raise ValueError("errors_in_both_line: the errors must be > 0 (a point without an error has no weight)")
+    start = np.polyfit(x, y, 1)
+    out = odr.ODR(odr.RealData(x, y, sx=ex, sy=ey), odr.unilinear, beta0=start).run()
+    slope, intercept = (float(v) for v in out.beta)
+    cov = np.asarray(out.cov_beta) * max(1.0, float(out.res_var))
+    return slope, intercept, cov
+
+
 def standard_error(values):
     """The standard error of the mean of the finite ``values``, std(ddof=1)/sqrt(n); NaN with fewer
     than 3 (too few for an error to mean anything)."""

@@ -469,32 +469,28 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
     detail::write_file_atomically(series, text);
   };
   if (rows.empty()) sample();  // t = 0 (or the checkpoint's time)
-  // the VTK series (ParaView opens vtk/snapshots.pvd as one), rebuilt from the files kept
-  std::vector<std::pair<double, std::string>> vtk_files;
   if (!o.resume.empty()) detail::remove_snapshots_from(o.output_dir, snapshot);
-  // the second half's omega profile: a resumed run adds the snapshots kept from before its checkpoint
-  // first, in time order, as the uninterrupted run did (with a longer run_time, from its own half-time on)
+  // the second half's omega profile
   auto add_to_profile = [&](double time, const Particles& particles) {
     if (time >= t_shear + 0.5 * run_time) profile.add(cg::coarse_grain(cg::Snapshot{time, particles, {}}, band));
   };
-  if (!o.resume.empty())
-    for (int k = 1; k < snapshot; ++k) {
-      char name[64];
-      std::snprintf(name, sizeof name, "snap_%06d.bin", k);
-      const fs::path p = dir / "snapshots" / name;
-      if (fs::exists(p)) {
-        const cg::Snapshot kept = cg::read_snapshot(p.string());
-        add_to_profile(kept.time, kept.particles);
-      }
-      else if (t_shear + k * interval >= t_shear + 0.5 * run_time)
-        log.line(std::string("  profile.csv: the kept snapshot ") + name + " is missing; the profile averages the others");
+  // what the snapshots kept by a resumed run (those before its checkpoint) contributed, in time order as the
+  // uninterrupted run did: the profile (with a longer run_time, from its own half-time on) and the VTK series
+  // (ParaView opens vtk/snapshots.pvd as one)
+  std::vector<std::pair<double, std::string>> vtk_files;
+  for (int k = 1; k < snapshot; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "snap_%06d", k);
+    const fs::path kept = dir / "snapshots" / (std::string(name) + ".bin");
+    if (fs::exists(kept)) {
+      const cg::Snapshot snap = cg::read_snapshot(kept.string());
+      add_to_profile(snap.time, snap.particles);
+    } else if (k * interval >= 0.5 * run_time) {
+      log.line(std::string("  profile.csv: the kept snapshot ") + name + ".bin is missing; the profile averages the others");
     }
-  if (o.vtk)
-    for (int k = 1; k < snapshot; ++k) {
-      char name[64];
-      std::snprintf(name, sizeof name, "snap_%06d.vtu", k);
-      if (fs::exists(dir / "vtk" / name)) vtk_files.emplace_back(t_shear + k * interval, name);
-    }
+    if (o.vtk && fs::exists(dir / "vtk" / (std::string(name) + ".vtu")))
+      vtk_files.emplace_back(t_shear + k * interval, std::string(name) + ".vtu");
+  }
   if (sim.time() >= t_shear && sim.config().geometry.rotation_rate == 0.0) sim.set_rotation_rate(s.geometry.rotation_rate);
   // settling: the filling's bounded insertion speed (a run control: a resumed settling sets it again)
   const double speed_limit = settle_speed_limit(s);

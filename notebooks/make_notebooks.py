@@ -364,8 +364,10 @@ plt.xlabel("[Pa]"); plt.ylabel("z [mm]"); plt.legend(); plt.show()"""),
     ("md", """## Rheology inside the band: $\\mu$ against $I$ and the contact network
 "Inside the band" is where $\\dot\\gamma$ exceeds the threshold of eq. 6.4 (0.08 1/s at
 $\\Omega/2\\pi$ = 0.01 1/s, scaled with $\\Omega$). The contact-force PDF is normalised by the mean force
-and split by the strain rate's eigen-directions; the mean force against pressure is compared with
-Shaebani's relation (eq. 5.7, fig. 5.8)."""),
+and split by the strain rate's eigen-directions; eq. 5.8's tail is fitted (maximum likelihood) to
+f/<f>(p), each force over the mean of its pressure bin, the PDF at given pressure of figs. 5.12-5.14;
+the mean force against pressure is compared with Shaebani's relation (eq. 5.7, fig. 5.8), whose C is
+the number of contacts per particle."""),
     ("code", """inside = ds.shear_rate.values > 0.08 / (2 * np.pi * 0.01) * setup.geometry.rotation_rate
 print(f"{inside.sum()} of {inside.size} points inside the band; "
       f"mu = {np.nanmedian(ds.friction.values[inside]):.3f}, I = {np.nanmedian(ds.inertial_number.values[inside]):.2e}, "
@@ -377,8 +379,11 @@ x, p = net.pdf_normal
 ax.semilogy(x, p, "ko", ms=3, label="all")
 for k, (xx, pp) in net.pdf_by_direction.items():
     ax.semilogy(xx, pp, "-", label=k)
+xl, pl = net.pdf_normal_local
+ax.semilogy(xl, pl, "rs", ms=3, mfc="none", label="f_n / <f_n>(p)")
 if net.tail_fit is not None:
-    ax.semilogy(x, net.tail_fit(x), "r--", label=f"exp(-(f/{net.tail_fit.f0:.2f})^{net.tail_fit.alpha:.2f})")
+    xt = xl[xl > 1]
+    ax.semilogy(xt, net.tail_fit(xt), "r--", label=f"exp(-(f/{net.tail_fit.f0:.2f})^{net.tail_fit.alpha:.2f})")
 ax.set_xlabel("f_n / <f_n>"); ax.set_ylabel("PDF"); ax.legend(fontsize=7)
 pp, measured, shaebani = net.force_against_pressure
 bx.plot(pp, measured * 1e3, "ko", label="mean normal force in the band")
@@ -475,7 +480,7 @@ fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
 sa.plot_band_against_bond(r, ax=a); sa.plot_centre_profiles(r, ax=b); plt.show()"""),
     ("md", """## Forces in the band: the PDF tail (eq. 5.8) and <f> against Shaebani's eq. 5.7"""),
     ("code", """fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
-sa.plot_force_pdfs(r, ax=a); sa.plot_force_against_pressure(r, ax=b); plt.show()"""),
+sa.plot_force_pdfs(r, ax=a, column="pdf_normal_local"); sa.plot_force_against_pressure(r, ax=b); plt.show()"""),
     ("md", """## Local Bond numbers (eq. 5.9-5.11), per pressure bin"""),
     ("code", """fig, ax = plt.subplots(figsize=(6, 4))
 for k in range(len(r.points)):
@@ -489,8 +494,8 @@ ax.set_xlabel("p [Pa]"); ax.set_ylabel("Bo_local"); ax.legend(fontsize=6); plt.s
 SOFTNESS = [
     ("md", """# Softness, gravity and rate (thesis ch. 6)
 
-Three lines through the reference point (kn = 100 N/m, g = 9.81 m/s^2, Omega/2pi = 0.05 1/s): kn = 10
-and 1000 N/m, g = 2.45 and 39.2 m/s^2, and Omega/2pi = 0.15 and 0.5 1/s (study
+Three lines through the reference point (kn = 100 N/m, g = 9.81 m/s^2, Omega/2pi = 0.05 1/s): kn from
+10 to 1e5 N/m, g from 0.5 to 39.2 m/s^2, and Omega/2pi up to 0.5 1/s (study
 `studies/ch6-softness-gravity-rate.toml`, stored in `results/ch6-softness-gravity-rate/`). The local
 rheology uses every coarse-grained cell inside the band: the local compressibility p* = p <d>/kn
 (eq. 6.11), the inertial number I = gamma_dot <d> sqrt(rho/p) (2.4), mu, nu and F_dev."""),

@@ -137,6 +137,99 @@ def test_stretched_exponential_fit_recovers_its_parameters():
     assert fit.f0 == pytest.approx(1.44, rel=1e-6) and fit.alpha == pytest.approx(1.6, rel=1e-6)
 
 
+def _stretched_sample(rng, n, f0, alpha):
+    """n draws of the density exp(-(f/f0)^alpha) on f > 0 (a generalised gamma: (f/f0)^alpha is
+    Gamma(1/alpha, 1)), an independent generator of eq. 5.8's law."""
+    return f0 * rng.gamma(1.0 / alpha, 1.0, n) ** (1.0 / alpha)
+
+
+def test_stretched_exponential_mle_recovers_a_sampled_tail():
+    rng = np.random.default_rng(11)
+    fits = [cg.stretched_exponential_mle(_stretched_sample(rng, 20000, 1.44, 1.6)) for _ in range(12)]
+    f0, al = np.array([f.f0 for f in fits]), np.array([f.alpha for f in fits])
+    # unbiased within the scatter of 12 repeats, and the reported error is that scatter (within 40%)
+    assert abs(f0.mean() - 1.44) < 3 * f0.std(ddof=1) / math.sqrt(12) + 1e-3
+    assert abs(al.mean() - 1.6) < 3 * al.std(ddof=1) / math.sqrt(12) + 1e-3
+    assert 0.6 < np.mean([f.f0_err for f in fits]) / f0.std(ddof=1) < 1.4
+    assert 0.6 < np.mean([f.alpha_err for f in fits]) / al.std(ddof=1) < 1.4
+    # the amplitude makes fit(f) the sample's density on the tail
+    v = _stretched_sample(rng, 200000, 1.44, 1.6)
+    fit = cg.stretched_exponential_mle(v)
+    h, e = np.histogram(v, np.linspace(1.0, 3.0, 11), density=False)
+    np.testing.assert_allclose(h / (v.size * np.diff(e)), fit(0.5 * (e[1:] + e[:-1])), rtol=0.05)
+    with pytest.raises(ValueError, match="at least 20 forces above"):
+        cg.stretched_exponential_mle(np.ones(100))
+
+
+def _lattice_network(fn, zc, neighbours=True):
+    """A synthetic band: contact i between mobile particle i and a partner at +2 mm along e_r,
+    at height zc[i], pushing with fn[i]; the partner is mobile, or glued without ``neighbours``."""
+    from mesocontact.bulk import _CONTACT, _PARTICLE
+
+    n = fn.size
+    parts = np.zeros(2 * n, _PARTICLE)
+    cont = np.zeros(n, _CONTACT)
+    parts["radius"], parts["density"] = 1e-3, 2000.0
+    parts["position"][:n] = np.column_stack([np.full(n, 0.014), np.zeros(n), zc])
+    parts["position"][n:] = parts["position"][:n] + [2e-3, 0, 0]
+    parts["kind"][n:] = 0 if neighbours else 1
+    cont["first"], cont["second"] = np.arange(n), np.arange(n, 2 * n)
+    cont["branch"] = [2e-3, 0, 0]
+    cont["force"] = np.column_stack([-fn, np.zeros(n), np.zeros(n)])
+    return {"time": 0.0, "particles": parts, "contacts": cont}
+
+
+def test_force_pdf_tail_at_given_pressure_recovers_the_law_of_each_bin():
+    # two pressure levels whose forces follow one eq. 5.8 law scaled by 1 and 3 (mean 1 and 3): the
+    # tail of f/<f>(p) is that law; pooled over both levels, f/<f> is not (a mixture of scales)
+    rng = np.random.default_rng(3)
+    alpha = 1.6
+    f0 = 1.0 / (math.gamma(2 / alpha) / math.gamma(1 / alpha))  # so that <f> = 1
+    n = 16000
+    zc = np.where(np.arange(n) < n // 2, 0.002, 0.008)
+    fn = _stretched_sample(rng, n, f0, alpha) * np.where(zc < 0.005, 1.0, 3.0)
+    snap = _lattice_network(fn, zc)
+    ds = _uniform_band(lambda z: np.where(z < 0.005, 100.0, 300.0))
+    net = cg.contact_network([snap], ds, shear_rate_threshold=0.5)
+    t = net.tail_fit
+    assert abs(t.alpha - alpha) < 3 * t.alpha_err and abs(t.f0 - f0) < 3 * t.f0_err
+    pooled = cg.stretched_exponential_mle(fn / fn.mean())
+    assert abs(pooled.alpha - alpha) > 5 * max(t.alpha_err, pooled.alpha_err)  # the test tells the two apart
+    c, d = net.pdf_normal_local
+    assert np.sum(d * np.diff(np.linspace(0, 6, 41))) == pytest.approx(1.0, abs=0.01)
+
+
+def test_eq_5_7_counts_the_contacts_per_particle():
+    # The stress identity: in a volume V with N equal spheres of radius a and N_c contacts of
+    # branch length 2a, p = sum f 2a / (3V) and nu = N (4/3 pi a^3) / V, so 4 pi a^2 p / (C nu)
+    # equals sum f / N_c = <f> exactly when C = 2 N_c / N counts the contacts per particle
+    # (rattlers, C = 0, included). One grid cell holds everything; the Dataset's own
+    # coordination field is set wrong on purpose: eq. 5.7 must count C from the contacts.
+    import xarray as xr
+
+    rng = np.random.default_rng(8)
+    n = 300
+    fn = rng.uniform(0.5, 1.5, n)
+    snap = _lattice_network(fn, np.full(n, 0.005))
+    parts = snap["particles"]
+    rattlers = np.zeros(100, parts.dtype)
+    rattlers["radius"], rattlers["density"] = 1e-3, 2000.0
+    rattlers["position"] = [0.02, 0.0, 0.005]
+    snap["particles"] = np.concatenate([parts, rattlers])
+    N, Nc, a = 2 * n + 100, n, 1e-3
+    V = 1e-4
+    p = np.sum(fn * 2 * a) / (3 * V)
+    nu = N * 4 / 3 * math.pi * a ** 3 / V
+    ds = xr.Dataset(
+        {"shear_rate": (("r", "z"), np.ones((1, 1))), "strain_rate_eigenvectors": (("r", "z", "i", "k"), np.eye(3)[None, None]),
+         "pressure": (("r", "z"), np.full((1, 1), p)), "coordination": (("r", "z"), np.full((1, 1), 99.0)),
+         "volume_fraction": (("r", "z"), np.full((1, 1), nu))},
+        coords={"r": [0.015], "z": [0.005]}, attrs={"rotation_rate": 1.0, "mean_diameter": 2e-3})
+    net = cg.contact_network([snap], ds, shear_rate_threshold=0.5)
+    assert net.mean_normal_force == pytest.approx(fn.mean(), rel=1e-12)
+    assert net.mean_force_eq_5_7 == pytest.approx(fn.sum() / Nc, rel=1e-12)
+
+
 def test_contact_network(ci_run):
     ds = cg.coarse_grain(ci_run, kernel="gauss", width="1d", quiet=True)
     snaps = cg.snapshots_of(ci_run)[-5:]
@@ -208,6 +301,22 @@ def test_steady_start_finds_where_the_band_stops_moving():
     assert min(drifting) >= len(t) - 3  # a drift is seen in every window longer than three blocks
     # an unresolved band (errors above half the width) is never steady
     assert cg.steady_start(t, 80e-3 + 0 * t, np.full(t.size, 5e-3), 7e-3 + 0 * t, err) is None
+    # an unresolved block is unknown, not drift: a steady bottom with an upper height unresolved in
+    # some blocks (a failed fit: centre -1.5 m, huge errors) is steady from the start; the same
+    # upper height drifting in its resolved blocks is not
+    rng = np.random.default_rng(1)
+    two = lambda y: np.vstack([80e-3 + 0.1e-3 * rng.standard_normal(t.size), y])  # noqa: E731
+    e2, w2 = np.vstack([err, err]), np.full((2, t.size), 7e-3)
+    upper = 60e-3 + 0.1e-3 * rng.standard_normal(t.size)
+    upper_err = err.copy()
+    upper[[2, 5, 9]], upper_err[[2, 5, 9]] = -1.5, 2.6
+    assert cg.steady_start(t, two(upper), np.vstack([err, upper_err]), w2, e2) == 0
+    drift = 60e-3 - 0.3e-3 * t + 0.1e-3 * rng.standard_normal(t.size)
+    drift[[2, 5, 9]] = -1.5
+    assert cg.steady_start(t, two(drift), np.vstack([err, upper_err]), w2, e2) is None
+    # the window never starts on an unresolved block of a judged height
+    upper[0], upper_err[0] = -1.5, 2.6
+    assert cg.steady_start(t, two(upper), np.vstack([err, upper_err]), w2, e2) == 1
 
 
 def test_plots_take_an_ax_and_keep_the_callers_backend(ci_run):
@@ -311,8 +420,9 @@ def test_local_bond_numbers_of_a_known_network():
         assert np.max(bo.max_attraction[half]) == pytest.approx(pull, rel=1e-12)
         assert np.allclose(bo.mean_force[half].mean(), fn[sel].mean(), rtol=0.2)
     np.testing.assert_allclose(bo.simulation, bo.max_attraction / bo.mean_force, rtol=1e-12)
-    # analytical: d_max = <f>_5.7 / k1 with <f>_5.7 = 4 pi a^2 p / (C nu), then the law's f_a
-    f57 = 4 * math.pi * 1e-6 * bo.pressure / (6 * 0.6)
+    # analytical: d_max = <f>_5.7 / k1 with <f>_5.7 = 4 pi a^2 p / (C nu), then the law's f_a; C = 1:
+    # every particle of this network has one contact (the Dataset's coordination field is not used)
+    f57 = 4 * math.pi * 1e-6 * bo.pressure / (1 * 0.6)
     np.testing.assert_allclose(bo.max_attraction_law, law.max_attraction(mc.Pair(1e-3, 2000.0), f57 / 500.0), rtol=1e-12)
     np.testing.assert_allclose(bo.analytical, bo.max_attraction_law / bo.mean_force, rtol=1e-12)
     assert np.all(bo.analytical > 0)

@@ -53,18 +53,34 @@ def test_the_rule_refuses_what_it_cannot_judge():
         Constant("s", "q", "eq", 1.0, 0.1, 1.0, "vague")
 
 
+def test_the_thesis_quoted_uncertainty_adds_in_quadrature():
+    # eq. 5.8's f0 = 1.44 +- 0.1 against a measured 1.29 +- 0.02: 0.15 apart is 7.5 measured errors,
+    # but 1.47 combined ones (sqrt(0.02^2 + 0.1^2) = 0.102): two estimates that agree
+    assert verdict(1.29, 0.02, 1.44, "point") == "disagrees"
+    assert verdict(1.29, 0.02, 1.44, "point", 0.1) == "agrees"
+    assert verdict(1.20, 0.02, 1.44, "point", 0.1) == "disagrees"  # 2.35 combined errors
+    assert Constant("s", "f0", "eq. 5.8", 1.29, 0.02, 1.44, "point", thesis_error=0.1).verdict == "agrees"
+    # bounds and trends ignore it; a bad one is refused
+    assert verdict(0.80, 0.02, 0.9, "lower", 0.5) == "disagrees"
+    with pytest.raises(ValueError, match="thesis_error must be a finite number >= 0"):
+        verdict(1.0, 0.1, 1.0, "fit", -0.1)
+
+
 def test_a_verdict_is_never_stored_only_computed(tmp_path):
     # fits.csv's verdict column is what the rule says of its numbers; reading recomputes it
     c = [Constant("s", "x", "eq. 1", 2.4, 0.1, 2.5, "fit", "n", True, "blocks"),
-         Constant("s", "c", "eq. 2", 30.0, 1.0, 40.4, "constrained", "held", True, "fit")]
+         Constant("s", "c", "eq. 2", 30.0, 1.0, 40.4, "constrained", "held", True, "fit"),
+         Constant("s", "f0", "eq. 5.8", 1.29, 0.02, 1.44, "point", "", True, "blocks", 0.1)]
     p = str(tmp_path / "fits.csv")
     verdicts.write_csv(p, c)
     back = verdicts.read_csv(p)
-    assert [b.verdict for b in back] == ["agrees", "disagrees (constrained fit)"]
-    assert [b.headline for b in back] == [True, True] and back[0].error_source == "blocks"
+    assert [b.verdict for b in back] == ["agrees", "disagrees (constrained fit)", "agrees"]
+    assert [b.headline for b in back] == [True, True, True] and back[0].error_source == "blocks"
+    assert back[2].thesis_error == 0.1
     table = verdicts.markdown(back)
     assert "| x | eq. 1 | 2.5 | 2.4 +- 0.1 (blocks) | fit | agrees | n |" in table
     assert "constrained | disagrees (constrained fit)" in table
+    assert "| f0 | eq. 5.8 | 1.44 +- 0.1 | 1.29 +- 0.02 (blocks) | point | agrees |" in table
 
 
 def test_the_readme_block_is_the_table_of_the_fits(tmp_path):

@@ -35,7 +35,7 @@ from . import _files
 from ._core import cg as _cg
 
 __all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile", "erf_profile",
-           "SteadyWindow", "steady_start", "drift_threshold", "StretchedExponentialFit", "band_is_resolved",
+           "SteadyWindow", "steady_start", "drift_threshold", "StretchedExponentialFit", "stretched_exponential_mle", "band_is_resolved",
            "surface_height", "snapshot_time", "snapshots_in", "PLATEAU_RANGE", "color_limits",
            "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
            "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
@@ -672,9 +672,12 @@ def _outlier(y, err, later, threshold):
 def steady_start(times, centre, centre_err, width, width_err, min_blocks=3, threshold=None):
     """The earliest block from which on the band no longer drifts: at every height, neither its
     centre nor its width has a linear trend over that block and all later ones (at least
-    ``min_blocks`` of them), the block itself lies within the threshold of the later blocks'
-    mean, and each of those blocks has a resolved band (errors below half its width). None when
-    no such window exists.
+    ``min_blocks`` of them), and the first of them lies within the threshold of the later
+    blocks' mean. Only blocks with a resolved band (finite fit, errors below half its width)
+    are judged: an unresolved block is unknown, not drift, so each height is judged on its
+    resolved blocks of the window, which must be at least ``min_blocks`` and include the start
+    block; a height resolved in fewer than ``min_blocks`` blocks of the whole run is not judged
+    at all. None when no such window exists (a band resolved at no height is never steady).
 
     Parameters
     ----------
@@ -691,16 +694,25 @@ def steady_start(times, centre, centre_err, width, width_err, min_blocks=3, thre
     c, ce, w, we = (np.atleast_2d(np.asarray(v, float)) for v in (centre, centre_err, width, width_err))
     if threshold is None:
         threshold = drift_threshold(2 * c.shape[0])
+    with np.errstate(invalid="ignore"):
+        resolved = (np.isfinite(c) & np.isfinite(w) & np.isfinite(ce) & np.isfinite(we) & (ce < 0.5 * w)
+                    & (we < 0.5 * w))
+    judged = [h for h in range(c.shape[0]) if resolved[h].sum() >= min_blocks]
+    if not judged:
+        return None
     for b in range(0, len(t) - min_blocks + 1):  # the earliest start whose window passes
-        k = slice(b, None)
-        # every block's band resolved: finite fit, errors below half the width
-        if not (np.all(np.isfinite(np.c_[c[:, k], w[:, k], ce[:, k], we[:, k]])) and np.all(ce[:, k] < 0.5 * w[:, k])
-                and np.all(we[:, k] < 0.5 * w[:, k])):
-            continue
-        if any(_drifts(t[k], y[h, k], e[h, k], threshold) or _outlier(y[h, b], e[h, b], y[h, b + 1:], threshold)
-               for y, e in ((c, ce), (w, we)) for h in range(c.shape[0])):
-            continue
-        return b
+        passes = True
+        for h in judged:
+            ok = np.flatnonzero(resolved[h, b:]) + b
+            if ok.size < min_blocks or ok[0] != b:  # known at the start, and over enough blocks
+                passes = False
+                break
+            if any(_drifts(t[ok], y[h, ok], e[h, ok], threshold) or _outlier(y[h, b], e[h, b], y[h, ok[1:]], threshold)
+                   for y, e in ((c, ce), (w, we))):
+                passes = False
+                break
+        if passes:
+            return b
     return None
 
 
@@ -872,7 +884,10 @@ class ContactNetwork:
     mean_normal_force : float
         <f_n> [N] over the selected contacts.
     pdf_normal, pdf_tangential : (centres, density)
-        Probability densities of f_n/<f_n> and f_t/<f_t>.
+        Probability densities of f_n/<f_n> and f_t/<f_t> (<.> over all the band's contacts).
+    pdf_normal_local : (centres, density)
+        Probability density of f_n/<f_n>(p): each force over the mean normal force of its pressure
+        bin (the bins of ``force_against_pressure``), the PDF at given pressure of figs. 5.12-5.13.
     pdf_by_direction : dict
         {"compressive", "tensile", "neutral"}: (centres, density) of f_n/<f_n> for contacts whose
         normal is within |n . e| > 0.9 of the strain rate's compressive (smallest eigenvalue) or
@@ -883,12 +898,16 @@ class ContactNetwork:
     counts : dict
         Number of contacts in each class.
     tail_fit : StretchedExponentialFit or None
-        exp(-(f/f0)^alpha) fitted to the normal-force PDF tail f > <f> (eq. 5.8).
+        exp(-(f*/f0)^alpha) fitted to the tail f* > 1 of f* = f_n/<f_n>(p) (eq. 5.8, at given
+        pressure as in fig. 5.14) by maximum likelihood (`stretched_exponential_mle`).
     bond_number : float
         Global Bond number Bo = f_max / <f> (eq. 5.3) when ``f_max`` was given, else NaN.
     mean_force_eq_5_7 : float
         Shaebani's <f> = 4 pi <a^2> p / (C nu) (eq. 5.7) at the contacts' positions, averaged
-        over them [N]: compare with ``mean_normal_force``.
+        over them [N]: compare with ``mean_normal_force``. p and nu are the coarse-grained fields
+        at the contact; C is the number of contacts per particle (walls and glued particles
+        included), the mean over the mobile particles nearest that grid cell in the snapshots:
+        the count the derivation uses (N_c = C N/2), not the volume-weighted tr(F)/nu.
     force_against_pressure : (p, measured, eq_5_7)
         The contacts in pressure bins (equal counts): mean p [Pa], measured mean normal force [N]
         and eq. 5.7 [N] per bin (fig. 5.8).
@@ -915,6 +934,7 @@ class ContactNetwork:
     local_bond_number: object = None
     tangential_by_direction: dict = field(default_factory=dict)
     sign_against_pressure: tuple = ()
+    pdf_normal_local: tuple = ()
 
     def __repr__(self):
         return (f"ContactNetwork({self.counts.get('all', 0)} contacts, <f_n> = {self.mean_normal_force:.4g} N "
@@ -983,6 +1003,59 @@ def stretched_exponential_fit(centres, density, f_min=1.0):
     return StretchedExponentialFit(f0=p[1], alpha=p[2], f0_err=e[1], alpha_err=e[2], amplitude=math.exp(p[0]))
 
 
+def stretched_exponential_mle(forces, f_min=1.0):
+    """Maximum-likelihood fit of the tail f* > f_min of a sample of normalised forces to
+    P(f*) = A exp(-(f*/f0)^alpha) (eq. 5.8).
+
+    Each force above ``f_min`` counts once: the likelihood of the truncated density
+    exp(-(f/f0)^alpha) / Z, Z = (f0/alpha) Gamma(1/alpha, (f_min/f0)^alpha) (the upper
+    incomplete gamma function), so the sparse far tail weighs what its few contacts weigh,
+    not what the logarithm of a near-empty histogram bin would. Errors: the inverse of the
+    observed information (the Hessian of the negative log-likelihood) at the optimum; for
+    time-correlated samples they are lower bounds (block errors are the honest ones). ``A`` is
+    the share of the sample above ``f_min`` over Z, so that ``fit(f)`` is the sample's density.
+
+    Parameters
+    ----------
+    forces : array_like
+        Normalised forces f* (e.g. f/<f>) [1]; non-finite values are ignored.
+    f_min : float
+        Start of the tail [1].
+    """
+    from scipy.optimize import minimize
+    from scipy.special import gammaincc, gammaln
+
+    v = np.asarray(forces, float).ravel()
+    v = v[np.isfinite(v)]
+    x = v[v > f_min]
+    if x.size < 20:
+        raise ValueError(f"the tail fit needs at least 20 forces above f* = {f_min}, got {x.size}")
+
+    def nll(q):  # q = (ln f0, ln alpha)
+        f0, al = math.exp(q[0]), math.exp(q[1])
+        lz = math.log(f0 / al) + gammaln(1 / al) + math.log(max(gammaincc(1 / al, (f_min / f0) ** al), 1e-300))
+        return float(np.sum((x / f0) ** al) + x.size * lz)
+
+    r = minimize(nll, np.log([1.4, 1.5]), method="Nelder-Mead", options={"xatol": 1e-10, "fatol": 1e-10})
+    if not r.success:
+        raise RuntimeError(f"the tail likelihood did not converge: {r.message}")
+    q = r.x
+    h = 1e-4  # Hessian in (ln f0, ln alpha) by central differences
+    hess = np.empty((2, 2))
+    for i in range(2):
+        for j in range(2):
+            e_i, e_j = np.eye(2)[i] * h, np.eye(2)[j] * h
+            hess[i, j] = (nll(q + e_i + e_j) - nll(q + e_i - e_j) - nll(q - e_i + e_j) + nll(q - e_i - e_j)) / (4 * h * h)
+    f0, al = math.exp(q[0]), math.exp(q[1])
+    try:
+        cov = np.linalg.inv(hess)
+        f0_err, al_err = f0 * math.sqrt(cov[0, 0]), al * math.sqrt(cov[1, 1])  # d exp(q) = exp(q) dq
+    except (np.linalg.LinAlgError, ValueError):
+        f0_err = al_err = float("nan")
+    z = f0 / al * math.exp(gammaln(1 / al)) * gammaincc(1 / al, (f_min / f0) ** al)
+    return StretchedExponentialFit(f0=f0, alpha=al, f0_err=f0_err, alpha_err=al_err, amplitude=x.size / v.size / z)
+
+
 def _deviatoric(t):
     s = 0.5 * (t + t.T)
     ev = np.linalg.eigvalsh(s)
@@ -1022,16 +1095,28 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
     r, z = ds["r"].values, ds["z"].values
     gd = ds["shear_rate"].values
     evec = ds["strain_rate_eigenvectors"].values  # (r, z, i, k)
-    pressure, coordination, nu = ds["pressure"].values, ds["coordination"].values, ds["volume_fraction"].values
+    pressure, nu = ds["pressure"].values, ds["volume_fraction"].values
+    # eq. 5.7's C: contacts per particle, the number mean over the mobile particles nearest each grid
+    # cell, pooled over the snapshots (Shaebani's derivation counts N_c = C N / 2 contacts; the
+    # coarse-grained coordination tr(F)/nu weights particles by volume, 12% higher in a polydisperse
+    # band, measured: results/README.md)
+    contacts_of_cell, particles_of_cell = np.zeros(gd.shape), np.zeros(gd.shape)
 
     def nearest(axis, x):  # the grid point of each coordinate (the points are cell centres)
         h = axis[1] - axis[0] if axis.size > 1 else 1.0
         return np.clip(np.rint((x - axis[0]) / h).astype(int), 0, axis.size - 1)
 
-    fn_all, ft_all, cls, branch, normal, force, f57, pc, a2 = [], [], [], [], [], [], [], [], []
+    fn_all, ft_all, cls, branch, normal, force, cells, pc, a2 = [], [], [], [], [], [], [], [], []
     for snap in snapshots:
         s = read_snapshot(snap) if isinstance(snap, (str, os.PathLike)) else snap
         p, c = s["particles"], s["contacts"]
+        mobile = p["kind"] == 0
+        per_particle = np.bincount(c["first"], minlength=len(p["kind"])).astype(float)  # walls, glued too
+        per_particle += np.bincount(c["second"][c["second"] >= 0], minlength=len(p["kind"]))
+        xm = p["position"][mobile]
+        jr, jz = nearest(r, np.hypot(xm[:, 0], xm[:, 1])), nearest(z, xm[:, 2])
+        np.add.at(contacts_of_cell, (jr, jz), per_particle[mobile])
+        np.add.at(particles_of_cell, (jr, jz), 1.0)
         c = c[c["second"] >= 0]
         c = c[(p["kind"][c["first"]] == 0) & (p["kind"][c["second"]] == 0)]
         x = p["position"][c["first"]] + 0.5 * c["branch"]  # contact point
@@ -1057,7 +1142,7 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
         k[proj[:, 2] > 0.9] = 1  # tensile
         k[(proj[:, 0] <= 0.9) & (proj[:, 2] <= 0.9) & (proj[:, 1] <= 0.9)] = 3  # none of the three
         fn_all.append(fn), ft_all.append(ft), cls.append(k), force.append(fl)
-        pc.append(pressure[ir, iz]), f57.append(pressure[ir, iz] / (coordination[ir, iz] * nu[ir, iz]))
+        pc.append(pressure[ir, iz]), cells.append((ir, iz))
         normal.append(nl), branch.append(nl * np.linalg.norm(c["branch"], axis=1)[:, None])
     if not fn_all:
         raise ValueError(f"no contact lies where gamma_dot > {thr:.3g} 1/s (the band)")
@@ -1071,9 +1156,13 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
         h, _ = np.histogram(v, edges, density=False)
         return centres, h / (len(v) * np.diff(edges)) if len(v) else np.full(bins, np.nan)
 
-    # eq. 5.7 with <a^2> of the mobile particles
-    f57 = 4 * math.pi * np.concatenate(a2).mean() * np.concatenate(f57)
+    # eq. 5.7 with <a^2> of the mobile particles and C counted per cell (above)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        coordination = np.where(particles_of_cell > 0, contacts_of_cell / particles_of_cell, np.nan)
+    ir, iz = (np.concatenate([c[j] for c in cells]) for j in (0, 1))
     pc = np.concatenate(pc)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f57 = 4 * math.pi * np.concatenate(a2).mean() * pc / (coordination[ir, iz] * nu[ir, iz])
     ok57 = np.isfinite(f57) & np.isfinite(pc)
     order = np.argsort(pc[ok57])
     groups = np.array_split(order, min(8, max(1, ok57.sum() // 50)))
@@ -1109,12 +1198,19 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
     total_dev = _deviatoric(sig(np.ones_like(strong)))
     total_fab = _deviatoric(fab(np.ones_like(strong)))
     pn = pdf(fn / mf)
+    # eq. 5.8's tail at given pressure (figs. 5.12-5.14): f / <f>(p), each force over the mean of its
+    # pressure bin (pooling the band's pressures mixes scales and fattens the tail), by likelihood
+    local = np.full(len(fn), np.nan)
+    for g in groups:
+        if len(g):
+            local[np.flatnonzero(ok57)[g]] = fn[ok57][g] / fn[ok57][g].mean()
     try:
-        tail = stretched_exponential_fit(*pn)
+        tail = stretched_exponential_mle(local)
     except (ValueError, RuntimeError):
         tail = None
     return ContactNetwork(
-        mean_normal_force=mf, pdf_normal=pn, pdf_tangential=pdf(ft / mt if mt > 0 else ft),
+        mean_normal_force=mf, pdf_normal=pn, pdf_normal_local=pdf(local[np.isfinite(local)]),
+        pdf_tangential=pdf(ft / mt if mt > 0 else ft),
         pdf_by_direction={nm: pdf(fn[k == i] / mf) for i, nm in enumerate(("compressive", "tensile", "neutral"))},
         strong_share_deviatoric=_deviatoric(sig(strong)) / total_dev if total_dev > 0 else float("nan"),
         strong_share_fabric=_deviatoric(fab(strong)) / total_fab if total_fab > 0 else float("nan"),

@@ -559,9 +559,10 @@ def measure(run, setup):
             td = net.tangential_by_direction
             np.savetxt(f, np.c_[net.pdf_normal[0], net.pdf_normal[1], net.pdf_tangential[1], pd["compressive"][1],
                                 pd["tensile"][1], pd["neutral"][1], td["compressive"][1], td["tensile"][1],
-                                td["neutral"][1]], delimiter=",",
+                                td["neutral"][1], net.pdf_normal_local[1]], delimiter=",",
                        header="f_over_mean,pdf_normal,pdf_tangential,pdf_compressive,pdf_tensile,pdf_neutral,"
-                              "pdf_tangential_compressive,pdf_tangential_tensile,pdf_tangential_neutral",
+                              "pdf_tangential_compressive,pdf_tangential_tensile,pdf_tangential_neutral,"
+                              "pdf_normal_local",
                        comments="", fmt="%.6g")
         lb = net.local_bond_number
         sp = net.sign_against_pressure

@@ -23,35 +23,37 @@ from ._labels import typeset
 from . import verdicts
 from .verdicts import Constant, combine, verdict  # noqa: F401  (the one rule; re-exported)
 
-# The thesis's constants (spec: ring-shear.md sec. 4-5; thesis eq. and Table 5.1).
+# The thesis's constants (thesis eq. and Table 5.1): value, equation and, where the thesis quotes
+# one, its uncertainty (verdicts: combined with the measured error).
 THESIS = {
     "surface_exponent": (2.5, "eq. 2.2 (Table 5.1: 2.52 at Bo = 0)"),
     "width_exponent_gamma": (0.5, "eq. 2.3 (Table 5.1: 0.507 at Bo = 0)"),
     "centre_exponent_beta": (2.5, "eq. 5.5 (Table 5.1: 2.52 at Bo = 0, 2.26 at Bo = 2.85)"),
     "w_top_at_H_0.0365": (0.0117, "Table 5.1, Bo = 0, H = 0.0365 m [m]"),
-    "tail_f0": (1.44, "eq. 5.8, Bo < 1"),
-    "tail_alpha": (1.6, "eq. 5.8, Bo < 1"),
+    "tail_f0": (1.44, "eq. 5.8, Bo < 1", 0.1),
+    "tail_alpha": (1.6, "eq. 5.8, Bo < 1", 0.1),
     "mu0": (0.172, "eq. 6.12"),
-    "beta1": (0.54, "eq. 6.12"),
-    "p0_star": (10.08, "eq. 6.12 (as read)"),
-    "beta2": (0.5, "eq. 6.16"),
-    "pF_star": (26.34, "eq. 6.16 (as read)"),
-    "mu_iso": (0.014, "eq. 6.17"),
+    "beta1": (0.54, "eq. 6.12", 0.04),
+    "p0_star": (10.08, "eq. 6.12 (as read)", 0.2),
+    "beta2": (0.5, "eq. 6.16", 0.03),
+    "pF_star": (26.34, "eq. 6.16 (as read)", 0.6),
+    "mu_iso": (0.014, "eq. 6.17", 0.01),
     "b_mu_Fdev": (1.38, "eq. 6.17"),
     "nu_c": (0.642, "eq. 6.15"),
     "a_star": (0.48, "eq. 6.15"),
     "b_nu_I": (-0.9, "eq. 6.18"),
     "b_mu_I": (1.084, "eq. 6.19"),
     "b_Fdev_I": (0.9, "eq. 6.20"),
-    "kappa_alpha": (0.4, "eq. 6.9"),
+    "kappa_alpha": (0.4, "eq. 6.9", 0.01),
     "kappa0": (3.55, "eq. 6.9 (as read)"),
 }
 
 
 def constant(study, key, m, e, note="", kind="fit", headline=False, error_source="fit", quantity=None):
-    """A Constant of the thesis's constant ``key`` (`THESIS`: its value and equation)."""
-    t, eq = THESIS[key]
-    return Constant(study, quantity or key, eq, float(m), float(e), t, kind, note, headline, error_source)
+    """A Constant of the thesis's constant ``key`` (`THESIS`: its value, equation and quoted error)."""
+    t, eq, *te = THESIS[key]
+    return Constant(study, quantity or key, eq, float(m), float(e), t, kind, note, headline, error_source,
+                    te[0] if te else 0.0)
 
 
 def _steady_points(t):
@@ -506,8 +508,10 @@ def plot_band_against_bond(r, ax=None):
 
 def plot_force_pdfs(r, ax=None, column="pdf_normal"):
     """P(f/<f>) of the band's contacts for each point (log), with eq. 5.8 at the thesis's f0, alpha.
-    ``column``: a force_pdf.csv column, "pdf_normal" (fig. 4.6), "pdf_tangential" (4.9), or one
-    direction's, e.g. "pdf_compressive", "pdf_tangential_tensile" (figs. 4.7-4.12, 5.17-5.18)."""
+    ``column``: a force_pdf.csv column, "pdf_normal" (fig. 4.6), "pdf_normal_local" (f/<f>(p), each
+    force over its pressure bin's mean: figs. 5.12-5.13, the PDF eq. 5.8's tail is fitted to),
+    "pdf_tangential" (4.9), or one direction's, e.g. "pdf_compressive", "pdf_tangential_tensile"
+    (figs. 4.7-4.12, 5.17-5.18)."""
     ax = _ax(ax)
     for k in range(len(r.points)):
         p = r.point_csv(k, "force_pdf")
@@ -516,8 +520,9 @@ def plot_force_pdfs(r, ax=None, column="pdf_normal"):
             ax.semilogy(p["f_over_mean"][ok], p[column][ok], ".-", ms=3, label=_label(r, k))
     f = np.linspace(1, 6, 50)
     ax.semilogy(f, 1.2 * np.exp(-(f / 1.44) ** 1.6), "k--", label="eq. 5.8, f0 = 1.44, alpha = 1.6 (shape)")
-    what = column[4:].replace("_", ", ")
-    ax.set_xlabel("f / <f>"), ax.set_ylabel(f"P(f / <f>), {what} forces in the band")
+    what = column[4:].replace("_local", "").replace("_", ", ")
+    x = "f / <f>(p)" if column.endswith("_local") else "f / <f>"
+    ax.set_xlabel(x), ax.set_ylabel(f"P({x}), {what} forces in the band")
     ax.legend(fontsize=6)
     return ax
 
@@ -984,7 +989,7 @@ def _choices(r):
 
 
 def _point_comparisons(t, k, rs):
-    """(quantity, equation, measured, error, error source, thesis, kind) of every per-point
+    """(quantity, equation, measured, error, error source, thesis, kind, thesis error) of every per-point
     constant of point k against the thesis (the eq. 6.12, 6.15, 6.17 values at the point's own p*
     and F_dev)."""
     def v(col):
@@ -1000,8 +1005,8 @@ def _point_comparisons(t, k, rs):
             ("centre exponent beta", "eq. 5.5, our reading", "beta_centre", 2.5, "point"),
             ("R_s - R_c at the surface [m]", "eq. 2.2 at the point's H: R_s (H/R_s)^(5/2)", "shift_top",
              rs * (H / rs) ** 2.5, "point"),
-            ("force PDF tail f0", "eq. 5.8", "tail_f0", 1.44, "point"),
-            ("force PDF tail alpha", "eq. 5.8", "tail_alpha", 1.6, "point"),
+            ("force PDF tail f0", "eq. 5.8", "tail_f0", THESIS["tail_f0"][0], "point"),
+            ("force PDF tail alpha", "eq. 5.8", "tail_alpha", THESIS["tail_alpha"][0], "point"),
             ("strong share of the deviatoric stress", "ch. 4: almost all", "strong_share_deviatoric", 0.9, "lower"),
             ("mu in the band", "eq. 6.12 at the band's p*", "mu_band", 0.172 - (ps / 10.08) ** 0.54, "point"),
             ("nu in the band", "eq. 6.15 (our reading) at the band's p*", "nu_band", 0.642 + ps / 0.48, "point"),
@@ -1009,11 +1014,11 @@ def _point_comparisons(t, k, rs):
              0.014 + 1.38 * float(t["F_dev_band"][k]), "point")):
         if col in t:
             m, e, src = v(col)
-            rows.append((q, eq, m, e, src, th, kind))
+            rows.append((q, eq, m, e, src, th, kind, THESIS[col][2] if col in ("tail_f0", "tail_alpha") else 0.0))
     if "mean_force_band" in t and "mean_force_eq_5_7" in t:
         (a, ea, src), (b, eb, _) = v("mean_force_band"), v("mean_force_eq_5_7")
         q, qe = _ratio(a, ea, b, eb)
-        rows.append(("<f> / eq. 5.7", "eq. 5.7", float(q), float(qe), src, 1.0, "point"))
+        rows.append(("<f> / eq. 5.7", "eq. 5.7", float(q), float(qe), src, 1.0, "point", 0.0))
     return rows
 
 
@@ -1032,8 +1037,8 @@ def fit_attribution(r):
     out = []
     rs = r.split_radius
     for k, choice in enumerate(_choices(r)):
-        for q, eq, m, e, src, th, kind in _point_comparisons(r.table, k, rs):
-            out.append(Constant(r.name, f"{q} [{choice}]", eq, m, e, th, kind, f"point {k}", False, src))
+        for q, eq, m, e, src, th, kind, te in _point_comparisons(r.table, k, rs):
+            out.append(Constant(r.name, f"{q} [{choice}]", eq, m, e, th, kind, f"point {k}", False, src, te))
     return out
 
 
@@ -1052,7 +1057,7 @@ def attribution_matrix(r, consts=None):
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for q, row in by.items():
         base = row.get("base")
-        cells = [q, f"{base.thesis:.4g}" if base is not None else ""]
+        cells = [q, verdicts.thesis_text(base) if base is not None else ""]
         for ch in choices:
             c = row.get(ch)
             if c is None or not np.isfinite(c.measured):
@@ -1159,11 +1164,13 @@ PANELS = {
     "friction": (plot_friction, plot_strong_share, plot_force_pdfs, plot_width_profiles,
                  lambda r, ax=None: plot_force_pdfs(r, ax, "pdf_compressive"),
                  lambda r, ax=None: plot_force_pdfs(r, ax, "pdf_tangential_compressive")),
-    "cohesion": (plot_band_against_bond, plot_force_pdfs, plot_force_against_pressure, plot_force_signs,
+    "cohesion": (plot_band_against_bond, lambda r, ax=None: plot_force_pdfs(r, ax, "pdf_normal_local"),
+                 plot_force_against_pressure, plot_force_signs,
                  plot_contact_fractions, plot_centre_profiles, plot_cohesive_half, lambda r, ax=None: plot_cohesive_half(r, ax, field="F_v"),
                  lambda r, ax=None: plot_cohesive_half(r, ax, field="F_dev")),
     "rheology": (plot_global_friction, plot_mu_pstar, plot_mu_fdev, plot_against_inertial_number),
-    "attribution": (plot_attribution, plot_width_profiles, plot_centre_profiles, plot_force_pdfs),
+    "attribution": (plot_attribution, plot_width_profiles, plot_centre_profiles,
+                    lambda r, ax=None: plot_force_pdfs(r, ax, "pdf_normal_local")),
 }
 
 
@@ -1261,8 +1268,9 @@ def report(r, consts, study_file=None):
                   "consecutive blocks, each measured alone (`block_err` columns of `table.csv`: the standard error of "
                   "the blocks' mean; `block_lag1`, their lag-1 autocorrelation, "
                   + ", ".join(f"{x:.2f}" for x in t["block_lag1"]) + ")."]
-    lines += ["", "Fits (`fits.csv`; the verdicts by one rule, `mesocontact.verdicts`: within two standard errors; a "
-              "constrained fit, a bound or a trend says so):", "", verdicts.markdown(consts)]
+    lines += ["", "Fits (`fits.csv`; the verdicts by one rule, `mesocontact.verdicts`: within two standard errors, "
+              "the thesis's quoted uncertainty (\"+-\" in its column) added in quadrature; a constrained fit, a bound "
+              "or a trend says so):", "", verdicts.markdown(consts)]
     if r.analysis == "attribution":
         lines += ["", "Attribution (`attribution.md`): each constant at each choice, its verdict, its shift from the base "
                   "in combined errors, and `->` where the choice brings a disagreeing constant into agreement:", "",

@@ -21,6 +21,11 @@ rank           a rank correlation over the points whose sign the thesis gives: "
                from |rho| >= 0.5 with that sign, "disagrees in trend" otherwise
 =============  =====================================================================================
 
+"error" in these rules is the measured value's error combined in quadrature with the thesis's
+own quoted uncertainty where the thesis gives one (``thesis_error``: two estimates are compared;
+e.g. eq. 5.8's f0 = 1.44 +- 0.1), and the measured error alone where it gives none (the thesis's
+value then counts as exact); the bounds, trends and ranks use the measured error only.
+
 Before any of these: a value that is not finite is "not measured", a row without a thesis value
 (a measured conversion, say) is "no thesis value"; an error that is not finite
 is "no error estimate"; an error above the value's magnitude is "not constrained", except where
@@ -39,7 +44,7 @@ SIGMAS = 2.0  # the one tolerance: two standard errors
 RANK = 0.5    # a rank correlation counts as a trend from |rho| = 0.5
 
 
-def verdict(measured, error, thesis, kind="fit"):
+def verdict(measured, error, thesis, kind="fit", thesis_error=0.0):
     """The verdict of one comparison (module docstring: the rule of each ``kind``).
 
     Parameters
@@ -50,6 +55,9 @@ def verdict(measured, error, thesis, kind="fit"):
         The thesis's value, bound, or sign (+1, -1) for ``kind="trend"``.
     kind : str
         One of `KINDS`.
+    thesis_error : float
+        The thesis's quoted uncertainty of ``thesis`` (0: none given), combined with ``error`` in
+        quadrature for the 2-error rule of fits, means, points and ratios.
 
     Returns
     -------
@@ -78,7 +86,10 @@ def verdict(measured, error, thesis, kind="fit"):
         return "agrees" if m - SIGMAS * e <= t else "disagrees"
     if kind == "lower":
         return "agrees" if m + SIGMAS * e >= t else "disagrees"
-    ok = abs(m - t) <= SIGMAS * e
+    te = float(thesis_error)
+    if not (math.isfinite(te) and te >= 0.0):
+        raise ValueError(f"thesis_error must be a finite number >= 0, got {thesis_error!r}")
+    ok = abs(m - t) <= SIGMAS * math.hypot(e, te)
     if kind == "constrained":
         return "agrees (constrained fit)" if ok else "disagrees (constrained fit)"
     return "agrees" if ok else "disagrees"
@@ -100,6 +111,7 @@ class Constant:
     note: str = ""
     headline: bool = False
     error_source: str = "fit"
+    thesis_error: float = 0.0
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -107,11 +119,11 @@ class Constant:
 
     @property
     def verdict(self):
-        return verdict(self.measured, self.error, self.thesis, self.kind)
+        return verdict(self.measured, self.error, self.thesis, self.kind, self.thesis_error)
 
 
-COLUMNS = ("study", "quantity", "equation", "measured", "error", "error_source", "thesis", "kind", "verdict", "note",
-           "headline")
+COLUMNS = ("study", "quantity", "equation", "measured", "error", "error_source", "thesis", "thesis_error", "kind",
+           "verdict", "note", "headline")
 
 
 def write_csv(path, consts):
@@ -125,7 +137,7 @@ def write_csv(path, consts):
         w.writerow(COLUMNS)
         for c in consts:
             w.writerow([c.study, c.quantity, c.equation, f"{c.measured:.4g}", f"{c.error:.2g}", c.error_source,
-                        f"{c.thesis:.4g}", c.kind, c.verdict, c.note, int(c.headline)])
+                        f"{c.thesis:.4g}", f"{c.thesis_error:.2g}", c.kind, c.verdict, c.note, int(c.headline)])
 
 
 def read_csv(path):
@@ -137,11 +149,11 @@ def read_csv(path):
         for row in csv.DictReader(f):
             missing = [k for k in COLUMNS if k not in row]
             if missing:
-                raise ValueError(f"{path} lacks the columns {', '.join(missing)}: it was written before verdicts.py; "
+                raise ValueError(f"{path} lacks the columns {', '.join(missing)}: an earlier verdicts.py wrote it; "
                                  f"`mesocontact study STUDY.toml --analyse-only` writes it again")
             out.append(Constant(row["study"], row["quantity"], row["equation"], float(row["measured"]), float(row["error"]),
                                 float(row["thesis"]), row["kind"], row["note"], row["headline"] == "1",
-                                row["error_source"]))
+                                row["error_source"], float(row["thesis_error"])))
     return out
 
 
@@ -150,14 +162,15 @@ def _value(c):
     return m if not math.isfinite(c.error) else f"{m} +- {c.error:.2g} ({c.error_source})"
 
 
-def _thesis(c):
+def thesis_text(c):
+    """The thesis column of a Constant: its value (+- its quoted error), bound or sign."""
     if not math.isfinite(c.thesis):
         return ""
     if c.kind in ("trend", "rank"):
         return "positive" if c.thesis > 0 else "negative"
     if c.kind in ("upper", "lower"):
         return ("at most " if c.kind == "upper" else "at least ") + f"{c.thesis:.4g}"
-    return f"{c.thesis:.4g}"
+    return f"{c.thesis:.4g}" + (f" +- {c.thesis_error:.2g}" if c.thesis_error > 0 else "")
 
 
 def markdown(consts, headline_only=False, study_column=False, causes=None):
@@ -170,8 +183,8 @@ def markdown(consts, headline_only=False, study_column=False, causes=None):
     for c in consts:
         if headline_only and not c.headline:
             continue
-        cells = ([c.study] if study_column else []) + [c.quantity, c.equation, _thesis(c), _value(c), c.kind, c.verdict,
-                                                      c.note]
+        cells = ([c.study] if study_column else []) + [c.quantity, c.equation, thesis_text(c), _value(c), c.kind,
+                                                      c.verdict, c.note]
         cells += [causes(c)] if causes else []
         lines.append("| " + " | ".join(x.replace("|", "/") for x in cells) + " |")
     return "\n".join(lines)

@@ -90,13 +90,12 @@ ContactLaw law_from(py::object normal, std::optional<double> k, double kp, doubl
   if (!l.normal.piecewise_linear() && !kt && mu > 0.0 && !(G_star_t > 0.0))
     throw std::invalid_argument("a Hertz law has no linear stiffness to take kt = 2/7 k from: give kt [N/m] (a constant "
                                 "Coulomb spring) or G_star_t [Pa] (Mindlin's k_t = 8 G* sqrt(R* d)), or mu = 0");
-  if (G_star_t > 0.0 && kt && *kt > 0.0)
-    throw std::invalid_argument("give either kt (a constant spring) or G_star_t (Mindlin's), not both");
   const double k0 = l.normal.piecewise_linear() ? l.normal.loading_stiffness() : 0.0;
-  l.tangential_stiffness = G_star_t > 0.0 ? 0.0 : kt.value_or(2.0 / 7.0 * k0);
+  l.tangential_stiffness = G_star_t != 0.0 ? kt.value_or(0.0) : kt.value_or(2.0 / 7.0 * k0);
   l.tangential_shear_modulus = G_star_t;
   l.tangential_viscosity = gamma_t.value_or(l.normal.viscosity() / 4.0);
   l.friction = mu;
+  (void)tangential_part(l);  // the tangential part's rules (kt or G*, not both), checked in one place
   return l;
 }
 py::object normal_object(const contact::NormalLaw& n) { return bindings::law_object(n); }
@@ -275,9 +274,9 @@ and mass.)doc")
   m.def("preset_names", &preset_names);
   m.def("tangential_fields", [] {
     py::list out;
-    for (const mesocontact::contact::Field& f : mesocontact::contact::CoulombFriction::fields())
+    for (const mesocontact::contact::Field& f : ContactLaw::tangential_fields())
       out.append(py::dict("name"_a = f.name, "unit"_a = f.unit, "meaning"_a = f.meaning, "equation"_a = f.equation,
-                          "range"_a = mesocontact::contact::non_negative.text()));  // CoulombFriction::validate
+                          "range"_a = mesocontact::contact::non_negative.text()));  // the parts' validate()
     return out;
   }, "The tangential part's field table (name, unit, meaning, thesis equation, valid range): contact/tangential.hpp.");
   m.def("setup_fields", [] {

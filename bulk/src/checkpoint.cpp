@@ -182,10 +182,10 @@ void write_config(CheckpointWriter& w, const Config& c) {
     if (const double* x = std::get_if<double>(&value)) w.key("law.normal." + key, *x);
     else w.key("law.normal." + key, std::get<std::string>(value));
   }
-  w.key("law.kt", c.law.tangential_stiffness);
-  w.key("law.gamma_t", c.law.tangential_viscosity);
-  w.key("law.mu", c.law.friction);
-  w.key("law.G_star_t", c.law.tangential_shear_modulus);
+  // the tangential part the same way (contact/tangential.hpp: law.tangential.<name>.<field>)
+  const contact::TangentialPart t = tangential_part(c.law);
+  w.key("law.tangential", std::string(t.name()));
+  for (const auto& [key, value] : t.values()) w.key("law.tangential." + std::string(t.name()) + "." + key, std::get<double>(value));
   const Geometry& g = c.geometry;
   w.key("geometry.kind", name(g.kind));
   w.key("geometry.length_x", g.length_x);
@@ -223,10 +223,24 @@ Config read_config(const CheckpointReader& r) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("bulk: checkpoint: law.normal: ") + e.what());
   }
-  c.law.tangential_stiffness = r.number("law.kt");
-  c.law.tangential_viscosity = r.number("law.gamma_t");
-  c.law.friction = r.number("law.mu");
-  c.law.tangential_shear_modulus = r.has("law.G_star_t") ? r.number("law.G_star_t") : 0.0;  // absent from checkpoints written before Mindlin springs: constant kt
+  if (r.has("law.tangential")) {
+    try {
+      const std::string name = r.text("law.tangential");
+      contact::ParameterValues given;
+      for (const contact::ParameterInfo& p : contact::TangentialPart::parameters_of(name)) {
+        const std::string key = "law.tangential." + name + "." + p.field.name;
+        if (r.has(key)) given.emplace_back(p.field.name, r.number(key));
+      }
+      set_tangential_part(c.law, contact::TangentialPart::build(name, given));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("bulk: checkpoint: law.tangential: ") + e.what());
+    }
+  } else {  // written before the tangential parts had names: the law's flat keys
+    c.law.tangential_stiffness = r.number("law.kt");
+    c.law.tangential_viscosity = r.number("law.gamma_t");
+    c.law.friction = r.number("law.mu");
+    c.law.tangential_shear_modulus = r.has("law.G_star_t") ? r.number("law.G_star_t") : 0.0;  // before Mindlin: kt
+  }
   Geometry& g = c.geometry;
   const std::string& kind = r.text("geometry.kind");
   try {

@@ -1,7 +1,7 @@
 #pragma once
 // One contact of the bulk engine: the kinematics of the two bodies in, the forces out. The
 // normal force is the law's (contact/: update(history, d), then force(d, v)), the tangential
-// one the Coulomb spring's (contact/tangential.hpp); nothing here restates a law.
+// one the tangential part's (contact/tangential.hpp); nothing here restates a law.
 #include "domain.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 #include "mesocontact/contact/branch.hpp"
@@ -44,10 +44,11 @@ struct ContactForces {
   double normal = 0.0;       // signed normal force, repulsive > 0 [N]
 };
 
-// The forces of one contact for the law m (this pair's), updating its history h.
-template <class Model, class History>
-MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const contact::CoulombFriction& friction,
-                                                    bool friction_on, double dt, History& h, const Kinematics& k) {
+// The forces of one contact for the normal law m (this pair's) and the tangential part's model
+// `friction` (contact/tangential.hpp: CoulombFriction or MindlinFriction), updating its history h.
+template <class Model, class Friction, class History>
+MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Friction& friction, bool friction_on, double dt,
+                                                    History& h, const Kinematics& k) {
   const double dist = norm(k.rel);
   const double d = k.ai + k.aj - dist;
   const Vec3 n = (1.0 / dist) * k.rel;  // from i to j
@@ -62,8 +63,10 @@ MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const contac
   if (friction_on && d > 0.0) {
     const Vec3 vc = vrel + cross(li * k.wi + lj * k.wj, n);
     const Vec3 vt = vc - dot(vc, n) * n;
-    // Mindlin's stiffness only where asked for: the constant spring keeps its hot path free of R* and sqrt
-    const double kt = friction.shear_modulus > 0.0 ? friction.stiffness_at(reduced_radius(k.ai, k.aj), d) : friction.stiffness;
+    // Mindlin's stiffness only where the part has one: the constant spring's hot path stays free of R* and sqrt
+    double kt;
+    if constexpr (Friction::constant_stiffness) kt = friction.stiffness;
+    else kt = friction.stiffness_at(reduced_radius(k.ai, k.aj), d);
     const auto r = friction.update(h.spring, n, vt, dt, fn, kt);
     ft = r.force;
     h.spring = r.displacement;

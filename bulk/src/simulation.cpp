@@ -64,21 +64,17 @@ void validate(const Config& c, const Particles& p) {
       bad("the non-contact adhesion range f_a/kc_a = " + std::to_string(range) + " m exceeds half the neighbour skin (" +
           std::to_string(skin) + " m): raise the skin or shorten the range");
   }
-  if (!(l.tangential_stiffness >= 0 && std::isfinite(l.tangential_stiffness))) bad("tangential_stiffness must be >= 0");
-  if (!(l.tangential_viscosity >= 0 && std::isfinite(l.tangential_viscosity))) bad("tangential_viscosity must be >= 0");
-  if (!(l.friction >= 0 && std::isfinite(l.friction))) bad("friction mu_p must be >= 0");
-  if (!(l.tangential_shear_modulus >= 0 && std::isfinite(l.tangential_shear_modulus)))
-    bad("tangential_shear_modulus G* must be finite and >= 0");
-  if (l.tangential_shear_modulus > 0 && l.tangential_stiffness > 0)
-    bad("give either a constant tangential_stiffness kt or Mindlin's shear modulus G*, not both");
-  if (l.friction > 0 && !(l.tangential_stiffness > 0 || l.tangential_shear_modulus > 0))
-    bad("friction mu_p > 0 needs a tangential_stiffness kt > 0 or a shear modulus G* > 0");
+  try {
+    (void)tangential_part(l).model();
+  } catch (const std::invalid_argument& e) {
+    bad(e.what());
+  }
   const Geometry& g = c.geometry;
   if (g.kind == Geometry::Kind::ring && !std::isfinite(g.rotation_rate)) bad("rotation_rate must be finite");
 }
 
-// The engine for the run's normal law: its model for a unit reduced radius (the engine sets each
-// pair's own, for_reduced_radius).
+// The engine for the run's normal law and tangential part: the normal law's model for a unit
+// reduced radius (the engine sets each pair's own, for_reduced_radius), the tangential part's.
 std::unique_ptr<detail::Engine> make_system(const Config& c, const Particles& p, bool fresh) {
   const contact::NormalLaw::Model model = c.law.normal.model(contact::Pair(1.0, 1.0));
   return std::visit([&](const auto& m) -> std::unique_ptr<detail::Engine> {
@@ -90,7 +86,9 @@ std::unique_ptr<detail::Engine> make_system(const Config& c, const Particles& p,
                                     "check (its contact is the shorter the faster the impact), got " +
                                     std::to_string(c.max_impact_speed));
     }
-    return std::make_unique<detail::System<M>>(c, p, m, fresh);
+    return std::visit([&](const auto& f) -> std::unique_ptr<detail::Engine> {
+      return std::make_unique<detail::System<M, std::decay_t<decltype(f)>>>(c, p, m, f, fresh);
+    }, tangential_part(c.law).model());
   }, model);
 }
 
@@ -411,6 +409,30 @@ Simulation Simulation::load(const std::string& path, int threads) {
   engine->steps = r.integer("steps");
   engine->load(r);
   return Simulation(std::make_unique<Impl>(Impl{std::move(engine)}));
+}
+
+contact::TangentialPart tangential_part(const ContactLaw& l) {
+  if (l.tangential_shear_modulus != 0.0) {  // NaN too: Mindlin's check names it
+    if (l.tangential_stiffness > 0.0)
+      throw std::invalid_argument("give either a constant tangential_stiffness kt (" + num(l.tangential_stiffness) +
+                                  " N/m) or Mindlin's shear modulus G* (" + num(l.tangential_shear_modulus) +
+                                  " Pa), not both");
+    contact::MindlinSpring e;
+    e.G_star = l.tangential_shear_modulus, e.gamma_t = l.tangential_viscosity, e.mu = l.friction;
+    return contact::TangentialPart(e);
+  }
+  contact::CoulombSpring e;
+  e.kt = l.tangential_stiffness, e.gamma_t = l.tangential_viscosity, e.mu = l.friction;
+  return contact::TangentialPart(e);
+}
+
+void set_tangential_part(ContactLaw& l, const contact::TangentialPart& part) {
+  std::visit([&](const auto& e) {
+    using E = std::decay_t<decltype(e)>;
+    if constexpr (std::is_same_v<E, contact::MindlinSpring>) l.tangential_stiffness = 0.0, l.tangential_shear_modulus = e.G_star;
+    else l.tangential_stiffness = e.kt, l.tangential_shear_modulus = 0.0;
+    l.tangential_viscosity = e.gamma_t, l.friction = e.mu;
+  }, part.part);
 }
 
 std::string name(Geometry::Kind k) {

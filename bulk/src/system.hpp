@@ -1,7 +1,7 @@
 #pragma once
 // The DEM engine behind bulk::Simulation, templated on the normal contact model
-// (contact::SpringDashpotModel or contact::LudingModel) so that the per-contact
-// update inlines. See simulation.hpp for the scheme.
+// (contact::SpringDashpotModel, LudingModel, HertzModel) and the tangential part's model
+// (contact::CoulombFriction, MindlinFriction) so that the per-contact update inlines. See simulation.hpp for the scheme.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -26,8 +26,6 @@
 #include "mesocontact/contact/tangential.hpp"
 
 namespace mesocontact::bulk::detail {
-
-using contact::CoulombFriction;
 
 // The type-erased interface of Simulation::Impl.
 struct Engine {
@@ -54,7 +52,7 @@ struct Engine {
   virtual void refresh() = 0;  // after external changes of the kinematics
 };
 
-template <class Model>
+template <class Model, class Friction>
 class System final : public Engine {
  public:
   using NState = typename Model::State;
@@ -67,8 +65,8 @@ class System final : public Engine {
   static constexpr int kWalls = 3;  // floor, inner cylinder, outer cylinder (ring); floor (box)
 
   // fresh = false: the state comes from a checkpoint next (load), nothing is wrapped or built.
-  System(const Config& c, const Particles& particles, const Model& model, bool fresh = true)
-      : model_(model), domain_(c.geometry) {
+  System(const Config& c, const Particles& particles, const Model& model, const Friction& friction, bool fresh = true)
+      : model_(model), domain_(c.geometry), friction_(friction), friction_on_(friction.active()) {
     config = c;
     p = particles;
     if (p.id.size() != p.size()) {
@@ -76,8 +74,6 @@ class System final : public Engine {
       for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
     }
     wall_bodies_ = Wall::of(c.geometry);
-    friction_ = {c.law.tangential_stiffness, c.law.tangential_viscosity, c.law.friction, c.law.tangential_shear_modulus};
-    friction_on_ = c.law.tangential_stiffness > 0.0 || c.law.tangential_shear_modulus > 0.0;
     const std::size_t n = p.size();
     mass_.resize(n), inv_mass_.resize(n), inv_inertia_.resize(n);
     double amax = 0, asum = 0;
@@ -623,8 +619,8 @@ class System final : public Engine {
   Model model_;
   std::vector<Wall> wall_bodies_;  // walls.hpp, in slot order
   Domain domain_;
-  CoulombFriction friction_{};
-  bool friction_on_ = true;
+  Friction friction_;  // the tangential part's model (contact/tangential.hpp)
+  bool friction_on_;
   double speed_limit_ = 0.0;  // a run control, not part of the state (checkpoints do not hold it)
   double max_radius_ = 0, cutoff_ = 0;
   std::vector<double> mass_, inv_mass_, inv_inertia_;

@@ -287,7 +287,8 @@ def test_mindlin_springs_are_stored_and_refused_where_they_do_not_fit(tmp_path):
                           max_impact_speed=0.1)
     sim.save(str(tmp_path / "c.bin"))
     keys, _ = bulk.read_checkpoint(str(tmp_path / "c.bin"))
-    assert float(keys["law.G_star_t"]) == 4e6
+    assert keys["law.tangential"] == "mindlin" and float(keys["law.tangential.mindlin.G_star"]) == 4e6
+    assert "law.G_star_t" not in keys and "law.tangential.mindlin.kt" not in keys  # one name per quantity
     assert bulk.Simulation.load(str(tmp_path / "c.bin")) is not None
     with pytest.raises(ValueError, match="not both"):
         bulk.ContactLaw(mc.Hertz(E_star=1e7), kt=100.0, mu=0.3, G_star_t=4e6)
@@ -318,7 +319,8 @@ def test_checkpoints_store_the_run_by_name_and_coefficients(tmp_path):
     two.save(path)
     keys, sec = bulk.read_checkpoint(path)
     assert keys["law.normal"] == "luding" and keys["law.normal.interpolation"] == "sqrt"
-    assert float(keys["law.normal.kc"]) == 50.0 and float(keys["law.mu"]) == 0.3
+    assert float(keys["law.normal.kc"]) == 50.0 and keys["law.tangential"] == "coulomb"
+    assert float(keys["law.tangential.coulomb.mu"]) == 0.3 and float(keys["law.tangential.coulomb.kt"]) == cl.kt
     assert keys["history"] == "phase,touched,branch,max_overlap"
     assert sec["pair.history"].shape[1] == 4
     again = bulk.Simulation.load(path)
@@ -359,3 +361,49 @@ def test_a_ring_shear_set_up_takes_any_law_object(tmp_path):
     sim = bulk.Simulation.from_preset(s, 1)
     sim.step(200)
     assert np.all(np.isfinite(sim.positions)) and isinstance(s.law.normal, mc.Hertz)
+
+
+def _rewrite_header(path, edit):
+    """The checkpoint at ``path`` with its text header passed through ``edit`` and sealed again
+    (format: MESOCKPT, u32 version, u64 text length, text, sections, CRC-32 of all before it)."""
+    import zlib
+
+    b = open(path, "rb").read()
+    n = int.from_bytes(b[12:20], "little")
+    text = edit(b[20:20 + n].decode()).encode()
+    out = b[:12] + len(text).to_bytes(8, "little") + text + b[20 + n:-4]
+    with open(path, "wb") as f:
+        f.write(out + zlib.crc32(out).to_bytes(4, "little"))
+
+
+def test_checkpoints_name_the_tangential_part_and_still_read_the_flat_keys(tmp_path):
+    # law.tangential = coulomb | mindlin and its parameters by their table's names; a checkpoint of
+    # an earlier build (law.kt, law.gamma_t, law.mu, law.G_star_t) loads to the same run
+    import re
+
+    s = bulk.preset("ci")
+    sim = bulk.Simulation.from_preset(s, 1)
+    sim.step(20)
+    new, old = str(tmp_path / "new.bin"), str(tmp_path / "old.bin")
+    sim.save(new)
+    sim.save(old)
+    keys, _ = bulk.read_checkpoint(new)
+    assert keys["law.tangential"] == "coulomb"
+    assert [float(keys[f"law.tangential.coulomb.{k}"]) for k in ("kt", "gamma_t", "mu")] == [s.law.kt, s.law.gamma_t, s.law.mu]
+
+    def flat(text):
+        lines = [ln for ln in text.splitlines(keepends=True) if not ln.startswith("law.tangential")]
+        k = [i for i, ln in enumerate(lines) if ln.startswith("law.normal")][-1] + 1
+        return "".join(lines[:k] + [f"law.kt = {keys['law.tangential.coulomb.kt']}\n",
+                                    f"law.gamma_t = {keys['law.tangential.coulomb.gamma_t']}\n",
+                                    f"law.mu = {keys['law.tangential.coulomb.mu']}\n"] + lines[k:])
+
+    _rewrite_header(old, flat)
+    assert "law.tangential" not in bulk.read_checkpoint(old)[0] and "law.kt" in bulk.read_checkpoint(old)[0]
+    a, b = bulk.Simulation.load(new), bulk.Simulation.load(old)
+    a.step(30), b.step(30)
+    np.testing.assert_array_equal(a.positions, b.positions)
+    # a part the registry does not know is refused by name
+    _rewrite_header(old, lambda t: t.replace("law.kt", "law.tangential = sticky\nlaw.kt", 1))
+    with pytest.raises((ValueError, RuntimeError), match=re.escape('tangential part "sticky" is not one of coulomb, mindlin')):
+        bulk.Simulation.load(old)

@@ -406,7 +406,7 @@ BOOST_AUTO_TEST_CASE(bad_input_is_refused_with_a_reason) {
   refused(c, bad, "non-finite");
   Config fr = c;
   fr.law.friction = 0.3;
-  refused(fr, p, "tangential_stiffness");
+  refused(fr, p, "mu > 0 needs a tangential stiffness kt > 0");
   Config lud = c;
   contact::LudingLaw bad_luding;
   bad_luding.k1 = 100.0, bad_luding.kp = 50.0, bad_luding.kc = 0.0, bad_luding.phi_f = 0.05;  // kp below k1

@@ -185,6 +185,35 @@ BOOST_AUTO_TEST_CASE(tangential_spring_and_coulomb_sliding) {
   BOOST_TEST(contact::norm(r.displacement) == 5e-4, boost::test_tools::tolerance(1e-14));
 }
 
+BOOST_AUTO_TEST_CASE(the_tangential_registry_gives_each_part_its_model) {
+  // Each entry of TangentialParts builds its own model (the engine's kernel is templated on it):
+  // the constant spring keeps kt, Mindlin's is 8 G* sqrt(R* d) at the overlap, and both slide
+  // with the same Coulomb rule (one stuck step: f_t = -kt v_t dt).
+  contact::CoulombSpring c;
+  c.kt = 30.0, c.gamma_t = 0.0, c.mu = 0.5;
+  contact::MindlinSpring m;
+  m.G_star = 4e6, m.gamma_t = 0.0, m.mu = 0.5;
+  const contact::TangentialPart pc(c), pm(m);
+  BOOST_TEST(std::string(pc.name()) == "coulomb");
+  BOOST_TEST(std::string(pm.class_name()) == "Mindlin");
+  BOOST_TEST(pm.describe().find("Mindlin(G_star=4e+06") == 0);
+  const auto fc = std::get<contact::CoulombFriction>(pc.model());  // a copy: model() returns a value
+  const auto fm = std::get<contact::MindlinFriction>(pm.model());
+  const double R = 0.5e-3, d = 1e-6, kt_m = 8.0 * 4e6 * std::sqrt(R * d);
+  BOOST_TEST(fc.stiffness_at(R, d) == 30.0);
+  BOOST_TEST(fm.stiffness_at(R, d) == kt_m, boost::test_tools::tolerance(1e-15));
+  const contact::Vec3 n{0, 0, 1}, vt{1e-3, 0, 0};
+  BOOST_TEST(fc.update({}, n, vt, 1e-3, 1.0).force.x == -30.0 * 1e-6, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(fm.update({}, n, vt, 1e-3, 1.0, fm.stiffness_at(R, d)).force.x == -kt_m * 1e-6,
+             boost::test_tools::tolerance(1e-14));
+  // the default part exerts nothing; a bad entry is refused when it becomes a part
+  BOOST_TEST(!std::get<contact::CoulombFriction>(contact::TangentialPart().model()).active());
+  m.G_star = -1.0;
+  expect_invalid([&] { (void)contact::TangentialPart(m); }, "G_star");
+  c.kt = 0.0;
+  expect_invalid([&] { (void)contact::TangentialPart(c); }, "mu > 0 needs a tangential stiffness kt > 0");
+}
+
 BOOST_AUTO_TEST_CASE(validation_errors_name_parameter_and_rule) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   auto luding = [](double k1, double kp, double kc, double phi, double r = 1e-3) {

@@ -27,12 +27,14 @@
 //
 // Units: SI (m, kg, s, N).
 #include <array>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "mesocontact/contact/normal_law.hpp"
+#include "mesocontact/contact/tangential.hpp"
 #include "mesocontact/contact/vec3.hpp"
 
 namespace mesocontact::bulk {
@@ -52,7 +54,23 @@ struct ContactLaw {
   // G* [Pa]: > 0 makes the spring Mindlin's k_t = 8 G* sqrt(R* d) instead of the constant kt
   // (Hertz-Mindlin; contact/tangential.hpp)
   double tangential_shear_modulus = 0.0;
+
+  // The tangential fields as config files, setup.json and Python name them (law.kt, law.gamma_t,
+  // law.mu, law.G_star_t): the parts' fields (contact/tangential.hpp) under the law's flat keys.
+  static constexpr std::array<contact::Field, 4> tangential_fields() {
+    return {{contact::kt_field, contact::gamma_t_field, contact::mu_field,
+             {"G_star_t", contact::G_star_field.unit,
+              "effective shear modulus G*: > 0 makes kt Mindlin's 8 G* sqrt(R* d) (0: the constant kt)",
+              contact::G_star_field.equation}}};
+  }
 };
+
+// The tangential part of a law (contact/tangential.hpp): Mindlin's with G* > 0, the constant
+// Coulomb spring otherwise; validated there, once (std::invalid_argument naming the value and
+// the rule; giving both kt and G* is refused).
+contact::TangentialPart tangential_part(const ContactLaw& law);
+// The law's tangential fields set from a part (the inverse of tangential_part).
+void set_tangential_part(ContactLaw& law, const contact::TangentialPart& part);
 
 struct Geometry {
   enum class Kind : unsigned char { open, box, ring };

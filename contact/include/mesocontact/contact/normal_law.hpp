@@ -39,34 +39,10 @@
 #include "mesocontact/contact/luding.hpp"
 #include "mesocontact/contact/pair.hpp"
 #include "mesocontact/contact/parameter.hpp"
+#include "mesocontact/contact/registry.hpp"
 #include "mesocontact/contact/walton_braun.hpp"
 
 namespace mesocontact::contact {
-
-namespace detail {
-// std::variant of the distinct types among Ts (Walton-Braun and Luding share LudingModel).
-template <class Variant, class... Ts>
-struct unique_variant {
-  using type = Variant;
-};
-template <class... Us, class T, class... Ts>
-struct unique_variant<std::variant<Us...>, T, Ts...>
-    : std::conditional_t<(std::is_same_v<T, Us> || ...), unique_variant<std::variant<Us...>, Ts...>,
-                         unique_variant<std::variant<Us..., T>, Ts...>> {};
-}  // namespace detail
-
-template <class... Entry>
-struct LawRegistry {
-  using Laws = std::variant<Entry...>;
-  using Models = typename detail::unique_variant<
-      std::variant<>, decltype(std::declval<const Entry&>().model(std::declval<const Pair&>()))...>::type;
-  static constexpr std::size_t size = sizeof...(Entry);
-  // Calls f.template operator()<E>() for each entry, in registry order.
-  template <class F>
-  static void for_each(F&& f) {
-    (f.template operator()<Entry>(), ...);
-  }
-};
 
 // The registry of normal laws: one line each.
 using NormalLaws = LawRegistry<SpringDashpotLaw,  // linear_spring_dashpot.hpp
@@ -74,9 +50,20 @@ using NormalLaws = LawRegistry<SpringDashpotLaw,  // linear_spring_dashpot.hpp
                                LudingLaw,         // luding.hpp
                                HertzLaw>;         // hertz.hpp
 
+// The models of the normal laws for a pair (distinct types: Walton-Braun and Luding share one).
+template <class... Entry>
+using ModelsOf = typename detail::unique_variant<
+    std::variant<>, decltype(std::declval<const Entry&>().model(std::declval<const Pair&>()))...>::type;
+template <class R>
+struct NormalModels;
+template <class... Entry>
+struct NormalModels<LawRegistry<Entry...>> {
+  using type = ModelsOf<Entry...>;
+};
+
 struct NormalLaw {
   using Laws = NormalLaws::Laws;
-  using Model = NormalLaws::Models;
+  using Model = NormalModels<NormalLaws>::type;
   using Values = ParameterValues;
 
   Laws law{};  // default: a spring-dashpot without stiffness (invalid until set)
@@ -107,45 +94,29 @@ struct NormalLaw {
     return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::class_name; }, law);
   }
 
-  // The registered names (config and restart files) and class names (Python), registry order.
-  static std::vector<std::string_view> names() {
-    std::vector<std::string_view> out;
-    NormalLaws::for_each([&]<class E>() { out.push_back(E::name); });
-    return out;
-  }
+  // The registered names (config and restart files), registry order.
+  static std::vector<std::string_view> names() { return NormalLaws::names(); }
   // A default entry of the law named `name` (or its class name), its required parameters NaN.
   static NormalLaw unset(std::string_view name) {
     NormalLaw out;
-    bool found = false;
-    NormalLaws::for_each([&]<class E>() {
-      if (!found && (name == E::name || name == E::class_name)) out.law = E{}, found = true;
-    });
-    if (!found) {
-      std::string all;
-      for (std::string_view n : names()) all.append(all.empty() ? "" : ", ").append(n);
-      throw std::invalid_argument("normal law \"" + std::string(name) + "\" is not one of " + all);
-    }
+    out.law = NormalLaws::unset(name, "normal law");
     return out;
   }
   // The law named `name` with the given parameter values; the others take their defaults.
   // std::invalid_argument for an unknown or missing parameter, a value of the wrong type, or
   // one the law refuses.
   static NormalLaw build(std::string_view name, const Values& given) {
-    NormalLaw out = unset(name);
-    std::visit([&](auto& e) { e = table::build<std::decay_t<decltype(e)>>(given); }, out.law);
+    NormalLaw out;
+    out.law = NormalLaws::build(name, given, "normal law");
     out.validate();
     return out;
   }
 
   // The table of the law named `name` (or of this law).
   static std::vector<ParameterInfo> parameters_of(std::string_view name) { return unset(name).parameters(); }
-  [[nodiscard]] std::vector<ParameterInfo> parameters() const {
-    return std::visit([](const auto& e) { return table::infos<std::decay_t<decltype(e)>>(); }, law);
-  }
+  [[nodiscard]] std::vector<ParameterInfo> parameters() const { return NormalLaws::parameters_of(law); }
   // Every parameter's value, in table order (the constructor's arguments).
-  [[nodiscard]] Values values() const {
-    return std::visit([](const auto& e) { return table::values(e); }, law);
-  }
+  [[nodiscard]] Values values() const { return NormalLaws::values(law); }
   // One parameter's value by name (std::invalid_argument when the law has none of that name).
   [[nodiscard]] ParameterValue value(std::string_view key) const {
     return std::visit([&](const auto& e) { return table::value(e, key); }, law);

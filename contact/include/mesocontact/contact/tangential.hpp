@@ -1,10 +1,11 @@
 #pragma once
-// Tangential spring with Coulomb sliding (sec. 4.2.1; the bulk runs of chapters 4-6).
+// The tangential part of a contact: a spring with Coulomb sliding (sec. 4.2.1; the bulk runs of
+// chapters 4-6), with a constant stiffness (CoulombFriction) or Mindlin's (MindlinFriction).
 //
 //   f_t = -kt xi - gamma_t v_t,     |f_t| <= mu_p |f_n|
 // xi [m] is the accumulated tangential displacement of the contact point (the
 // per-contact history), v_t [m/s] the tangential relative velocity of the
-// contact point, f_n [N] the normal force. History rule per time step dt:
+// contact point, f_n [N] the normal force. History rule per time step dt (coulomb_slide):
 //   1. rotate xi into the current tangent plane (normal n), keeping its length;
 //   2. xi += v_t dt;
 //   3. trial force f_t = -kt xi - gamma_t v_t;
@@ -12,16 +13,24 @@
 //      is rescaled to match it, xi = -(f_t + gamma_t v_t)/kt.
 // The thesis's runs use kt = 2/7 kn, gamma_t = gamma_n/4. Units: kt [N/m],
 // gamma_t [kg/s], mu_p [-].
-// Hertz-Mindlin: with an effective shear modulus G* > 0 the spring's stiffness is Mindlin's
-// no-slip k_t = 8 G* a, a = sqrt(R* d) the contact radius (Mindlin 1949; R* the reduced
-// radius a1 a2/(a1 + a2), a wall one of infinite radius), evaluated each step at the current
-// overlap; the stored xi is not rescaled when k_t changes (LAMMPS's "tangential mindlin").
-// 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2 [Pa].
+// Hertz-Mindlin: the spring's stiffness is Mindlin's no-slip k_t = 8 G* a, a = sqrt(R* d) the
+// contact radius (Mindlin 1949; R* the reduced radius a1 a2/(a1 + a2), a wall one of infinite
+// radius), evaluated each step at the current overlap; the stored xi is not rescaled when k_t
+// changes (LAMMPS's "tangential mindlin"). 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2 [Pa].
+//
+// History (both models): xi, a vector in the tangent plane of the first body's frame. Across a
+// periodic image it turns with the frame; seen from the other body (the labels swapped) it is
+// -xi (the slip of j over i is minus that of i over j).
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
 
 #include "mesocontact/contact/branch.hpp"  // MESOCONTACT_HOT_INLINE
+#include "mesocontact/contact/registry.hpp"
 #include "mesocontact/contact/parameter.hpp"  // Field
 #include "mesocontact/contact/validate.hpp"
 #include "mesocontact/contact/vec3.hpp"
@@ -32,68 +41,95 @@ namespace mesocontact::contact {
 inline constexpr Field kt_field{"kt", "N/m", "tangential stiffness (the thesis: 2/7 kn)", "sec. 4.2.1"};
 inline constexpr Field gamma_t_field{"gamma_t", "kg/s", "tangential viscosity (the thesis: gamma_n/4)", "sec. 4.2.1"};
 inline constexpr Field mu_field{"mu", "1", "Coulomb friction coefficient mu_p: |f_t| <= mu_p |f_n|", "sec. 4.2.1, ch. 4"};
+inline constexpr Field G_star_field{"G_star", "Pa", "effective shear modulus G*, 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2",
+                                    "Mindlin 1949"};
 
+// One step of the slider (steps 1-4 above) with the spring's stiffness kt [N/m] of this step.
+struct SlideResult {
+  Vec3 force;         // f_t [N]
+  Vec3 displacement;  // new history xi [m]
+  bool sliding = false;
+};
+// normal: unit contact normal; tangential_velocity: v_t (already in the tangent plane).
+// Written with selects rather than early returns: whether a contact slides flips from
+// step to step in a sheared packing, and a mispredicted branch costs more than step 4.
+[[nodiscard]] MESOCONTACT_HOT_INLINE SlideResult coulomb_slide(Vec3 displacement, const Vec3& normal,
+                                                            const Vec3& tangential_velocity, double dt,
+                                                            double normal_force, double kt, double damping,
+                                                            double friction) {
+  const double length2 = dot(displacement, displacement);
+  displacement -= dot(displacement, normal) * normal;  // step 1
+  const double projected2 = dot(displacement, displacement);
+  const double keep = projected2 > 0.0 ? std::sqrt(length2 / projected2) : 1.0;
+  displacement *= keep;
+  displacement += dt * tangential_velocity;  // step 2
+  Vec3 force = -kt * displacement - damping * tangential_velocity;  // step 3
+  const double limit = friction * std::fabs(normal_force);
+  const double magnitude2 = dot(force, force);
+  const bool sliding = magnitude2 > limit * limit;
+  const double scale = sliding ? limit / std::sqrt(magnitude2) : 1.0;  // step 4 (magnitude2 > 0 when sliding)
+  force *= scale;
+  const Vec3 slid = (kt > 0.0 ? -1.0 / kt : 0.0) * (force + damping * tangential_velocity);
+  return {force, sliding ? slid : displacement, sliding};
+}
+
+// The constant spring (the thesis's chapters 4-6). kt = 0: no tangential force.
 struct CoulombFriction {
   double stiffness = 0.0;  // kt [N/m]
   double damping = 0.0;    // gamma_t [kg/s]
   double friction = 0.0;   // mu_p [-]
-  double shear_modulus = 0.0;  // G* [Pa]; > 0: kt is Mindlin's 8 G* sqrt(R* d), not `stiffness`
 
-  // The parameters as the bindings and config files name them (law.kt, law.gamma_t, law.mu).
-  static constexpr std::array<Field, 4> fields() {
-    return {{kt_field,
-             gamma_t_field,
-             mu_field,
-             {"G_star_t", "Pa", "effective shear modulus G*: > 0 makes kt Mindlin's 8 G* sqrt(R* d) (0: the constant kt)",
-              "Mindlin 1949"}}};
-  }
+  using Result = SlideResult;
+  static constexpr bool constant_stiffness = true;
 
   void validate() const {
     check::non_negative("CoulombFriction", "stiffness kt", stiffness);
-    check::non_negative("CoulombFriction", "shear modulus G*", shear_modulus);
-    if (!(stiffness > 0.0 || shear_modulus > 0.0))
-      throw std::invalid_argument("CoulombFriction: the stiffness kt or the shear modulus G* must be > 0");
     check::non_negative("CoulombFriction", "damping gamma_t", damping);
     check::non_negative("CoulombFriction", "friction mu_p", friction);
+    if (friction > 0.0 && !(stiffness > 0.0))
+      check::fail("CoulombFriction", "stiffness kt", stiffness, "friction mu_p > 0 needs a tangential stiffness kt > 0");
   }
-
+  // Whether the part exerts a force at all (kt = 0: none, and its history stays zero).
+  [[nodiscard]] bool active() const { return stiffness > 0.0; }
   // The spring's stiffness at overlap d [m] for reduced radius R* [m] (N/m).
-  [[nodiscard]] MESOCONTACT_HOT_INLINE double stiffness_at(double reduced_radius, double d) const {
-    return shear_modulus > 0.0 ? 8.0 * shear_modulus * std::sqrt(reduced_radius * (d > 0.0 ? d : 0.0)) : stiffness;
+  [[nodiscard]] MESOCONTACT_HOT_INLINE double stiffness_at(double /*reduced_radius*/, double /*d*/) const {
+    return stiffness;
   }
-
-  struct Result {
-    Vec3 force;         // f_t [N]
-    Vec3 displacement;  // new history xi [m]
-    bool sliding = false;
-  };
-
-  // normal: unit contact normal; tangential_velocity: v_t (already in the tangent plane).
-  // Written with selects rather than early returns: whether a contact slides flips from
-  // step to step in a sheared packing, and a mispredicted branch costs more than step 4.
   [[nodiscard]] MESOCONTACT_HOT_INLINE Result update(Vec3 displacement, const Vec3& normal,
                                                      const Vec3& tangential_velocity, double dt,
                                                      double normal_force) const {
-    return update(displacement, normal, tangential_velocity, dt, normal_force, stiffness);
+    return coulomb_slide(displacement, normal, tangential_velocity, dt, normal_force, stiffness, damping, friction);
   }
   // The same with the spring's stiffness kt [N/m] of this step given (stiffness_at).
   [[nodiscard]] MESOCONTACT_HOT_INLINE Result update(Vec3 displacement, const Vec3& normal,
                                                      const Vec3& tangential_velocity, double dt,
                                                      double normal_force, double kt) const {
-    const double length2 = dot(displacement, displacement);
-    displacement -= dot(displacement, normal) * normal;  // step 1
-    const double projected2 = dot(displacement, displacement);
-    const double keep = projected2 > 0.0 ? std::sqrt(length2 / projected2) : 1.0;
-    displacement *= keep;
-    displacement += dt * tangential_velocity;  // step 2
-    Vec3 force = -kt * displacement - damping * tangential_velocity;  // step 3
-    const double limit = friction * std::fabs(normal_force);
-    const double magnitude2 = dot(force, force);
-    const bool sliding = magnitude2 > limit * limit;
-    const double scale = sliding ? limit / std::sqrt(magnitude2) : 1.0;  // step 4 (magnitude2 > 0 when sliding)
-    force *= scale;
-    const Vec3 slid = (kt > 0.0 ? -1.0 / kt : 0.0) * (force + damping * tangential_velocity);
-    return {force, sliding ? slid : displacement, sliding};
+    return coulomb_slide(displacement, normal, tangential_velocity, dt, normal_force, kt, damping, friction);
+  }
+};
+
+// Mindlin's no-slip spring k_t = 8 G* sqrt(R* d) at the current overlap, with the same slider.
+struct MindlinFriction {
+  double shear_modulus = 0.0;  // G* [Pa]
+  double damping = 0.0;        // gamma_t [kg/s]
+  double friction = 0.0;       // mu_p [-]
+
+  using Result = SlideResult;
+  static constexpr bool constant_stiffness = false;
+
+  void validate() const {
+    check::positive("MindlinFriction", "shear modulus G*", shear_modulus);
+    check::non_negative("MindlinFriction", "damping gamma_t", damping);
+    check::non_negative("MindlinFriction", "friction mu_p", friction);
+  }
+  [[nodiscard]] bool active() const { return true; }
+  [[nodiscard]] MESOCONTACT_HOT_INLINE double stiffness_at(double reduced_radius, double d) const {
+    return 8.0 * shear_modulus * std::sqrt(reduced_radius * (d > 0.0 ? d : 0.0));
+  }
+  [[nodiscard]] MESOCONTACT_HOT_INLINE Result update(Vec3 displacement, const Vec3& normal,
+                                                     const Vec3& tangential_velocity, double dt,
+                                                     double normal_force, double kt) const {
+    return coulomb_slide(displacement, normal, tangential_velocity, dt, normal_force, kt, damping, friction);
   }
 };
 
@@ -122,6 +158,11 @@ struct CoulombSpring {
     check::non_negative("Coulomb", "mu", mu);
     if (mu > 0.0 && !(kt > 0.0)) check::fail("Coulomb", "kt", kt, "mu > 0 needs a tangential stiffness kt > 0");
   }
+  // The part's model (validated here, once).
+  [[nodiscard]] CoulombFriction model() const {
+    validate();
+    return {kt, gamma_t, mu};
+  }
 };
 
 struct MindlinSpring {
@@ -137,15 +178,66 @@ struct MindlinSpring {
   static constexpr auto parameters() {
     using P = MindlinSpring;
     return std::array<Parameter<P>, 3>{
-        number<P>({"G_star", "Pa", "effective shear modulus G*, 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2", "Mindlin 1949"},
-                  &P::G_star, true)
-            .in(positive),
+        number<P>(G_star_field, &P::G_star, true).in(positive),
         number<P>(gamma_t_field, &P::gamma_t).in(non_negative), number<P>(mu_field, &P::mu).in(non_negative)};
   }
   void validate() const {
     check::positive("Mindlin", "G_star", G_star);
     check::non_negative("Mindlin", "gamma_t", gamma_t);
     check::non_negative("Mindlin", "mu", mu);
+  }
+  [[nodiscard]] MindlinFriction model() const {
+    validate();
+    return {G_star, gamma_t, mu};
+  }
+};
+
+// The registry of tangential parts: one line each (as NormalLaws).
+using TangentialParts = LawRegistry<CoulombSpring,   // the constant spring
+                                    MindlinSpring>;  // Mindlin's k_t(d)
+
+// A tangential part as a value: which part and its parameters (the bulk engine's ContactLaw
+// holds one, the kernel takes its model).
+struct TangentialPart {
+  using Parts = TangentialParts::Laws;
+  using Model = PartModels<TangentialParts>::type;  // CoulombFriction, MindlinFriction
+
+  Parts part{};  // default: a Coulomb spring without stiffness (no tangential force)
+
+  TangentialPart() { std::get<CoulombSpring>(part).kt = 0.0; }
+  template <class E>
+    requires requires { E::name; E::parameters(); }
+  TangentialPart(E entry) : part(std::move(entry)) {  // NOLINT: a part entry is a part
+    (void)model();
+  }
+  [[nodiscard]] const char* name() const {
+    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::name; }, part);
+  }
+  [[nodiscard]] const char* class_name() const {
+    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::class_name; }, part);
+  }
+  template <class E>
+  [[nodiscard]] bool is() const {
+    return std::holds_alternative<E>(part);
+  }
+  // The part named `name` (config and restart files) with the given values, the others at their
+  // defaults, validated (std::invalid_argument naming what is wrong).
+  static TangentialPart build(std::string_view name, const ParameterValues& given) {
+    TangentialPart out;
+    out.part = TangentialParts::build(name, given, "tangential part");
+    (void)out.model();
+    return out;
+  }
+  static std::vector<ParameterInfo> parameters_of(std::string_view name) {
+    return TangentialParts::parameters_of(TangentialParts::unset(name, "tangential part"));
+  }
+  // Every parameter's value, in table order.
+  [[nodiscard]] ParameterValues values() const { return TangentialParts::values(part); }
+  // "Coulomb(kt=28.6, gamma_t=0.0005, mu=0.01)".
+  [[nodiscard]] std::string describe() const { return table::describe(class_name(), values()); }
+  // The part's model, validated (std::invalid_argument naming the value and the rule).
+  [[nodiscard]] Model model() const {
+    return std::visit([](const auto& e) { return Model(e.model()); }, part);
   }
 };
 

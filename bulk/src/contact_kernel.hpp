@@ -14,17 +14,21 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 
 // The history of one contact: the normal law's state (scalars, the same in every periodic
-// image) and the tangential spring xi (a vector in the first body's frame). It declares how it
-// transforms: into the frame of a periodic image, and as seen from the other body.
-template <class NState>
+// image) and the tangential part's (contact/tangential.hpp), each transforming by its part's
+// rule: into the frame of a periodic image, and as seen from the other body.
+template <class NState, class Friction>
 struct ContactHistory {
+  using Rule = typename Friction::History;  // the tangential state and its transforms
+  using TState = typename Rule::State;
   NState normal;
-  Vec3 spring;  // xi [m]
-  // the first body wrapped across the seam by image m: the spring turns with its frame
-  [[nodiscard]] ContactHistory in_frame(const Domain& d, Image m) const { return {normal, d.rotate(m, spring)}; }
-  // the contact seen from its second body (through `image`): xi_j = -R^-1 xi_i
+  TState spring;  // the tangential part's state (xi [m] for the Coulomb and Mindlin springs)
+  // the first body wrapped across the seam by image m: the tangential state turns with its frame
+  [[nodiscard]] ContactHistory in_frame(const Domain& d, Image m) const {
+    return {normal, Rule::in_frame(spring, [&](const Vec3& v) { return d.rotate(m, v); })};
+  }
+  // the contact seen from its second body (through `image`)
   [[nodiscard]] ContactHistory from_other_side(const Domain& d, Image image) const {
-    return {normal, -1.0 * d.rotate_back(image, spring)};
+    return {normal, Rule::from_other_side(spring, [&](const Vec3& v) { return d.rotate_back(image, v); })};
   }
 };
 

@@ -56,7 +56,7 @@ template <class Model, class Friction>
 class System final : public Engine {
  public:
   using NState = typename Model::State;
-  using History = ContactHistory<NState>;  // the normal state and the tangential spring (contact_kernel.hpp)
+  using History = ContactHistory<NState, Friction>;  // the normal and tangential parts' states (contact_kernel.hpp)
   struct Pair {
     std::uint32_t i = 0, j = 0;
     Image image;
@@ -93,7 +93,7 @@ class System final : public Engine {
     check_domain();
     force_.assign(n, {});
     torque_.assign(n, {});
-    walls_.assign(n * kWalls, History{model_.far_apart(), {}});
+    walls_.assign(n * kWalls, History{model_.far_apart(), Friction::History::fresh()});
     wall_force_.assign(n * kWalls, {});
     wall_normal_.assign(n * kWalls, 0.0);
     if (!fresh) return;
@@ -451,7 +451,7 @@ class System final : public Engine {
         neighbours_.build(p.position, p.radius, p.kind, domain_, cutoff_, config.skin, time);
     std::vector<Pair> fresh;
     fresh.reserve(found.size());
-    for (const Candidate& c : found) fresh.push_back({c.i, c.j, c.image, History{model_.far_apart(), {}}});
+    for (const Candidate& c : found) fresh.push_back({c.i, c.j, c.image, History{model_.far_apart(), Friction::History::fresh()}});
     // carry the history over (both lists sorted by the same key)
     std::size_t o = 0;
     for (Pair& q : fresh) {

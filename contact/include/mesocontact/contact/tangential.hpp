@@ -73,6 +73,23 @@ struct SlideResult {
   return {force, sliding ? slid : displacement, sliding};
 }
 
+// The history both tangential models keep, and how it transforms (LAMMPS's history transfer):
+// xi [m], a tangent vector in the first body's frame. `turn` is the rotation into a periodic
+// image's frame (the bulk's Domain); seen from the other body, the slip of j over i is -xi.
+struct TangentVectorHistory {
+  using State = Vec3;
+  static constexpr std::array<const char*, 3> history_fields{"xi_x", "xi_y", "xi_z"};  // restart files
+  static State fresh() { return {}; }
+  template <class Turn>
+  static State in_frame(const State& xi, Turn&& turn) {
+    return turn(xi);
+  }
+  template <class TurnBack>
+  static State from_other_side(const State& xi, TurnBack&& turn_back) {
+    return -1.0 * turn_back(xi);
+  }
+};
+
 // The constant spring (the thesis's chapters 4-6). kt = 0: no tangential force.
 struct CoulombFriction {
   double stiffness = 0.0;  // kt [N/m]
@@ -80,6 +97,7 @@ struct CoulombFriction {
   double friction = 0.0;   // mu_p [-]
 
   using Result = SlideResult;
+  using History = TangentVectorHistory;
   static constexpr bool constant_stiffness = true;
 
   void validate() const {
@@ -115,6 +133,7 @@ struct MindlinFriction {
   double friction = 0.0;       // mu_p [-]
 
   using Result = SlideResult;
+  using History = TangentVectorHistory;
   static constexpr bool constant_stiffness = false;
 
   void validate() const {

@@ -15,6 +15,7 @@ mesocontact_test(test_collisions)
 mesocontact_test(test_analytics)
 mesocontact_test(test_robustness)
 mesocontact_test(test_hertz)
+mesocontact_test(test_rolling_torsion)
 
 # pytest: the Python API, calibration, the command line; and the notebooks, executed.
 if(TARGET mesocontact_python)

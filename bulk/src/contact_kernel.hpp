@@ -9,10 +9,6 @@
 
 namespace mesocontact::bulk::detail {
 
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
 // The history of one contact: the normal law's state (scalars, the same in every periodic
 // image) and the tangential part's (contact/tangential.hpp), each transforming by its part's
 // rule: into the frame of a periodic image, and as seen from the other body.

@@ -5,6 +5,9 @@
 #include "mesocontact/collision/collision.hpp"
 #include "mesocontact/contact/normal_law.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace test_support {
 
 using namespace mesocontact;
@@ -29,6 +32,18 @@ inline collision::Options with(collision::Method m) {
   collision::Options o;
   o.method = m;
   return o;
+}
+
+// f() must throw std::invalid_argument whose message contains `needle` (the value and the rule).
+// Needs the Boost.Test macros (include it after the test runner).
+template <class F>
+void expect_invalid(F&& f, const std::string& needle) {
+  try {
+    f();
+    BOOST_ERROR("no exception for " << needle);
+  } catch (const std::invalid_argument& e) {
+    BOOST_TEST_CONTEXT(e.what()) { BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos); }
+  }
 }
 
 }  // namespace test_support

@@ -47,16 +47,6 @@ void check_lipschitz(const std::vector<std::pair<double, double>>& path, double 
   BOOST_TEST(violations == 0);
 }
 
-template <class F>
-void expect_invalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    BOOST_ERROR("no exception for " << needle);
-  } catch (const std::invalid_argument& e) {
-    BOOST_TEST_CONTEXT(e.what()) { BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos); }
-  }
-}
-
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(branch_geometry_eq_3_8_to_3_11) {

@@ -1,0 +1,230 @@
+#pragma once
+// Rolling and torsion resistance after Luding (2008, "Cohesive, frictional powders", Granular
+// Matter 10:235, eq. 15-20): spring-dashpot-slider elements on the rolling and torsion
+// displacements, the same scheme as the tangential spring (contact/tangential.hpp).
+//
+//   rolling (eq. 15):  v_r = -L_r n x (w_i - w_j)            [m/s]
+//   torsion (eq. 16):  v_o =  L_o (n . (w_i - w_j)) n          [m/s]
+//   f = -k xi - gamma v,   |f| <= mu F                          (eq. 18-20)
+//   torques: rolling q_i = L_r n x f_r, torsion q_i = L_o f_o n; q_j = -q_i
+// n is the unit normal from i to j, w the spins [rad/s], xi [m] the spring (history). f_r and
+// f_o are pseudo-forces: they act through the torques only, never on the centres of mass, and
+// the two torques cancel (angular momentum is conserved). With the same L in the velocity and
+// the torque, q_i . w_i + q_j . w_j = f . v: the springs store what the torques put in, the
+// dashpots and sliders only dissipate.
+//
+// History rule per time step dt (the tangential slider's, coulomb_slide): rotate xi into the
+// current tangent plane keeping its length (rolling only; the torsion spring is along n and is
+// stored as the scalar s, xi_o = s n), xi += v dt, trial f = -k xi - gamma v, and when
+// |f| > mu F: f is scaled to mu F and xi = -(f + gamma v)/k. F is the normal load of the limit,
+// given by the caller (Luding: f_n + kc d, the force above the adhesive branch, floored at 0).
+// Transforms: xi_r turns with a periodic image's frame and is unchanged seen from the other body
+// (n and w_i - w_j both flip); s is a scalar and is unchanged too (xi_o = s n flips with n).
+// Energy (measured by the tests): without damping the elements never create energy; with
+// gamma > 0, eq. 20's reset xi = -(f + gamma v)/k leaves a sliding spring holding gamma v/k, so
+// a slip step under a vanishing load (F -> 0: the adhesive branch) can store up to
+// (gamma |v|)^2/(2k) that no work paid for. That is Luding's eq. 20 as written and LAMMPS's
+// `rolling sds` (kept so that their coefficients carry over); the tangential slider shares it.
+//
+// The length L (uncertain: the sources disagree, so it is a parameter): "a*" (the default) is
+// the reduced radius a_i a_j/(a_i + a_j), with the radii corrected for the overlap, a' = a - d/2,
+// for rolling and uncorrected for torsion, the most probable reading of Luding (2008), and what
+// LAMMPS's `rolling sds` and `twisting sds` use (with uncorrected radii); "2a*" doubles it
+// (MercuryDPM's choice): it multiplies the rolling stiffness k L^2 by 4 and the torque cap by 2.
+// A wall is a body of infinite radius: L = a_i' (rolling) or a_i (torsion), or twice that.
+// Units: k [N/m], gamma [kg/s], mu [-], L [m].
+#include <array>
+#include <cmath>
+
+#include "mesocontact/contact/parameter.hpp"
+#include "mesocontact/contact/registry.hpp"
+#include "mesocontact/contact/tangential.hpp"  // coulomb_slide
+#include "mesocontact/contact/validate.hpp"
+#include "mesocontact/contact/value_names.hpp"
+#include "mesocontact/contact/vec3.hpp"
+
+namespace mesocontact::contact {
+
+enum class LeverLength : unsigned char { reduced_radius, twice_reduced_radius };
+// How the length is written (config, restart files, Python).
+inline constexpr ValueNames<LeverLength, 2> lever_length_names{
+    "length", {{{LeverLength::reduced_radius, "a*"}, {LeverLength::twice_reduced_radius, "2a*"}}}};
+
+// L [m] for radii ai, aj (aj = 0: a wall, of infinite radius).
+[[nodiscard]] inline double lever_length(LeverLength mode, double ai, double aj) {
+  const double r = aj > 0.0 ? ai * aj / (ai + aj) : ai;
+  return mode == LeverLength::twice_reduced_radius ? 2.0 * r : r;
+}
+
+// The history of the rolling spring: a tangent vector, turned with a periodic image's frame,
+// the same seen from the other body.
+struct RollingHistory {
+  using State = Vec3;
+  static constexpr std::array<const char*, 3> history_fields{"xi_r_x", "xi_r_y", "xi_r_z"};
+  static State fresh() { return {}; }
+  template <class Turn>
+  static State in_frame(const State& xi, Turn&& turn) {
+    return turn(xi);
+  }
+  template <class TurnBack>
+  static State from_other_side(const State& xi, TurnBack&& turn_back) {
+    return turn_back(xi);
+  }
+};
+// The torsion spring's history: the scalar s of xi_o = s n, the same in every frame and from
+// either body.
+struct TorsionHistory {
+  using State = double;
+  static constexpr std::array<const char*, 1> history_fields{"xi_o"};
+  static State fresh() { return 0.0; }
+  template <class Turn>
+  static State in_frame(const State& s, Turn&&) {
+    return s;
+  }
+  template <class TurnBack>
+  static State from_other_side(const State& s, TurnBack&&) {
+    return s;
+  }
+};
+
+struct RollingResult {
+  Vec3 torque_i;  // on i [N m]; on j: minus it
+  Vec3 force;     // the pseudo-force f_r [N]
+  Vec3 spring;    // new xi_r [m]
+  bool sliding = false;
+};
+
+// Luding's rolling element (eq. 15, 17-20).
+struct RollingResistance {
+  double stiffness = 0.0;  // k_r [N/m]
+  double damping = 0.0;    // gamma_r [kg/s]
+  double friction = 0.0;   // mu_r [-]
+  LeverLength length = LeverLength::reduced_radius;
+  using History = RollingHistory;
+
+  void validate() const {
+    check::non_negative("RollingResistance", "stiffness k_r", stiffness);
+    check::non_negative("RollingResistance", "damping gamma_r", damping);
+    check::non_negative("RollingResistance", "friction mu_r", friction);
+  }
+  // L_r [m] for radii ai, aj (aj = 0: a wall) at overlap d: the corrected radii a - d/2.
+  [[nodiscard]] double lever(double ai, double aj, double d) const {
+    return lever_length(length, ai - 0.5 * d, aj > 0.0 ? aj - 0.5 * d : 0.0);
+  }
+  // n: unit normal from i to j; wi, wj: the spins [rad/s]; L [m] (lever); F [N] >= 0, the load
+  // of the limit. Before eq. 17's projection the spring turns about n with the pair's mean spin,
+  // by (w_i + w_j)/2 . n dt: the projection alone follows the tilt of n but not a rigid rotation
+  // about n itself, which would leave xi behind the pair (found by the rigid-rotation test).
+  [[nodiscard]] RollingResult update(Vec3 xi, const Vec3& n, const Vec3& wi, const Vec3& wj, double L, double load,
+                                     double dt) const {
+    const double twist = 0.5 * dot(wi + wj, n) * dt;
+    xi = std::cos(twist) * xi + std::sin(twist) * cross(n, xi) + (1.0 - std::cos(twist)) * dot(n, xi) * n;
+    const Vec3 v = -L * cross(n, wi - wj);  // eq. 15
+    const SlideResult r = coulomb_slide(xi, n, v, dt, load, stiffness, damping, friction);
+    return {L * cross(n, r.force), r.force, r.displacement, r.sliding};
+  }
+};
+
+struct TorsionResult {
+  Vec3 torque_i;    // on i [N m]; on j: minus it
+  double force;     // f_o along n [N]
+  double spring;    // new s [m]
+  bool sliding = false;
+};
+
+// Luding's torsion element (eq. 16, 18-20), its spring along n.
+struct TorsionResistance {
+  double stiffness = 0.0;  // k_o [N/m]
+  double damping = 0.0;    // gamma_o [kg/s]
+  double friction = 0.0;   // mu_o [-]
+  LeverLength length = LeverLength::reduced_radius;
+  using History = TorsionHistory;
+
+  void validate() const {
+    check::non_negative("TorsionResistance", "stiffness k_o", stiffness);
+    check::non_negative("TorsionResistance", "damping gamma_o", damping);
+    check::non_negative("TorsionResistance", "friction mu_o", friction);
+  }
+  // L_o [m]: the uncorrected radii.
+  [[nodiscard]] double lever(double ai, double aj, double /*d*/) const { return lever_length(length, ai, aj); }
+  [[nodiscard]] TorsionResult update(double s, const Vec3& n, const Vec3& wi, const Vec3& wj, double L, double load,
+                                     double dt) const {
+    const double v = L * dot(n, wi - wj);  // eq. 16, along n
+    s += v * dt;
+    double f = -stiffness * s - damping * v;
+    const double limit = friction * std::fabs(load);
+    const bool sliding = std::fabs(f) > limit;
+    if (sliding) {
+      f = std::copysign(limit, f);
+      s = stiffness > 0.0 ? -(f + damping * v) / stiffness : 0.0;
+    }
+    return {(L * f) * n, f, s, sliding};
+  }
+};
+
+// The parts as a user gives them, with their tables (parameter.hpp).
+inline constexpr Field length_field{"length", "",
+                                    "the length L of the rolling and torsion velocities and torques: a* "
+                                    "(the reduced radius, Luding 2008 as read) or 2a*",
+                                    "Luding 2008 eq. 15-16"};
+
+struct LudingRolling {
+  static constexpr const char* name = "luding";
+  static constexpr const char* class_name = "LudingRolling";
+  static constexpr const char* doc =
+      "Rolling resistance after Luding (2008, eq. 15, 17-20): a spring-dashpot on the rolling\n"
+      "displacement, v_r = -L n x (w_i - w_j), capped at mu_r F (F the normal load above the\n"
+      "adhesive branch); it acts through the torques L n x f_r only.";
+
+  double kr = required_value, gamma_r = 0.0, mu_r = 0.0;
+  LeverLength length = LeverLength::reduced_radius;
+
+  static constexpr auto parameters() {
+    using P = LudingRolling;
+    return std::array<Parameter<P>, 4>{
+        number<P>({"kr", "N/m", "rolling stiffness (Luding 2008, Table 2: 0.1 kp)", "Luding 2008 eq. 18"}, &P::kr, true)
+            .in(non_negative),
+        number<P>({"gamma_r", "kg/s", "rolling viscosity", "Luding 2008 eq. 18"}, &P::gamma_r).in(non_negative),
+        number<P>({"mu_r", "1", "rolling friction coefficient: |f_r| <= mu_r F", "Luding 2008 eq. 19-20"}, &P::mu_r)
+            .in(non_negative),
+        option<P, &P::length, lever_length_names>(length_field)};
+  }
+  [[nodiscard]] RollingResistance model() const {
+    const RollingResistance m{kr, gamma_r, mu_r, length};
+    m.validate();
+    return m;
+  }
+};
+
+struct LudingTorsion {
+  static constexpr const char* name = "luding";
+  static constexpr const char* class_name = "LudingTorsion";
+  static constexpr const char* doc =
+      "Torsion resistance after Luding (2008, eq. 16, 18-20): a spring-dashpot on the twist,\n"
+      "v_o = L (n . (w_i - w_j)) n, capped at mu_o F; it acts through the torques L f_o n only.";
+
+  double ko = required_value, gamma_o = 0.0, mu_o = 0.0;
+  LeverLength length = LeverLength::reduced_radius;
+
+  static constexpr auto parameters() {
+    using P = LudingTorsion;
+    return std::array<Parameter<P>, 4>{
+        number<P>({"ko", "N/m", "torsion stiffness (Luding 2008, Table 2: 0.1 kp)", "Luding 2008 eq. 18"}, &P::ko, true)
+            .in(non_negative),
+        number<P>({"gamma_o", "kg/s", "torsion viscosity", "Luding 2008 eq. 18"}, &P::gamma_o).in(non_negative),
+        number<P>({"mu_o", "1", "torsion friction coefficient: |f_o| <= mu_o F", "Luding 2008 eq. 19-20"}, &P::mu_o)
+            .in(non_negative),
+        option<P, &P::length, lever_length_names>(length_field)};
+  }
+  [[nodiscard]] TorsionResistance model() const {
+    const TorsionResistance m{ko, gamma_o, mu_o, length};
+    m.validate();
+    return m;
+  }
+};
+
+// The registries of the rolling and torsion slots: one line per part.
+using RollingParts = LawRegistry<LudingRolling>;
+using TorsionParts = LawRegistry<LudingTorsion>;
+
+}  // namespace mesocontact::contact

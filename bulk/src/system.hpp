@@ -467,10 +467,13 @@ class System final : public Engine {
 
   // ---- forces ----
   // One contact (contact_kernel.hpp), in the frame of its first particle.
-  MESOCONTACT_HOT_INLINE void contact_force(const Model& m, History& h, const Vec3& rel, double ai, double aj, const Vec3& vi,
-                                            const Vec3& wi, const Vec3& vj, const Vec3& wj, Vec3& f_on_i, Vec3& t_on_i,
-                                            Vec3& t_on_j, double& fn_out) const {
-    const ContactForces f = contact_forces(m, friction_, friction_on_, config.time_step, h, Kinematics{rel, ai, aj, vi, wi, vj, wj});
+  // `fr`, `on`, `dt`: the tangential model, whether it acts, the time step, as local copies in
+  // the pair loop (read through `this` they are reloaded after every force store, which may alias).
+  MESOCONTACT_HOT_INLINE void contact_force(const Friction& fr, bool on, double dt, const Model& m, History& h,
+                                            const Vec3& rel, double ai, double aj, const Vec3& vi, const Vec3& wi,
+                                            const Vec3& vj, const Vec3& wj, Vec3& f_on_i, Vec3& t_on_i, Vec3& t_on_j,
+                                            double& fn_out) const {
+    const ContactForces f = contact_forces(m, fr, on, dt, h, Kinematics{rel, ai, aj, vi, wi, vj, wj});
     f_on_i = f.on_i, t_on_i = f.torque_i, t_on_j = f.torque_j, fn_out = f.normal;
   }
 
@@ -482,6 +485,9 @@ class System final : public Engine {
     const Vec3* v = p.velocity.data();
     const Vec3* w = p.spin.data();
     const double* radius = p.radius.data();
+    const Friction fr = friction_;
+    const bool on = friction_on_;
+    const double dt = config.time_step;
     std::uint32_t current = begin < end ? pairs_[begin].i : 0;
     Vec3 f_current{}, t_current{};
     for (std::size_t k = begin; k < end; ++k) {
@@ -504,12 +510,12 @@ class System final : public Engine {
       Vec3 f, ti, tj;
       double fn;
       if constexpr (Rotating) {
-        contact_force(pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], domain_.rotate(q.image, v[q.j]),
+        contact_force(fr, on, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], domain_.rotate(q.image, v[q.j]),
                       domain_.rotate(q.image, w[q.j]), f, ti, tj, fn);
         F[q.j] -= domain_.rotate_back(q.image, f);
         T[q.j] += domain_.rotate_back(q.image, tj);
       } else {
-        contact_force(pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], v[q.j], w[q.j], f, ti, tj, fn);
+        contact_force(fr, on, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], v[q.j], w[q.j], f, ti, tj, fn);
         F[q.j] -= f;
         T[q.j] += tj;
       }
@@ -593,7 +599,8 @@ class System final : public Engine {
           const Vec3 rel = (a - d) * nrm;  // to the mirror point: dist = a - d, so a + 0 - dist = d
           Vec3 fw, ti, tj;
           double fn;
-          contact_force(wall_model(i), h, rel, a, 0.0, p.velocity[i], p.spin[i], vw, {}, fw, ti, tj, fn);
+          contact_force(friction_, friction_on_, config.time_step, wall_model(i), h, rel, a, 0.0, p.velocity[i], p.spin[i],
+                        vw, {}, fw, ti, tj, fn);
           f += fw;
           t += ti;
           wall_force_[slot] = fw;

@@ -996,6 +996,9 @@ def _point_comparisons(t, k, rs):
         e, src = point_errors(t, col)
         return float(t[col][k]), float(e[k]), src
 
+    def th(key):  # the thesis's value (THESIS)
+        return THESIS[key][0]
+
     H = float(t["surface_height"][k])
     ps = float(t["p_star_band"][k])
     rows = []
@@ -1005,13 +1008,15 @@ def _point_comparisons(t, k, rs):
             ("centre exponent beta", "eq. 5.5, our reading", "beta_centre", 2.5, "point"),
             ("R_s - R_c at the surface [m]", "eq. 2.2 at the point's H: R_s (H/R_s)^(5/2)", "shift_top",
              rs * (H / rs) ** 2.5, "point"),
-            ("force PDF tail f0", "eq. 5.8", "tail_f0", THESIS["tail_f0"][0], "point"),
-            ("force PDF tail alpha", "eq. 5.8", "tail_alpha", THESIS["tail_alpha"][0], "point"),
+            ("force PDF tail f0", "eq. 5.8", "tail_f0", th("tail_f0"), "point"),
+            ("force PDF tail alpha", "eq. 5.8", "tail_alpha", th("tail_alpha"), "point"),
             ("strong share of the deviatoric stress", "ch. 4: almost all", "strong_share_deviatoric", 0.9, "lower"),
-            ("mu in the band", "eq. 6.12 at the band's p*", "mu_band", 0.172 - (ps / 10.08) ** 0.54, "point"),
-            ("nu in the band", "eq. 6.15 (our reading) at the band's p*", "nu_band", 0.642 + ps / 0.48, "point"),
+            ("mu in the band", "eq. 6.12 at the band's p*", "mu_band", th("mu0") - (ps / th("p0_star")) ** th("beta1"),
+             "point"),
+            ("nu in the band", "eq. 6.15 (our reading) at the band's p*", "nu_band", th("nu_c") + ps / th("a_star"),
+             "point"),
             ("mu in the band, against F_dev", "eq. 6.17 at the band's F_dev", "mu_band",
-             0.014 + 1.38 * float(t["F_dev_band"][k]), "point")):
+             th("mu_iso") + th("b_mu_Fdev") * float(t["F_dev_band"][k]), "point")):
         if col in t:
             m, e, src = v(col)
             rows.append((q, eq, m, e, src, th, kind, THESIS[col][2] if col in ("tail_f0", "tail_alpha") else 0.0))

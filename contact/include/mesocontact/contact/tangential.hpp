@@ -100,12 +100,13 @@ struct CoulombFriction {
   using History = TangentVectorHistory;
   static constexpr bool constant_stiffness = true;
 
+  // The part's rules, checked here only (the entry CoulombSpring checks through its model).
   void validate() const {
-    check::non_negative("CoulombFriction", "stiffness kt", stiffness);
-    check::non_negative("CoulombFriction", "damping gamma_t", damping);
-    check::non_negative("CoulombFriction", "friction mu_p", friction);
+    check::non_negative("Coulomb", "stiffness kt", stiffness);
+    check::non_negative("Coulomb", "damping gamma_t", damping);
+    check::non_negative("Coulomb", "friction mu_p", friction);
     if (friction > 0.0 && !(stiffness > 0.0))
-      check::fail("CoulombFriction", "stiffness kt", stiffness, "friction mu_p > 0 needs a tangential stiffness kt > 0");
+      check::fail("Coulomb", "stiffness kt", stiffness, "mu > 0 needs a tangential stiffness kt > 0");
   }
   // Whether the part exerts a force at all (kt = 0: none, and its history stays zero).
   [[nodiscard]] bool active() const { return stiffness > 0.0; }
@@ -136,10 +137,11 @@ struct MindlinFriction {
   using History = TangentVectorHistory;
   static constexpr bool constant_stiffness = false;
 
+  // The part's rules, checked here only (the entry MindlinSpring checks through its model).
   void validate() const {
-    check::positive("MindlinFriction", "shear modulus G*", shear_modulus);
-    check::non_negative("MindlinFriction", "damping gamma_t", damping);
-    check::non_negative("MindlinFriction", "friction mu_p", friction);
+    check::positive("Mindlin", "G_star", shear_modulus);
+    check::non_negative("Mindlin", "damping gamma_t", damping);
+    check::non_negative("Mindlin", "friction mu_p", friction);
   }
   [[nodiscard]] bool active() const { return true; }
   [[nodiscard]] MESOCONTACT_HOT_INLINE double stiffness_at(double reduced_radius, double d) const {
@@ -171,16 +173,12 @@ struct CoulombSpring {
         number<P>(kt_field, &P::kt, true).in(non_negative), number<P>(gamma_t_field, &P::gamma_t).in(non_negative),
         number<P>(mu_field, &P::mu).in(non_negative)};
   }
-  void validate() const {
-    check::non_negative("Coulomb", "kt", kt);
-    check::non_negative("Coulomb", "gamma_t", gamma_t);
-    check::non_negative("Coulomb", "mu", mu);
-    if (mu > 0.0 && !(kt > 0.0)) check::fail("Coulomb", "kt", kt, "mu > 0 needs a tangential stiffness kt > 0");
-  }
-  // The part's model (validated here, once).
+  void validate() const { (void)model(); }
+  // The part's model, validated (CoulombFriction::validate: the rules, once).
   [[nodiscard]] CoulombFriction model() const {
-    validate();
-    return {kt, gamma_t, mu};
+    const CoulombFriction m{kt, gamma_t, mu};
+    m.validate();
+    return m;
   }
 };
 
@@ -200,14 +198,11 @@ struct MindlinSpring {
         number<P>(G_star_field, &P::G_star, true).in(positive),
         number<P>(gamma_t_field, &P::gamma_t).in(non_negative), number<P>(mu_field, &P::mu).in(non_negative)};
   }
-  void validate() const {
-    check::positive("Mindlin", "G_star", G_star);
-    check::non_negative("Mindlin", "gamma_t", gamma_t);
-    check::non_negative("Mindlin", "mu", mu);
-  }
+  void validate() const { (void)model(); }
   [[nodiscard]] MindlinFriction model() const {
-    validate();
-    return {G_star, gamma_t, mu};
+    const MindlinFriction m{G_star, gamma_t, mu};
+    m.validate();
+    return m;
   }
 };
 

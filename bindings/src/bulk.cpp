@@ -14,6 +14,7 @@
 
 #include "interrupt.hpp"
 #include "law.hpp"
+#include "mesocontact/contact/rolling_torsion.hpp"
 #include "mesocontact/contact/tangential.hpp"
 #include "mesocontact/bulk/ring_shear.hpp"
 #include "mesocontact/bulk/simulation.hpp"
@@ -62,9 +63,32 @@ std::string law_classes() {
   return s;
 }
 
-ContactLaw law_from(py::object normal, std::optional<double> k, double kp, double kc, double phi_f,
-                    std::optional<double> gamma_n, std::optional<double> kt, std::optional<double> gamma_t, double mu,
-                    double G_star_t) {
+py::object normal_object_of(const contact::NormalLaw& n);
+
+// A part of a slot from its Python object (None: the slot's default); ValueError naming the
+// classes the slot takes otherwise.
+template <class P>
+P part_from(const py::object& o) {
+  if (o.is_none()) return P{};
+  std::optional<P> out;
+  std::string classes;
+  P::Registry::for_each([&]<class E>() {
+    classes.append(classes.empty() ? "mesocontact." : ", mesocontact.").append(E::class_name);
+    if (!out && py::isinstance<E>(o)) out = P(o.cast<E>());
+  });
+  if (!out)
+    throw std::invalid_argument(std::string(P::what) + " must be one of " + classes + " (or None), got " +
+                                std::string(py::str(py::repr(o))));
+  return *out;
+}
+template <class P>
+py::object part_object(const P& part) {
+  return std::visit([](const auto& e) { return py::cast(e); }, part.part);
+}
+
+ContactLaw law_from(py::object normal, py::object tangential, py::object rolling, py::object torsion,
+                    std::optional<double> k, double kp, double kc, double phi_f, std::optional<double> gamma_n,
+                    std::optional<double> kt, std::optional<double> gamma_t, std::optional<double> mu) {
   ContactLaw l;
   if (py::isinstance<py::str>(normal)) {
     const std::string name = normal.cast<std::string>();
@@ -87,18 +111,41 @@ ContactLaw law_from(py::object normal, std::optional<double> k, double kp, doubl
     if (k || gamma_n || kp != 0.0 || kc != 0.0 || phi_f != 0.0)
       throw std::invalid_argument("k, kp, kc, phi_f and gamma_n belong to the law object given as normal; set them there");
   }
-  if (!l.normal.piecewise_linear() && !kt && mu > 0.0 && !(G_star_t > 0.0))
-    throw std::invalid_argument("a Hertz law has no linear stiffness to take kt = 2/7 k from: give kt [N/m] (a constant "
-                                "Coulomb spring) or G_star_t [Pa] (Mindlin's k_t = 8 G* sqrt(R* d)), or mu = 0");
-  const double k0 = l.normal.piecewise_linear() ? l.normal.loading_stiffness() : 0.0;
-  l.tangential_stiffness = G_star_t != 0.0 ? kt.value_or(0.0) : kt.value_or(2.0 / 7.0 * k0);
-  l.tangential_shear_modulus = G_star_t;
-  l.tangential_viscosity = gamma_t.value_or(l.normal.viscosity() / 4.0);
-  l.friction = mu;
-  (void)tangential_part(l);  // the tangential part's rules (kt or G*, not both), checked in one place
+  if (!tangential.is_none()) {
+    if (kt || gamma_t || mu)
+      throw std::invalid_argument("kt, gamma_t and mu are the short form of tangential=mesocontact.Coulomb(...); give "
+                                  "either, not both");
+    l.tangential = part_from<contact::TangentialPart>(tangential);
+  } else {  // the short form: the thesis's Coulomb spring, kt = 2/7 k, gamma_t = gamma_n/4 (sec. 4.2.1)
+    const double friction = mu.value_or(0.01);
+    if (!l.normal.piecewise_linear() && !kt && friction > 0.0)
+      throw std::invalid_argument("a Hertz law has no linear stiffness to take kt = 2/7 k from: give kt [N/m] (a constant "
+                                  "Coulomb spring), tangential=mesocontact.Mindlin(G_star=...) (Mindlin's k_t = 8 G* "
+                                  "sqrt(R* d)), or mu = 0");
+    const double k0 = l.normal.piecewise_linear() ? l.normal.loading_stiffness() : 0.0;
+    l.tangential = contact::CoulombSpring{kt.value_or(2.0 / 7.0 * k0), gamma_t.value_or(l.normal.viscosity() / 4.0), friction};
+  }
+  l.rolling = part_from<contact::RollingPart>(rolling);
+  l.torsion = part_from<contact::TorsionPart>(torsion);
   return l;
 }
+// A number of the tangential part by its table's name (kt, G_star, gamma_t, mu); AttributeError
+// when the part has none (a Mindlin part has no constant kt).
+double tangential_number(const ContactLaw& l, const std::string& key) {
+  for (const auto& [k, v] : l.tangential.values())
+    if (k == key) return std::get<double>(v);
+  throw py::attribute_error("the tangential part " + l.tangential.describe() + " has no " + key);
+}
+std::string law_repr(const ContactLaw& l) {
+  // as mc.Contact builds it (eval(repr(c)) in mesocontact's namespace rebuilds it); parts that are none left out
+  std::string s = "Contact(normal=" + std::string(py::str(py::repr(normal_object_of(l.normal))));
+  l.for_each_part([&](const auto& part) {
+    if (std::string_view(part.name()) != "none") s += std::string(", ") + part.what + "=" + part.describe();
+  });
+  return s + ")";
+}
 py::object normal_object(const contact::NormalLaw& n) { return bindings::law_object(n); }
+py::object normal_object_of(const contact::NormalLaw& n) { return normal_object(n); }
 std::string num(double x) {
   std::ostringstream s;
   s.precision(6);
@@ -137,21 +184,30 @@ void bind_bulk(py::module_& root) {
   auto m = root.def_submodule("bulk", "The bulk DEM and the split-bottom ring shear cell (compiled part).");
 
   py::class_<ContactLaw>(m, "ContactLaw", R"doc(
-Contact law of a bulk run: the normal law and the Coulomb spring.
+Contact model of a bulk run, made of parts: a normal law and a tangential, a rolling and a
+torsion part (mc.Contact builds the same from the parts).
 
-ContactLaw(normal=mc.Luding(k1=..., kp=..., kc=..., phi_f=..., gamma=..., interpolation=...,
-           fa=..., non_contact=...), kt=2/7 k1, gamma_t=gamma/4, mu=0.01)
-takes the same law object that mc.collide takes (every registered law: LinearSpringDashpot,
-WaltonBraun and Luding, each with viscosity and non-contact adhesion, Luding with either
-interpolation; Hertz). The short form
-ContactLaw(normal="spring_dashpot"|"luding", k, kp=0, kc=0, phi_f=0, gamma_n=0.002, ...) builds
-the same law (k is the spring stiffness or the Luding k1 [N/m]). kt [N/m], gamma_t [kg/s], mu [-].
+ContactLaw(normal=mc.Luding(k1=..., kp=..., kc=..., phi_f=..., gamma=...),
+           tangential=mc.Coulomb(kt=..., gamma_t=..., mu=...) or mc.Mindlin(G_star=..., ...),
+           rolling=None or mc.LudingRolling(kr=..., ...) or mc.SdsRolling(...),
+           torsion=None or mc.LudingTorsion(ko=..., ...) or mc.SdsTwisting(...))
+takes the same law object that mc.collide takes (every registered law). Short forms:
+normal="spring_dashpot"|"luding" with k (the spring stiffness or the Luding k1 [N/m]), kp, kc,
+phi_f, gamma_n builds the same law; without tangential, kt [N/m], gamma_t [kg/s] and mu build
+the thesis's Coulomb spring (defaults kt = 2/7 k, gamma_t = gamma_n/4, mu = 0.01, sec. 4.2.1).
 Each pair gets the law for its reduced radius and mass; a wall is a sphere of infinite radius
 and mass.)doc")
-      .def(py::init(&law_from), "normal"_a = "spring_dashpot", "k"_a = py::none(), "kp"_a = 0.0, "kc"_a = 0.0,
-           "phi_f"_a = 0.0, "gamma_n"_a = py::none(), "kt"_a = py::none(), "gamma_t"_a = py::none(), "mu"_a = 0.01, "G_star_t"_a = 0.0)
+      .def(py::init(&law_from), "normal"_a = "spring_dashpot", "tangential"_a = py::none(), "rolling"_a = py::none(),
+           "torsion"_a = py::none(), py::kw_only(), "k"_a = py::none(), "kp"_a = 0.0, "kc"_a = 0.0, "phi_f"_a = 0.0,
+           "gamma_n"_a = py::none(), "kt"_a = py::none(), "gamma_t"_a = py::none(), "mu"_a = py::none())
       .def_property_readonly("normal", [](const ContactLaw& l) { return normal_object(l.normal); },
                              "the normal law (a mesocontact law object, as collide takes it)")
+      .def_property_readonly("tangential", [](const ContactLaw& l) { return part_object(l.tangential); },
+                             "the tangential part (mesocontact.Coulomb or Mindlin)")
+      .def_property_readonly("rolling", [](const ContactLaw& l) { return part_object(l.rolling); },
+                             "the rolling part (mesocontact.NoRolling, LudingRolling or SdsRolling)")
+      .def_property_readonly("torsion", [](const ContactLaw& l) { return part_object(l.torsion); },
+                             "the torsion part (mesocontact.NoTorsion, LudingTorsion or SdsTwisting)")
       .def_property_readonly("normal_name", [](const ContactLaw& l) { return std::string(l.normal.name()); })
       .def_property_readonly("k", [](const ContactLaw& l) { return l.normal.loading_stiffness(); }, "k or k1 [N/m]")
       .def_property_readonly("kp", [](const ContactLaw& l) { return l.normal.number("kp"); }, "the Luding law's kp [N/m]")
@@ -159,29 +215,30 @@ and mass.)doc")
       .def_property_readonly("phi_f", [](const ContactLaw& l) { return l.normal.number("phi_f"); }, "the Luding law's phi_f")
       .def_property_readonly("gamma_n", [](const ContactLaw& l) { return l.normal.viscosity(); },
                              "the normal viscosity gamma0 [kg/s] (0 for Hertz, whose damping is A)")
-      .def_readwrite("kt", &ContactLaw::tangential_stiffness)
-      .def_readwrite("gamma_t", &ContactLaw::tangential_viscosity)
-      .def_readwrite("mu", &ContactLaw::friction)
-      .def_readwrite("G_star_t", &ContactLaw::tangential_shear_modulus,
-                     "G* [Pa]: > 0 makes the tangential spring Mindlin's 8 G* sqrt(R* d) (kt is then 0)")
-      .def("__repr__", [](const ContactLaw& l) {
-        // as mc.Contact builds it (eval(repr(c)) in mesocontact's namespace rebuilds it)
-        using mesocontact::contact::table::shortest;
-        const std::string part = l.tangential_shear_modulus > 0.0 ? "Mindlin(G_star=" + shortest(l.tangential_shear_modulus)
-                                                                   : "Coulomb(kt=" + shortest(l.tangential_stiffness);
-        return "Contact(normal=" + std::string(py::str(py::repr(normal_object(l.normal)))) + ", tangential=" + part +
-               ", gamma_t=" + shortest(l.tangential_viscosity) + ", mu=" + shortest(l.friction) + "))";
+      .def_property_readonly("kt", [](const ContactLaw& l) { return tangential_number(l, "kt"); },
+                             "the Coulomb part's kt [N/m] (law.tangential.kt)")
+      .def_property_readonly("gamma_t", [](const ContactLaw& l) { return tangential_number(l, "gamma_t"); },
+                             "the tangential part's gamma_t [kg/s] (law.tangential.gamma_t)")
+      .def_property_readonly("mu", [](const ContactLaw& l) { return tangential_number(l, "mu"); },
+                             "the tangential part's mu_p (law.tangential.mu)")
+      .def("__repr__", &law_repr)
+      .def("__eq__", [](const ContactLaw& a, const py::object& b) {
+        if (!py::isinstance<ContactLaw>(b)) return false;
+        const ContactLaw& c = b.cast<const ContactLaw&>();
+        return a.normal.describe() == c.normal.describe() && a.tangential == c.tangential && a.rolling == c.rolling &&
+               a.torsion == c.torsion;
       })
-      .def(py::pickle([](const ContactLaw& l) {  // by value: the law object and the tangential part
-             return py::make_tuple(normal_object(l.normal), l.tangential_stiffness, l.tangential_viscosity, l.friction,
-                                   l.tangential_shear_modulus);
+      .def(py::pickle([](const ContactLaw& l) {  // by value: the law object and the parts
+             return py::make_tuple(normal_object(l.normal), part_object(l.tangential), part_object(l.rolling),
+                                   part_object(l.torsion));
            },
            [](py::tuple t) {
-             if (t.size() != 4 && t.size() != 5) throw std::invalid_argument("ContactLaw: a pickle of 5 items expected");
+             if (t.size() != 4) throw std::invalid_argument("ContactLaw: a pickle of 4 items expected");
              ContactLaw l;
              l.normal = t[0].cast<contact::NormalLaw>();
-             l.tangential_stiffness = t[1].cast<double>(), l.tangential_viscosity = t[2].cast<double>(), l.friction = t[3].cast<double>();
-             l.tangential_shear_modulus = t.size() == 5 ? t[4].cast<double>() : 0.0;
+             l.tangential = part_from<contact::TangentialPart>(t[1]);
+             l.rolling = part_from<contact::RollingPart>(t[2]);
+             l.torsion = part_from<contact::TorsionPart>(t[3]);
              return l;
            }));
 
@@ -272,13 +329,6 @@ and mass.)doc")
            }));
   m.def("preset", &preset, "name"_a, "The set-ups 'ci', 'demo', 'thesis', 'quarter', each with its reasons in .why.");
   m.def("preset_names", &preset_names);
-  m.def("tangential_fields", [] {
-    py::list out;
-    for (const mesocontact::contact::Field& f : ContactLaw::tangential_fields())
-      out.append(py::dict("name"_a = f.name, "unit"_a = f.unit, "meaning"_a = f.meaning, "equation"_a = f.equation,
-                          "range"_a = mesocontact::contact::non_negative.text()));  // the parts' validate()
-    return out;
-  }, "The tangential part's field table (name, unit, meaning, thesis equation, valid range): contact/tangential.hpp.");
   m.def("setup_fields", [] {
     py::list out;
     for (const SetupField& f : setup_fields()) {

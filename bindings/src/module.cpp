@@ -24,6 +24,7 @@
 #include "mesocontact/analytics/closed_forms.hpp"
 #include "mesocontact/analytics/hertz.hpp"
 #include "mesocontact/collision/collision.hpp"
+#include "mesocontact/contact/rolling_torsion.hpp"
 #include "mesocontact/contact/tangential.hpp"
 #include "mesocontact/version.hpp"
 
@@ -273,8 +274,8 @@ py::class_<LawOf<E>, Law> bind_law(py::module_& m) {
   return c;
 }
 
-// A tangential part (contact/tangential.hpp: CoulombSpring, MindlinSpring) as a Python value
-// class from its table: constructor, signature, docstring, properties, repr, ==, pickling.
+// A part of a contact model (contact/tangential.hpp, contact/rolling_torsion.hpp) as a Python
+// value class from its table: constructor, signature, docstring, properties, repr, ==, pickling.
 template <class E>
 void bind_part(py::module_& m) {
   const auto table = contact::table::infos<E>();
@@ -302,6 +303,7 @@ void bind_part(py::module_& m) {
     return make(values_from_arguments(E::class_name, contact::table::infos<E>(), py::args(), py::kwargs(d)));
   }));
   c.attr("__signature__") = table_signature(table);
+  c.attr("field_table") = field_list(table);  // the same table on the class (config keys, docs)
 }
 template <class... E>
 auto bind_laws(py::module_& m, std::variant<E...>*) {
@@ -474,8 +476,23 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
     m.attr("law_names") = names;    // registry name ("luding", config and restart files) -> class
     m.attr("law_fields") = fields;  // class name -> its field table (name, unit, meaning, equation, range)
   }
-  bind_part<contact::CoulombSpring>(m);  // mesocontact.Coulomb
-  bind_part<contact::MindlinSpring>(m);  // mesocontact.Mindlin
+  {
+    // the parts of each slot (mesocontact.Coulomb, .Mindlin; .NoRolling, .LudingRolling,
+    // .SdsRolling; .NoTorsion, .LudingTorsion, .SdsTwisting), from their registries
+    py::dict slots;
+    auto slot = [&]<class Registry>(const char* what, Registry*) {
+      py::dict names;
+      Registry::for_each([&]<class E>() {
+        bind_part<E>(m);
+        names[py::str(E::name)] = m.attr(E::class_name);
+      });
+      slots[what] = names;
+    };
+    slot(contact::TangentialSlot::what, static_cast<contact::TangentialParts*>(nullptr));
+    slot(contact::RollingSlot::what, static_cast<contact::RollingParts*>(nullptr));
+    slot(contact::TorsionSlot::what, static_cast<contact::TorsionParts*>(nullptr));
+    m.attr("part_names") = slots;  // slot ("tangential", "rolling", "torsion") -> {registry name -> class}
+  }
   using contact::HertzLaw;
   using contact::SpringDashpotLaw;
 

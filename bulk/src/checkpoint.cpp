@@ -182,10 +182,17 @@ void write_config(CheckpointWriter& w, const Config& c) {
     if (const double* x = std::get_if<double>(&value)) w.key("law.normal." + key, *x);
     else w.key("law.normal." + key, std::get<std::string>(value));
   }
-  // the tangential part the same way (contact/tangential.hpp: law.tangential.<name>.<field>)
-  const contact::TangentialPart t = tangential_part(c.law);
-  w.key("law.tangential", std::string(t.name()));
-  for (const auto& [key, value] : t.values()) w.key("law.tangential." + std::string(t.name()) + "." + key, std::get<double>(value));
+  // each part the same way (law.<slot> = <name>, law.<slot>.<name>.<field>: contact/tangential.hpp,
+  // contact/rolling_torsion.hpp)
+  c.law.for_each_part([&](const auto& part) {
+    const std::string slot = std::string("law.") + part.what;
+    w.key(slot, std::string(part.name()));
+    for (const auto& [key, value] : part.values()) {
+      const std::string k = slot + "." + part.name() + "." + key;
+      if (const double* x = std::get_if<double>(&value)) w.key(k, *x);
+      else w.key(k, std::get<std::string>(value));
+    }
+  });
   const Geometry& g = c.geometry;
   w.key("geometry.kind", name(g.kind));
   w.key("geometry.length_x", g.length_x);
@@ -223,24 +230,34 @@ Config read_config(const CheckpointReader& r) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("bulk: checkpoint: law.normal: ") + e.what());
   }
-  if (r.has("law.tangential")) {
+  // each part by name; a slot the file lacks was written before it existed: the tangential
+  // part then under the law's flat keys (law.kt, law.gamma_t, law.mu, law.G_star_t), rolling and
+  // torsion as none
+  c.law.for_each_part([&](auto& part) {
+    using P = std::decay_t<decltype(part)>;
+    const std::string slot = std::string("law.") + part.what;
     try {
-      const std::string name = r.text("law.tangential");
-      contact::ParameterValues given;
-      for (const contact::ParameterInfo& p : contact::TangentialPart::parameters_of(name)) {
-        const std::string key = "law.tangential." + name + "." + p.field.name;
-        if (r.has(key)) given.emplace_back(p.field.name, r.number(key));
+      if (r.has(slot)) {
+        const std::string name = r.text(slot);
+        contact::ParameterValues given;
+        for (const contact::ParameterInfo& p : P::parameters_of(name)) {
+          const std::string key = slot + "." + name + "." + p.field.name;
+          if (!r.has(key)) continue;
+          if (p.option) given.emplace_back(p.field.name, r.text(key));
+          else given.emplace_back(p.field.name, r.number(key));
+        }
+        part = P::build(name, given);
+      } else if constexpr (std::is_same_v<P, contact::TangentialPart>) {
+        const double G = r.has("law.G_star_t") ? r.number("law.G_star_t") : 0.0;  // before Mindlin: kt only
+        if (G != 0.0) part = contact::MindlinSpring{G, r.number("law.gamma_t"), r.number("law.mu")};
+        else part = contact::CoulombSpring{r.number("law.kt"), r.number("law.gamma_t"), r.number("law.mu")};
+      } else {
+        part = P{};
       }
-      set_tangential_part(c.law, contact::TangentialPart::build(name, given));
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("bulk: checkpoint: law.tangential: ") + e.what());
+      throw std::invalid_argument("bulk: checkpoint: " + slot + ": " + e.what());
     }
-  } else {  // written before the tangential parts had names: the law's flat keys
-    c.law.tangential_stiffness = r.number("law.kt");
-    c.law.tangential_viscosity = r.number("law.gamma_t");
-    c.law.friction = r.number("law.mu");
-    c.law.tangential_shear_modulus = r.has("law.G_star_t") ? r.number("law.G_star_t") : 0.0;  // before Mindlin: kt
-  }
+  });
   Geometry& g = c.geometry;
   const std::string& kind = r.text("geometry.kind");
   try {

@@ -57,6 +57,7 @@ class CheckpointReader {
   [[nodiscard]] std::vector<std::uint8_t> u8(const std::string& name, std::size_t count) const;
   [[nodiscard]] std::vector<std::int8_t> i8(const std::string& name, std::size_t count) const;
   [[nodiscard]] std::size_t count(const std::string& name) const;  // elements of a section
+  [[nodiscard]] bool has_section(const std::string& name) const { return sections_.count(name) != 0; }
 
  private:
   struct Section {

@@ -4,32 +4,86 @@
 // one the tangential part's (contact/tangential.hpp); nothing here restates a law.
 #include "domain.hpp"
 #include "mesocontact/bulk/simulation.hpp"
+#include <algorithm>
+
 #include "mesocontact/contact/branch.hpp"
+#include "mesocontact/contact/rolling_torsion.hpp"
 #include "mesocontact/contact/tangential.hpp"
 
 namespace mesocontact::bulk::detail {
 
+// The rolling and torsion slots of a run (contact/rolling_torsion.hpp), as the engine's third
+// template argument. NoResistance: neither part acts (the thesis's runs), no state, no torque,
+// and the contacts compute exactly what they computed before the slots existed.
+struct NoResistance {
+  static constexpr bool enabled = false;
+  struct State {};
+  template <class Turn>
+  static State in_frame(const State& s, Turn&&) {
+    return s;
+  }
+  template <class TurnBack>
+  static State from_other_side(const State& s, TurnBack&&) {
+    return s;
+  }
+};
+// Rolling and torsion resistance: the parts' models (either may be inactive) and their states,
+// each transforming by its part's rule (RollingHistory, TorsionHistory).
+struct RollingTorsion {
+  static constexpr bool enabled = true;
+  contact::RollingResistance rolling;
+  contact::TorsionResistance torsion;
+  bool rolling_on = false, torsion_on = false;
+  struct State {
+    contact::RollingHistory::State rolling = contact::RollingHistory::fresh();  // xi_r [m]
+    contact::TorsionHistory::State torsion = contact::TorsionHistory::fresh();  // s [m]
+  };
+  template <class Turn>
+  static State in_frame(const State& s, Turn&& turn) {
+    return {contact::RollingHistory::in_frame(s.rolling, turn), contact::TorsionHistory::in_frame(s.torsion, turn)};
+  }
+  template <class TurnBack>
+  static State from_other_side(const State& s, TurnBack&& back) {
+    return {contact::RollingHistory::from_other_side(s.rolling, back),
+            contact::TorsionHistory::from_other_side(s.torsion, back)};
+  }
+};
+
 // The history of one contact: the normal law's state (scalars, the same in every periodic
-// image) and the tangential part's (contact/tangential.hpp), each transforming by its part's
-// rule: into the frame of a periodic image, and as seen from the other body.
-template <class NState, class Friction>
+// image), the tangential part's (contact/tangential.hpp) and the rolling and torsion parts'
+// (none for NoResistance), each transforming by its part's rule: into the frame of a periodic
+// image, and as seen from the other body.
+template <class NState, class Friction, class Resist = NoResistance>
 struct ContactHistory {
   using Rule = typename Friction::History;  // the tangential state and its transforms
   using TState = typename Rule::State;
   NState normal;
   TState spring;  // the tangential part's state (xi [m] for the Coulomb and Mindlin springs)
+  [[no_unique_address]] typename Resist::State resist{};  // the rolling and torsion springs
   // the first body wrapped across the seam by image m: the tangential state turns with its frame
   [[nodiscard]] ContactHistory in_frame(const Domain& d, Image m) const {
-    return {normal, Rule::in_frame(spring, [&](const Vec3& v) { return d.rotate(m, v); })};
+    auto turn = [&](const Vec3& v) { return d.rotate(m, v); };
+    return {normal, Rule::in_frame(spring, turn), Resist::in_frame(resist, turn)};
   }
   // the contact seen from its second body (through `image`)
   [[nodiscard]] ContactHistory from_other_side(const Domain& d, Image image) const {
-    return {normal, Rule::from_other_side(spring, [&](const Vec3& v) { return d.rotate_back(image, v); })};
+    auto back = [&](const Vec3& v) { return d.rotate_back(image, v); };
+    return {normal, Rule::from_other_side(spring, back), Resist::from_other_side(resist, back)};
   }
 };
 
+// kc [N/m] of the normal law's adhesive line -kc d (the Luding law's; 0 for the others): the
+// load of the rolling and torsion limits is f_n + kc d, the force above that line (Luding 2008).
+template <class Model>
+MESOCONTACT_HOT_INLINE double adhesive_line_stiffness(const Model& m) {
+  if constexpr (requires { m.elastic().adhesive_stiffness(); }) return m.elastic().adhesive_stiffness();
+  else return 0.0;
+}
+
 // The bodies of a contact in the first one's frame: rel = x_j - x_i (through the image),
-// radii (0 for a wall: a body of infinite radius), velocities and spins.
+// radii (0 for a wall: a body of infinite radius), velocities and spins (a wall's: its rigid
+// rotation's, which enters the rolling and torsion velocities only; the wall's contact-point
+// velocity is vj).
 struct Kinematics {
   Vec3 rel;
   double ai, aj;
@@ -44,11 +98,12 @@ struct ContactForces {
   double normal = 0.0;       // signed normal force, repulsive > 0 [N]
 };
 
-// The forces of one contact for the normal law m (this pair's) and the tangential part's model
-// `friction` (contact/tangential.hpp: CoulombFriction or MindlinFriction), updating its history h.
-template <class Model, class Friction, class History>
-MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Friction& friction, bool friction_on, double dt,
-                                                    History& h, const Kinematics& k) {
+// The forces of one contact for the normal law m (this pair's), the tangential part's model
+// `friction` (contact/tangential.hpp: CoulombFriction or MindlinFriction) and the rolling and
+// torsion parts `resist`, updating the history h.
+template <class Model, class Friction, class Resist, class History>
+MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Friction& friction, bool friction_on,
+                                                    const Resist& resist, double dt, History& h, const Kinematics& k) {
   const double dist = norm(k.rel);
   const double d = k.ai + k.aj - dist;
   const Vec3 n = (1.0 / dist) * k.rel;  // from i to j
@@ -59,7 +114,8 @@ MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Fricti
   if constexpr (contact::PiecewiseLinear<Model>) fn = m.line(h.normal).force(d, vn);
   else fn = m.force(h.normal, d, vn);  // Hertz: clipped at zero for the force end
   Vec3 ft{};
-  const double li = k.ai - 0.5 * d, lj = k.aj - 0.5 * d;  // lever arms to the contact point
+  // lever arms to the contact point (a wall's is 0: its contact-point velocity is vj)
+  const double li = k.ai - 0.5 * d, lj = k.aj > 0.0 ? k.aj - 0.5 * d : 0.0;
   if (friction_on && d > 0.0) {
     const Vec3 vc = vrel + cross(li * k.wi + lj * k.wj, n);
     const Vec3 vt = vc - dot(vc, n) * n;
@@ -74,7 +130,28 @@ MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Fricti
     h.spring = {};
   }
   const Vec3 nxft = cross(n, ft);
-  return {ft - fn * n, li * nxft, lj * nxft, fn};
+  ContactForces out{ft - fn * n, li * nxft, lj * nxft, fn};
+  if constexpr (Resist::enabled) {
+    if (d > 0.0) {
+      // the limits' load F = max(0, f_n + kc d) (contact/rolling_torsion.hpp)
+      const double load = std::max(0.0, fn + adhesive_line_stiffness(m) * d);
+      if (resist.rolling_on) {
+        const double L = resist.rolling.lever(k.ai, k.aj, d);
+        const contact::RollingResult r = resist.rolling.update(h.resist.rolling, n, k.wi, k.wj, L, load, dt);
+        h.resist.rolling = r.spring;
+        out.torque_i += r.torque_i, out.torque_j -= r.torque_i;
+      }
+      if (resist.torsion_on) {
+        const double L = resist.torsion.lever(k.ai, k.aj, d);
+        const contact::TorsionResult r = resist.torsion.update(h.resist.torsion, n, k.wi, k.wj, L, load, dt);
+        h.resist.torsion = r.spring;
+        out.torque_i += r.torque_i, out.torque_j -= r.torque_i;
+      }
+    } else {
+      h.resist = {};
+    }
+  }
+  return out;
 }
 
 }  // namespace mesocontact::bulk::detail

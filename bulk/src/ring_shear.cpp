@@ -28,9 +28,7 @@ constexpr double kDeg = kPi / 180.0;
 ContactLaw thesis_law(double kn) {
   ContactLaw l;
   l.normal = contact::NormalLaw::spring_dashpot_law(kn, 0.002);
-  l.tangential_stiffness = 2.0 / 7.0 * kn;
-  l.tangential_viscosity = 0.002 / 4.0;
-  l.friction = 0.01;
+  l.tangential = contact::CoulombSpring{2.0 / 7.0 * kn, 0.002 / 4.0, 0.01};
   return l;
 }
 }  // namespace
@@ -357,17 +355,27 @@ std::string json_escaped(const std::string& text) {
 }
 }  // namespace
 
-// The normal law's parameters as JSON members, by their table's names (contact/normal_law.hpp).
-static std::string parameters_json(const contact::NormalLaw& n) {
+// A law's or a part's parameters as JSON members, by their table's names (contact/).
+static std::string parameters_json(const contact::ParameterValues& values) {
   std::ostringstream o;
   o.precision(17);
   bool first = true;
-  for (const auto& [key, value] : n.values()) {
+  for (const auto& [key, value] : values) {
     o << (first ? "" : ", ") << "\"" << key << "\": ";
     first = false;
     if (const double* x = std::get_if<double>(&value)) o << json_number(*x);
     else o << "\"" << json_escaped(std::get<std::string>(value)) << "\"";
   }
+  return o.str();
+}
+
+// Each part of the law as `"<slot>": {"part": name, "parameters": {...}}` (leading comma).
+static std::string parts_json(const ContactLaw& l) {
+  std::ostringstream o;
+  l.for_each_part([&](const auto& part) {
+    o << ", \"" << part.what << "\": {\"part\": \"" << part.name() << "\", \"parameters\": {"
+      << parameters_json(part.values()) << "}}";
+  });
   return o.str();
 }
 
@@ -380,10 +388,9 @@ std::string to_json(const RingShear& s) {
     << "  \"geometry\": {\"inner_radius\": " << g.inner_radius << ", \"outer_radius\": " << g.outer_radius
     << ", \"split_radius\": " << g.split_radius << ", \"wedge_angle\": " << g.wedge_angle
     << ", \"rotation_rate\": " << g.rotation_rate << "},\n"
-    << "  \"law\": {\"normal\": \"" << l.normal.name() << "\", \"parameters\": {" << parameters_json(l.normal)
+    << "  \"law\": {\"normal\": \"" << l.normal.name() << "\", \"parameters\": {" << parameters_json(l.normal.values())
     << "}, \"loading_stiffness\": " << json_number(l.normal.loading_stiffness())
-    << ", \"kt\": " << l.tangential_stiffness << ", \"gamma_t\": " << l.tangential_viscosity << ", \"mu\": " << l.friction << ", \"G_star_t\": " << l.tangential_shear_modulus
-    << "},\n"
+    << parts_json(l) << "},\n"
     << "  \"mean_radius\": " << s.mean_radius << ",\n  \"density\": " << s.density << ",\n  \"fill_height\": "
     << s.fill_height << ",\n  \"solid_fraction\": " << s.solid_fraction << ",\n  \"glued_coverage\": "
     << s.glued_coverage << ",\n  \"time_step\": " << s.time_step << ",\n  \"settle_time\": " << s.settle_time

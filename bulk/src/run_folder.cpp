@@ -106,11 +106,21 @@ void check_resumable(const Simulation& sim, const RingShear& s) {
   };
   auto num = [](double x) { return contact::table::shortest(x); };
   if (c.law.normal.describe() != want.law.normal.describe()) differ("normal law", c.law.normal.describe(), want.law.normal.describe());
+  auto value_text = [&](const contact::ParameterValue& v) {
+    const double* x = std::get_if<double>(&v);
+    return x ? num(*x) : std::get<std::string>(v);
+  };
+  // each part: which one, then its parameters by name
+  const ContactLaw& wl = want.law;
+  auto compare = [&](const auto& a, const auto& b) {
+    const std::string slot = a.what;
+    if (std::string_view(a.name()) != b.name()) differ(slot + " part", a.describe(), b.describe());
+    const auto va = a.values(), vb = b.values();
+    for (std::size_t k = 0; k < va.size(); ++k)
+      if (va[k].second != vb[k].second) differ(slot + " part's " + va[k].first, value_text(va[k].second), value_text(vb[k].second));
+  };
+  compare(c.law.tangential, wl.tangential), compare(c.law.rolling, wl.rolling), compare(c.law.torsion, wl.torsion);
   const std::pair<const char*, std::pair<double, double>> numbers[] = {
-      {"kt [N/m]", {c.law.tangential_stiffness, want.law.tangential_stiffness}},
-      {"gamma_t [kg/s]", {c.law.tangential_viscosity, want.law.tangential_viscosity}},
-      {"mu", {c.law.friction, want.law.friction}},
-      {"G_star_t [Pa]", {c.law.tangential_shear_modulus, want.law.tangential_shear_modulus}},
       {"time step [s]", {c.time_step, want.time_step}},
       {"gravity [m/s^2]", {c.gravity.z, want.gravity.z}},
       {"inner radius [m]", {c.geometry.inner_radius, want.geometry.inner_radius}},

@@ -64,19 +64,34 @@ void validate(const Config& c, const Particles& p) {
       bad("the non-contact adhesion range f_a/kc_a = " + std::to_string(range) + " m exceeds half the neighbour skin (" +
           std::to_string(skin) + " m): raise the skin or shorten the range");
   }
-  try {
-    (void)tangential_part(l).model();
-  } catch (const std::invalid_argument& e) {
-    bad(e.what());
-  }
+  l.for_each_part([](const auto& part) {  // each part's rules, checked by its model (contact/)
+    try {
+      (void)part.model();
+    } catch (const std::invalid_argument& e) {
+      bad(std::string("law.") + part.what + ": " + e.what());
+    }
+  });
   const Geometry& g = c.geometry;
   if (g.kind == Geometry::Kind::ring && !std::isfinite(g.rotation_rate)) bad("rotation_rate must be finite");
 }
 
-// The engine for the run's normal law and tangential part: the normal law's model for a unit
-// reduced radius (the engine sets each pair's own, for_reduced_radius), the tangential part's.
+// The rolling and torsion parts' models, and whether either acts (otherwise the engine takes
+// NoResistance: no state, no torque).
+detail::RollingTorsion resistance_of(const ContactLaw& l) {
+  detail::RollingTorsion r;
+  r.rolling = std::get<contact::RollingResistance>(l.rolling.model());
+  r.torsion = std::get<contact::TorsionResistance>(l.torsion.model());
+  r.rolling_on = r.rolling.active(), r.torsion_on = r.torsion.active();
+  return r;
+}
+
+// The engine for the run's normal law and parts: the normal law's model for a unit reduced
+// radius (the engine sets each pair's own, for_reduced_radius), the tangential part's model, and
+// the rolling and torsion parts where either acts.
 std::unique_ptr<detail::Engine> make_system(const Config& c, const Particles& p, bool fresh) {
   const contact::NormalLaw::Model model = c.law.normal.model(contact::Pair(1.0, 1.0));
+  const detail::RollingTorsion resist = resistance_of(c.law);
+  const bool resisting = resist.rolling_on || resist.torsion_on;
   return std::visit([&](const auto& m) -> std::unique_ptr<detail::Engine> {
     using M = std::decay_t<decltype(m)>;
     if constexpr (!contact::PiecewiseLinear<M>) {
@@ -87,8 +102,10 @@ std::unique_ptr<detail::Engine> make_system(const Config& c, const Particles& p,
                                     std::to_string(c.max_impact_speed));
     }
     return std::visit([&](const auto& f) -> std::unique_ptr<detail::Engine> {
-      return std::make_unique<detail::System<M, std::decay_t<decltype(f)>>>(c, p, m, f, fresh);
-    }, tangential_part(c.law).model());
+      using F = std::decay_t<decltype(f)>;
+      if (resisting) return std::make_unique<detail::System<M, F, detail::RollingTorsion>>(c, p, m, f, resist, fresh);
+      return std::make_unique<detail::System<M, F, detail::NoResistance>>(c, p, m, f, detail::NoResistance{}, fresh);
+    }, c.law.tangential.model());
   }, model);
 }
 
@@ -117,7 +134,8 @@ std::unique_ptr<detail::Engine> make_engine(const Config& c, const Particles& p,
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == Kind::mobile)
       mmin = std::min(mmin, 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3) * p.density[i]);
-  for (auto [gamma, what] : {std::pair{c.law.normal.viscosity(), "normal"}, {c.law.tangential_viscosity, "tangential"}})
+  const double gamma_t = std::visit([](const auto& f) { return f.damping; }, c.law.tangential.model());
+  for (auto [gamma, what] : {std::pair{c.law.normal.viscosity(), "normal"}, {gamma_t, "tangential"}})
     if (gamma > 0.0 && std::isfinite(mmin) && c.time_step * gamma > 0.5 * mmin)
       throw std::invalid_argument("bulk: time step " + num(c.time_step) + " s with " + what + " viscosity " + num(gamma) +
                                   " kg/s makes gamma dt / m_r = " + num(c.time_step * gamma / (0.5 * mmin)) +
@@ -409,30 +427,6 @@ Simulation Simulation::load(const std::string& path, int threads) {
   engine->steps = r.integer("steps");
   engine->load(r);
   return Simulation(std::make_unique<Impl>(Impl{std::move(engine)}));
-}
-
-contact::TangentialPart tangential_part(const ContactLaw& l) {
-  if (l.tangential_shear_modulus != 0.0) {  // NaN too: Mindlin's check names it
-    if (l.tangential_stiffness > 0.0)
-      throw std::invalid_argument("give either a constant tangential_stiffness kt (" + num(l.tangential_stiffness) +
-                                  " N/m) or Mindlin's shear modulus G* (" + num(l.tangential_shear_modulus) +
-                                  " Pa), not both");
-    contact::MindlinSpring e;
-    e.G_star = l.tangential_shear_modulus, e.gamma_t = l.tangential_viscosity, e.mu = l.friction;
-    return contact::TangentialPart(e);
-  }
-  contact::CoulombSpring e;
-  e.kt = l.tangential_stiffness, e.gamma_t = l.tangential_viscosity, e.mu = l.friction;
-  return contact::TangentialPart(e);
-}
-
-void set_tangential_part(ContactLaw& l, const contact::TangentialPart& part) {
-  std::visit([&](const auto& e) {
-    using E = std::decay_t<decltype(e)>;
-    if constexpr (std::is_same_v<E, contact::MindlinSpring>) l.tangential_stiffness = 0.0, l.tangential_shear_modulus = e.G_star;
-    else l.tangential_stiffness = e.kt, l.tangential_shear_modulus = 0.0;
-    l.tangential_viscosity = e.gamma_t, l.friction = e.mu;
-  }, part.part);
 }
 
 std::string name(Geometry::Kind k) {

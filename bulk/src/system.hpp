@@ -1,7 +1,9 @@
 #pragma once
 // The DEM engine behind bulk::Simulation, templated on the normal contact model
-// (contact::SpringDashpotModel, LudingModel, HertzModel) and the tangential part's model
-// (contact::CoulombFriction, MindlinFriction) so that the per-contact update inlines. See simulation.hpp for the scheme.
+// (contact::SpringDashpotModel, LudingModel, HertzModel), the tangential part's model
+// (contact::CoulombFriction, MindlinFriction) and the rolling and torsion parts (NoResistance,
+// RollingTorsion: contact_kernel.hpp) so that the per-contact update inlines. See simulation.hpp
+// for the scheme.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -52,11 +54,11 @@ struct Engine {
   virtual void refresh() = 0;  // after external changes of the kinematics
 };
 
-template <class Model, class Friction>
+template <class Model, class Friction, class Resist>
 class System final : public Engine {
  public:
   using NState = typename Model::State;
-  using History = ContactHistory<NState, Friction>;  // the normal and tangential parts' states (contact_kernel.hpp)
+  using History = ContactHistory<NState, Friction, Resist>;  // the parts' states (contact_kernel.hpp)
   struct Pair {
     std::uint32_t i = 0, j = 0;
     Image image;
@@ -65,8 +67,9 @@ class System final : public Engine {
   static constexpr int kWalls = 3;  // floor, inner cylinder, outer cylinder (ring); floor (box)
 
   // fresh = false: the state comes from a checkpoint next (load), nothing is wrapped or built.
-  System(const Config& c, const Particles& particles, const Model& model, const Friction& friction, bool fresh = true)
-      : model_(model), domain_(c.geometry), friction_(friction), friction_on_(friction.active()) {
+  System(const Config& c, const Particles& particles, const Model& model, const Friction& friction, const Resist& resist,
+         bool fresh = true)
+      : model_(model), domain_(c.geometry), friction_(friction), friction_on_(friction.active()), resist_(resist) {
     config = c;
     p = particles;
     if (p.id.size() != p.size()) {
@@ -232,6 +235,7 @@ class System final : public Engine {
       const double d = overlap(q, rel);
       e.elastic += pair_model(q.i, q.j).potential(q.h.normal, d);
       e.elastic += 0.5 * friction_.stiffness_at(reduced_radius(p.radius[q.i], p.radius[q.j]), d) * dot(q.h.spring, q.h.spring);
+      e.elastic += resistance_energy(q.h);
     }
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int w = 0; w < wall_count(); ++w) {
@@ -240,7 +244,7 @@ class System final : public Engine {
         Vec3 nrm;
         const double d = wall_overlap(i, w, Radial::of(p.position[i]), nrm);
         e.elastic += wall_model(i).potential(h.normal, d) +
-                     0.5 * friction_.stiffness_at(p.radius[i], d) * dot(h.spring, h.spring);
+                     0.5 * friction_.stiffness_at(p.radius[i], d) * dot(h.spring, h.spring) + resistance_energy(h);
       }
     return e;
   }
@@ -278,6 +282,14 @@ class System final : public Engine {
     std::vector<Vec3> ws(walls_.size());
     for (std::size_t k = 0; k < walls_.size(); ++k) Model::save_history(walls_[k].normal, wh.data() + k * nf), ws[k] = walls_[k].spring;
     w.section("wall.history", wh), w.section("wall.spring", ws);
+    if constexpr (Resist::enabled) {  // the rolling and torsion springs, by their parts' history fields
+      std::vector<Vec3> pr(pairs_.size()), wr(walls_.size());
+      std::vector<double> po(pairs_.size()), wo(walls_.size());
+      for (std::size_t k = 0; k < pairs_.size(); ++k) pr[k] = pairs_[k].h.resist.rolling, po[k] = pairs_[k].h.resist.torsion;
+      for (std::size_t k = 0; k < walls_.size(); ++k) wr[k] = walls_[k].resist.rolling, wo[k] = walls_[k].resist.torsion;
+      w.section("pair.rolling", pr), w.section("pair.torsion", po);
+      w.section("wall.rolling", wr), w.section("wall.torsion", wo);
+    }
     w.section("force", force_), w.section("torque", torque_);
     w.section("pair.force", pair_force_), w.section("pair.normal_force", pair_normal_);
     w.section("wall.force", wall_force_), w.section("wall.normal_force", wall_normal_);
@@ -303,6 +315,15 @@ class System final : public Engine {
     const auto ws = r.vectors("wall.spring", n * kWalls);
     walls_.resize(n * kWalls);
     for (std::size_t k = 0; k < walls_.size(); ++k) walls_[k] = {Model::restore_history(wh.data() + k * nf), ws[k]};
+    if constexpr (Resist::enabled) {
+      if (!r.has_section("pair.rolling"))
+        throw std::runtime_error("bulk: checkpoint: the law has rolling or torsion resistance, the checkpoint holds no "
+                                 "rolling and torsion springs (pair.rolling)");
+      const auto pr = r.vectors("pair.rolling", np), wr = r.vectors("wall.rolling", n * kWalls);
+      const auto po = r.doubles("pair.torsion", np), wo = r.doubles("wall.torsion", n * kWalls);
+      for (std::size_t k = 0; k < np; ++k) pairs_[k].h.resist = {pr[k], po[k]};
+      for (std::size_t k = 0; k < walls_.size(); ++k) walls_[k].resist = {wr[k], wo[k]};
+    }
     force_ = r.vectors("force", n), torque_ = r.vectors("torque", n);
     pair_force_ = r.vectors("pair.force", np), pair_normal_ = r.doubles("pair.normal_force", np);
     wall_force_ = r.vectors("wall.force", n * kWalls), wall_normal_ = r.doubles("wall.normal_force", n * kWalls);
@@ -465,6 +486,17 @@ class System final : public Engine {
     pair_normal_.assign(pairs_.size(), 0.0);
   }
 
+  // The rolling and torsion springs' energy, 1/2 k_r |xi_r|^2 + 1/2 k_o s^2 [J].
+  [[nodiscard]] double resistance_energy(const History& h) const {
+    if constexpr (Resist::enabled) {
+      return 0.5 * resist_.rolling.stiffness * dot(h.resist.rolling, h.resist.rolling) +
+             0.5 * resist_.torsion.stiffness * h.resist.torsion * h.resist.torsion;
+    } else {
+      (void)h;
+      return 0.0;
+    }
+  }
+
   // ---- forces ----
   // One contact (contact_kernel.hpp), in the frame of its first particle.
   // `fr`, `on`, `dt`: the tangential model, whether it acts, the time step, as local copies in
@@ -473,7 +505,7 @@ class System final : public Engine {
                                             const Vec3& rel, double ai, double aj, const Vec3& vi, const Vec3& wi,
                                             const Vec3& vj, const Vec3& wj, Vec3& f_on_i, Vec3& t_on_i, Vec3& t_on_j,
                                             double& fn_out) const {
-    const ContactForces f = contact_forces(m, fr, on, dt, h, Kinematics{rel, ai, aj, vi, wi, vj, wj});
+    const ContactForces f = contact_forces(m, fr, on, resist_, dt, h, Kinematics{rel, ai, aj, vi, wi, vj, wj});
     f_on_i = f.on_i, t_on_i = f.torque_i, t_on_j = f.torque_j, fn_out = f.normal;
   }
 
@@ -595,12 +627,14 @@ class System final : public Engine {
           const double a = p.radius[i];
           // the wall as a body: contact point velocity, no spin, infinite radius
           const Vec3 xc = p.position[i] + (a - 0.5 * d) * nrm;
-          const Vec3 vw = wall_bodies_[static_cast<std::size_t>(w)].moves_at(std::hypot(xc.x, xc.y)) ? Vec3{-omega * xc.y, omega * xc.x, 0.0} : Vec3{};
+          const bool moving = wall_bodies_[static_cast<std::size_t>(w)].moves_at(std::hypot(xc.x, xc.y));
+          const Vec3 vw = moving ? Vec3{-omega * xc.y, omega * xc.x, 0.0} : Vec3{};
+          const Vec3 ww = moving ? Vec3{0.0, 0.0, omega} : Vec3{};  // its spin: for rolling and torsion only
           const Vec3 rel = (a - d) * nrm;  // to the mirror point: dist = a - d, so a + 0 - dist = d
           Vec3 fw, ti, tj;
           double fn;
           contact_force(friction_, friction_on_, config.time_step, wall_model(i), h, rel, a, 0.0, p.velocity[i], p.spin[i],
-                        vw, {}, fw, ti, tj, fn);
+                        vw, ww, fw, ti, tj, fn);
           f += fw;
           t += ti;
           wall_force_[slot] = fw;
@@ -628,6 +662,7 @@ class System final : public Engine {
   Domain domain_;
   Friction friction_;  // the tangential part's model (contact/tangential.hpp)
   bool friction_on_;
+  Resist resist_;  // the rolling and torsion parts (contact_kernel.hpp)
   double speed_limit_ = 0.0;  // a run control, not part of the state (checkpoints do not hold it)
   double max_radius_ = 0, cutoff_ = 0;
   std::vector<double> mass_, inv_mass_, inv_inertia_;

@@ -63,9 +63,7 @@ int main(int argc, char** argv) {
   c.geometry.length_x = box_x;
   c.geometry.length_y = box_y;
   c.law.normal = mesocontact::contact::NormalLaw::spring_dashpot_law(100.0, 0.002);
-  c.law.tangential_stiffness = 2.0 / 7.0 * 100.0;
-  c.law.tangential_viscosity = 0.0;
-  c.law.friction = mu;
+  c.law.tangential = mesocontact::contact::CoulombSpring{2.0 / 7.0 * 100.0, 0.0, mu};
   // params.lmp: dt = t_c/50 of the mean pair (d = 1.1 mm), t_c = pi / sqrt(k/m_r - (gamma/2m_r)^2)
   const double m = 2000.0 * std::numbers::pi / 6.0 * std::pow(1.1e-3, 3), mr = m / 2;
   const double tc = std::numbers::pi / std::sqrt(100.0 / mr - std::pow(0.002 / (2 * mr), 2));

@@ -388,3 +388,33 @@ def test_tangential_parts_are_values_from_their_tables(cls, required):
             cls(**{**required, n: "soft"})
     with pytest.raises(ValueError, match="mu > 0 needs"):
         mc.Coulomb(kt=0.0, mu=0.3)
+
+
+PARTS = [(slot, name, cls) for slot, entries in mc.part_names.items() for name, cls in entries.items()]
+
+
+@pytest.mark.parametrize("slot,name,cls", PARTS, ids=[f"{s}-{n}" for s, n, _ in PARTS])
+def test_every_part_of_every_slot_is_a_value_from_its_table(slot, name, cls):
+    # whatever a registry holds (contact/tangential.hpp, contact/rolling_torsion.hpp): the class,
+    # its signature, repr, pickling and refusals come from its table, and mc.Contact places it in its slot
+    import inspect
+    import pickle
+
+    table = cls.field_table
+    numbers = [f["name"] for f in table if not f["range"].startswith("one of")]
+    given = {n: 0.25 for n in numbers}
+    part = cls(**given)
+    assert list(inspect.signature(cls).parameters) == [f["name"] for f in table] == list(part.parameters)
+    assert part.fields == table and all(f"{f['name']} :" in cls.__doc__ for f in table)
+    assert eval(repr(part), vars(mc)) == part and pickle.loads(pickle.dumps(part)) == part
+    law = mc.Contact(mc.LinearSpringDashpot(k=100.0), **({slot: part} if slot != "tangential" else {"tangential": part}))
+    assert getattr(law, slot) == part and eval(repr(law), vars(mc)) == law
+    for other in mc.part_names:
+        if other != slot:
+            with pytest.raises(ValueError, match=f"{other} must be one of"):
+                mc.Contact(mc.LinearSpringDashpot(k=100.0), **{other: part})
+    for n in numbers:
+        with pytest.raises(ValueError, match=n):
+            cls(**{**given, n: -1.0})
+    with pytest.raises(ValueError, match="no parameter 'kn'"):
+        cls(**given, kn=1.0)

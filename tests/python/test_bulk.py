@@ -279,9 +279,11 @@ def test_a_mindlin_spring_has_mindlin_s_stiffness_at_the_contact_s_overlap(case)
 
 def test_mindlin_springs_are_stored_and_refused_where_they_do_not_fit(tmp_path):
     law = mc.Contact(mc.Hertz(E_star=1e7, A=1e-5), mc.Mindlin(G_star=4e6, gamma_t=1e-4, mu=0.3))
-    assert law.G_star_t == 4e6 and law.kt == 0.0 and "tangential=Mindlin(G_star=4e+06" in repr(law)
-    assert repr(eval(repr(law), vars(mc))) == repr(law)  # the repr is the mc.Contact call that rebuilds it
-    assert pickle.loads(pickle.dumps(law)).G_star_t == 4e6
+    assert law.tangential.G_star == 4e6 and "tangential=Mindlin(G_star=4e+06" in repr(law)
+    with pytest.raises(AttributeError, match="no kt"):  # one name per quantity: a Mindlin part has G*, no kt
+        law.kt
+    assert eval(repr(law), vars(mc)) == law  # the repr is the mc.Contact call that rebuilds it
+    assert pickle.loads(pickle.dumps(law)) == law
     sim = bulk.Simulation(law, bulk.Geometry("box", length_x=0.02, length_y=0.02), 1e-7,
                           np.array([[0.01, 0.01, 0.99e-3]]), np.array([1e-3]), gravity=(0.0, 0.0, 0.0),
                           max_impact_speed=0.1)
@@ -291,7 +293,9 @@ def test_mindlin_springs_are_stored_and_refused_where_they_do_not_fit(tmp_path):
     assert "law.G_star_t" not in keys and "law.tangential.mindlin.kt" not in keys  # one name per quantity
     assert bulk.Simulation.load(str(tmp_path / "c.bin")) is not None
     with pytest.raises(ValueError, match="not both"):
-        bulk.ContactLaw(mc.Hertz(E_star=1e7), kt=100.0, mu=0.3, G_star_t=4e6)
+        bulk.ContactLaw(mc.Hertz(E_star=1e7), mc.Mindlin(G_star=4e6), kt=100.0)
+    with pytest.raises(ValueError, match="tangential must be one of mesocontact.Coulomb, mesocontact.Mindlin"):
+        bulk.ContactLaw(mc.Hertz(E_star=1e7), mc.LudingRolling(kr=1.0))
     with pytest.raises(ValueError, match="G_star"):
         mc.Mindlin(G_star=0.0)
 

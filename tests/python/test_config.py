@@ -20,7 +20,9 @@ EVERY_KEY = {
                  "rotation_rate": 0.6},
     "law": {"type": "Luding", "k1": 450.0, "kp": 900.0, "kc": 30.0, "phi_f": 0.04, "gamma": 0.003,
             "interpolation": "sqrt", "fa": 0.0, "kc_adh": 30.0, "non_contact": "jump-in",
-            "kt": 120.0, "gamma_t": 0.0007, "mu": 0.4, "G_star_t": 0.0},
+            "tangential": {"type": "coulomb", "kt": 120.0, "gamma_t": 0.0007, "mu": 0.4},
+            "rolling": {"type": "luding", "kr": 90.0, "gamma_r": 1e-4, "mu_r": 0.2, "length": "2a*"},
+            "torsion": {"type": "sds", "k_twist": 1e-6, "gamma_twist": 0.0, "mu_twist": 1e-4}},
 }
 
 
@@ -55,7 +57,7 @@ def test_a_preset_alone_is_the_preset():
 def test_sets_change_fields_and_say_so_in_why():
     rc = config.resolve(sets=["law.mu=0.3", "fill_height=0.03", "geometry.rotation_rate=0.5"])
     assert (rc.setup.law.mu, rc.setup.fill_height, rc.setup.geometry.rotation_rate) == (0.3, 0.03, 0.5)
-    assert "law.mu = 0.3" in rc.setup.why and "fill_height = 0.03" in rc.setup.why
+    assert "law.tangential.mu = 0.3" in rc.setup.why and "fill_height = 0.03" in rc.setup.why
     assert rc.setup.name == "demo+"
     # a bare word is a string; the law type switches to that law's own parameters
     rc = config.resolve(sets=["law.type=WaltonBraun", "law.k1=100", "law.k2=500"])
@@ -70,7 +72,13 @@ def test_sets_change_fields_and_say_so_in_why():
     (["seed=-1"], "seed"),
     (["vtk=3"], "vtk"),
     (["geometry.wedge_angle=nan"], "geometry.wedge_angle"),
-    (["law.mu=\"x\""], "law.mu"),
+    (["law.mu=\"x\""], "law.tangential.mu"),
+    (["law.tangential.mu=\"x\""], "law.tangential.mu"),
+    (["law.rolling.type=spinning"], "law.rolling.type"),
+    (["law.rolling.type=luding"], "law.rolling.kr"),
+    (["law.rolling.type=luding", "law.rolling.kr=1", "law.rolling.length=3a*"], "length"),
+    (["law.torsion.k_twist=1"], "law.torsion.k_twist"),
+    (["law.tangential=3"], "law.tangential"),
     (["law.type=Luding"], "law.k1"),
     (["law.type=Spring"], "law.type"),
     (["preset=nope"], "preset"),
@@ -102,29 +110,37 @@ def test_a_hertz_law_needs_its_impact_speed():
     rc = config.resolve(sets=sets + ["max_impact_speed=1.0"])
     assert isinstance(rc.setup.law.normal, mc.Hertz)
     assert config.resolve(tomllib.loads(rc.to_toml())).as_dict() == rc.as_dict()
-    # Hertz-Mindlin: the spring's stiffness from G* instead of kt
-    rc = config.resolve(sets=sets[:-1] + ["law.kt=0", "law.G_star_t=4e6", "max_impact_speed=1.0"])
-    assert rc.setup.law.G_star_t == 4e6 and rc.setup.law.kt == 0
+    # Hertz-Mindlin: the tangential part mindlin, its spring's stiffness from G* instead of kt
+    mindlin = sets[:-1] + ["law.tangential.type=mindlin", "law.tangential.G_star=4e6", "max_impact_speed=1.0"]
+    rc = config.resolve(sets=mindlin)
+    assert rc.setup.law.tangential == mc.Mindlin(G_star=4e6, gamma_t=rc.setup.law.gamma_t, mu=rc.setup.law.mu)
     assert config.resolve(tomllib.loads(rc.to_toml())).as_dict() == rc.as_dict()
-    with pytest.raises(ValueError, match="not both"):
+    # an earlier config's flat form (law.kt = 0, law.G_star_t) reads as the same set-up
+    old = config.resolve(sets=sets[:-1] + ["law.kt=0", "law.G_star_t=4e6", "max_impact_speed=1.0"])
+    assert old.as_dict() == rc.as_dict()
+    with pytest.raises(ValueError, match="both given"):
         config.resolve(sets=sets + ["law.G_star_t=4e6", "max_impact_speed=1.0"])
+    with pytest.raises(ValueError, match="both given"):
+        config.resolve(sets=mindlin + ["law.mu=0.3"])
 
 
 def test_the_command_line_takes_sets_and_records_the_resolved_config(tmp_path, capsys):
     assert main(["ringshear", "--preset", "ci", "--set", "law.mu=0.3", "--set", "fill_height=0.015",
                  "--print-config"]) == 0
     printed = tomllib.loads(capsys.readouterr().out)
-    assert printed["law"]["mu"] == 0.3 and printed["fill_height"] == 0.015 and printed["preset"] == "ci"
+    assert printed["law"]["tangential"]["mu"] == 0.3 and printed["fill_height"] == 0.015 and printed["preset"] == "ci"
     out = str(tmp_path / "run")
     cfg = tmp_path / "c.toml"
-    cfg.write_text('preset = "ci"\nrun_time = 0.05\n[law]\nmu = 0.2\n')
-    assert main(["ringshear", str(cfg), "--set", "law.mu=0.25", "--out", out, "--quiet", "--no-vtk"]) == 0
+    cfg.write_text('preset = "ci"\nrun_time = 0.05\n[law.tangential]\nmu = 0.2\n')
+    assert main(["ringshear", str(cfg), "--set", "law.tangential.mu=0.25", "--out", out, "--quiet", "--no-vtk"]) == 0
     with open(os.path.join(out, "config.toml"), "rb") as f:
         recorded = tomllib.load(f)
-    assert recorded["law"]["mu"] == 0.25 and recorded["run_time"] == 0.05 and recorded["vtk"] is False
+    assert recorded["law"]["tangential"]["mu"] == 0.25 and recorded["run_time"] == 0.05 and recorded["vtk"] is False
     with open(os.path.join(out, "setup.json")) as f:
         setup = json.load(f)
-    assert math.isclose(setup["law"]["mu"], 0.25) and "law.mu = 0.25" in setup["why"]
+    assert setup["law"]["tangential"] == {"part": "coulomb", "parameters": {"kt": 142.85714285714286, "gamma_t": 0.0005,
+                                                                             "mu": 0.25}}
+    assert setup["law"]["rolling"] == {"part": "none", "parameters": {}} and "law.tangential.mu = 0.25" in setup["why"]
     assert config.resolve(recorded).as_dict() == recorded  # the run folder reproduces the run
-    assert main(["ringshear", "--set", "law.mux=1"]) == 2
-    assert "did you mean law.mu" in capsys.readouterr().err
+    assert main(["ringshear", "--set", "law.tangential.mux=1"]) == 2
+    assert "did you mean law.tangential.mu" in capsys.readouterr().err

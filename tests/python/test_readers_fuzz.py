@@ -169,7 +169,8 @@ def test_damaged_config_text_gives_value_errors(tmp_path, data):
 RING_KEYS = ["fill_height", "time_step", "run_time", "seed", "gravity", "mean_radius", "threads", "vtk", "why",
              "solid_fraction", "geometry", "law", "extra", "preset"]
 SUB_KEYS = {"geometry": ["inner_radius", "wedge_angle", "rotation_rate", "x"],
-            "law": ["type", "k", "gamma", "k1", "kp", "kc", "phi_f", "kt", "mu", "G_star_t", "E_star", "x"]}
+            "law": ["type", "k", "gamma", "k1", "kp", "kc", "phi_f", "kt", "mu", "G_star_t", "E_star", "x",
+                    "tangential", "rolling", "torsion"]}
 
 
 @settings(max_examples=120, deadline=None, derandomize=True,

@@ -48,7 +48,7 @@ def test_a_changed_study_never_reuses_its_points(tmp_path, capsys):
     assert list(_table(tmp_path)["swept:law.mu"]) == [0.01, 0.3]
     # the swept value changed: refused before anything runs, naming the key and both values
     path = _study_file(tmp_path, mu="[0.01, 0.5]")
-    with pytest.raises(ValueError, match=r"points/01/config.toml differs from the study's point 1: law.mu = 0.3 there, "
+    with pytest.raises(ValueError, match=r"points/01/config.toml differs from the study's point 1: law.tangential.mu = 0.3 there, "
                                          r"0.5 in the study"):
         study.main([path, "--quiet"])
     assert list(_table(tmp_path)["swept:law.mu"]) == [0.01, 0.3]  # nothing was run or rewritten
@@ -126,7 +126,7 @@ def test_a_run_folder_holds_one_run(tmp_path):
     assert [round(t, 6) for t in map(cg.snapshot_time, cg.snapshots_of(out))] == [0.35]
     # resuming continues the same set-up only
     assert main(["ringshear", "--resume", "--out", out, "--set", "law.mu=0.3", "--quiet"]) == 2
-    with pytest.raises(ValueError, match="checkpoint holds another set-up's run: its mu is 0.01, this set-up's 0.3"):
+    with pytest.raises(ValueError, match="checkpoint holds another set-up's run: its tangential part's mu is 0.01, this set-up's 0.3"):
         bulk.run(config.resolve({"preset": "ci", "run_time": 0.1, "law": {"mu": 0.3}}).setup, str(tmp_path / "new"),
                  resume=os.path.join(out, "checkpoint.bin"), quiet=True)
     assert not os.path.exists(tmp_path / "new")  # a refused run writes nothing

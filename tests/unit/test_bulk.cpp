@@ -48,9 +48,7 @@ Particles cluster(int n, double L, Vec3 c, std::uint64_t seed, double speed = 0.
 Config open_config(double k, double gamma, double kt, double mu) {
   Config c;
   c.law.normal = contact::NormalLaw::spring_dashpot_law(k, gamma);
-  c.law.tangential_stiffness = kt;
-  c.law.tangential_viscosity = gamma / 4;
-  c.law.friction = mu;
+  c.law.tangential = contact::CoulombSpring{kt, gamma / 4, mu};
   c.gravity = {0, 0, 0};
   const double tc = std::numbers::pi * std::sqrt(mass(0.6 * kA) / 2 / k);  // lightest pair
   c.time_step = tc / 50;
@@ -148,7 +146,7 @@ BOOST_AUTO_TEST_CASE(a_bulk_collision_reproduces_the_collision_module_for_every_
   // 1 and 2 head-on (momentum zero); surfaces `gap` apart, run until they are `range` + 2 gap
   // apart again (range: the attractive range a reversible adhesion acts over).
   auto bulk_restitution = [&](Config c, bool floor, double v, double gap, double range) {
-    c.law.tangential_stiffness = 0, c.law.tangential_viscosity = 0, c.law.friction = 0;
+    c.law.tangential = contact::CoulombSpring{0.0, 0.0, 0.0};
     c.gravity = {0, 0, 0};
     Particles p;
     if (floor) {
@@ -404,9 +402,10 @@ BOOST_AUTO_TEST_CASE(bad_input_is_refused_with_a_reason) {
   bad = p;
   bad.position[1].x = NAN;
   refused(c, bad, "non-finite");
-  Config fr = c;
-  fr.law.friction = 0.3;
-  refused(fr, p, "mu > 0 needs a tangential stiffness kt > 0");
+  // a part is validated where it is made (contact/tangential.hpp), so no run holds an invalid one
+  test_support::expect_invalid([] { (void)contact::TangentialPart(contact::CoulombSpring{0.0, 0.0, 0.3}); },
+                               "mu > 0 needs a tangential stiffness kt > 0");
+  test_support::expect_invalid([] { (void)contact::RollingPart(contact::LudingRolling{-1.0}); }, "k_r = -1");
   Config lud = c;
   contact::LudingLaw bad_luding;
   bad_luding.k1 = 100.0, bad_luding.kp = 50.0, bad_luding.kc = 0.0, bad_luding.phi_f = 0.05;  // kp below k1

@@ -236,8 +236,7 @@ BOOST_AUTO_TEST_CASE(packing_at_rest_carries_its_weight) {
   const double L = 0.012, a = 1e-3;
   c.geometry.length_x = c.geometry.length_y = L;
   c.law.normal = contact::NormalLaw::spring_dashpot_law(200, 0.02);
-  c.law.tangential_stiffness = 50;
-  c.law.tangential_viscosity = 0.005, c.law.friction = 0.3;
+  c.law.tangential = contact::CoulombSpring{50.0, 0.005, 0.3};
   c.time_step = 2e-5;
   c.threads = 1;
   Particles p;

@@ -48,12 +48,14 @@ def law_class(name):
 
 
 from . import analytics  # noqa: F401
-from .contact import Contact, Coulomb, Mindlin  # noqa: F401
+from .contact import (Contact, Coulomb, LudingRolling, LudingTorsion, Mindlin, NoRolling,  # noqa: F401
+                      NoTorsion, SdsRolling, SdsTwisting, part_names)
 from .calibration import CalibrationResult, calibrate  # noqa: F401
 from .tuning import retune_law  # noqa: F401
 
 __all__ = [
     "CollisionResult", "Contact", "Coulomb", "LAWS", "Mindlin", "Law", "Pair", "SweepResult", "Trajectory",
+    "NoRolling", "LudingRolling", "SdsRolling", "NoTorsion", "LudingTorsion", "SdsTwisting", "part_names",
     "analytics", "calibrate", "CalibrationResult", "collide", "law_class", "replace", "retune_law", "sweep", *LAWS,
 ]
 

@@ -17,10 +17,22 @@ preset's value. TOML shown (JSON with the same structure works too)::
     kc = 50.0
     phi_f = 0.05
     gamma = 0.002
-    kt = 28.57                   # the Coulomb spring: kt [N/m], gamma_t [kg/s], mu [-];
-    mu = 0.01                    # G_star_t [Pa] > 0 instead of kt: Mindlin's 8 G* sqrt(R* d)
+    [law.tangential]             # the parts, each by its registry name and its parameters:
+    type = "coulomb"             #   coulomb (kt, gamma_t, mu) or mindlin (G_star, gamma_t, mu)
+    kt = 28.57
+    mu = 0.01
+    [law.rolling]                # none (the default), luding (kr, gamma_r, mu_r, length) or sds
+    type = "luding"
+    kr = 50.0
+    mu_r = 0.1
+    [law.torsion]                # none (the default), luding (ko, gamma_o, mu_o, length) or sds
+    type = "none"
 
-Keys on the command line are dotted: ``--set law.mu=0.3 --set fill_height=0.03``; the value is
+Configs written before the parts had tables give the tangential part's fields flat in [law]
+(``kt``, ``gamma_t``, ``mu``; ``G_star_t`` > 0 for Mindlin's G*): they are read as
+``law.tangential.*`` (`FLAT_TANGENTIAL`), so that recorded runs resolve to the same set-up.
+
+Keys on the command line are dotted: ``--set law.tangential.mu=0.3 --set fill_height=0.03``; the value is
 read as a TOML value (``--set law.type=Luding`` reads a bare word as a string). A law type other
 than the preset's starts from that law's own defaults, so give its required parameters.
 
@@ -50,14 +62,13 @@ def _setup_keys():
     return top, geometry
 
 
-def _tangential_keys():
-    from ._core.bulk import tangential_fields  # the C++ field table of contact/tangential.hpp
-
-    return {f["name"]: (float, f["unit"], f["meaning"], f["range"]) for f in tangential_fields()}
-
-
 SETUP_KEYS, GEOMETRY_KEYS = _setup_keys()
-TANGENTIAL_KEYS = _tangential_keys()
+# The parts' slots in [law] (contact/tangential.hpp, contact/rolling_torsion.hpp): each a table
+# with the part's registry name as `type` and its parameters (mesocontact.part_names).
+PART_SLOTS = ("tangential", "rolling", "torsion")
+# The tangential part's fields as earlier configs wrote them, flat in [law]: key -> its name in
+# [law.tangential] (G_star_t > 0 selected Mindlin's part, whose G* is G_star).
+FLAT_TANGENTIAL = {"kt": "kt", "gamma_t": "gamma_t", "mu": "mu", "G_star_t": "G_star"}
 RUN_KEYS = {
     "preset": (str, "", "the preset the config starts from", "ci, demo, thesis or quarter (bulk.preset_names())"),
     "threads": (int, "", "threads of the run (0: all cores)", "in [0, 4096]"),
@@ -103,7 +114,9 @@ class RunConfig:
         normal = s.law.normal
         law = {"type": type(normal).__name__}
         law.update(normal.parameters)
-        law.update({k: float(getattr(s.law, k)) for k in TANGENTIAL_KEYS})
+        for slot in PART_SLOTS:
+            part = getattr(s.law, slot)
+            law[slot] = {"type": _part_name(slot, part), **part.parameters}
         d["law"] = law
         return d
 
@@ -321,7 +334,7 @@ def resolve(config=None, sets=(), preset=None):
 
 def _law(t, base, changed, mc):
     """The bulk ContactLaw of a [law] table over the preset's law ``base``."""
-    t = dict(t)
+    t = _unflatten_tangential(dict(t))
     old = base.normal
     kind = _value(t.pop("type", type(old).__name__), str, "law.type")
     try:  # the class name (Luding) or the registry name (luding)
@@ -332,7 +345,7 @@ def _law(t, base, changed, mc):
     same = kind == type(old).__name__
     params = dict(old.parameters) if same else {}
     names, required = _law_arguments(cls)  # the constructor's own arguments are the keys
-    _unknown(t, ["type"] + names + list(TANGENTIAL_KEYS), "law.")
+    _unknown(t, ["type"] + names + list(PART_SLOTS) + list(FLAT_TANGENTIAL), "law.")  # (the flat keys: for the hint)
     for k in names:
         if k in t:
             v = t[k]
@@ -357,18 +370,88 @@ def _law(t, base, changed, mc):
     for k, v in normal.parameters.items():
         if (not same and k in required) or (k in t and reference.parameters.get(k) != v):
             changed.append(f"law.{k} = {v}")
-    tang = {}
-    for k, (_, unit, *_) in TANGENTIAL_KEYS.items():
-        v = _value(t[k], float, f"law.{k}", unit) if k in t else float(getattr(base, k))
-        if k in t and v != getattr(base, k):
-            changed.append(f"law.{k} = {v:g}")
-        tang[k] = v
+    parts = {slot: _part(slot, t.get(slot, {}), getattr(base, slot), changed, mc) for slot in PART_SLOTS}
     from .bulk import ContactLaw
 
     try:
-        return ContactLaw(normal, **tang)
+        return ContactLaw(normal, **parts)
     except ValueError as e:
         raise ValueError(f"config [law]: {e}") from None
+
+
+def _unflatten_tangential(t):
+    """An earlier config's flat tangential keys (`FLAT_TANGENTIAL`) moved into [law.tangential]."""
+    flat = {k: t.pop(k) for k in list(t) if k in FLAT_TANGENTIAL}
+    if not flat:
+        return t
+    if "tangential" in t:
+        raise ValueError(f"config [law]: {', '.join('law.' + k for k in flat)} (the flat form of an earlier config) "
+                         f"and [law.tangential] both given: give the tangential part once, in [law.tangential]")
+    sub = {}
+    g = flat.pop("G_star_t", 0.0)
+    if not isinstance(g, (int, float)) or isinstance(g, bool) or g != 0:  # Mindlin's G* (a bad value: Mindlin's check)
+        kt = flat.pop("kt", 0.0)
+        if kt != 0:
+            raise ValueError(f"config [law]: kt = {kt!r} and G_star_t = {g!r} both given: a tangential part is "
+                             f"either the constant spring kt (coulomb) or Mindlin's G* (mindlin)")
+        sub = {"type": "mindlin", "G_star": g}
+    elif "kt" in flat:
+        sub = {"type": "coulomb"}
+    sub.update({FLAT_TANGENTIAL[k]: v for k, v in flat.items()})
+    t["tangential"] = sub
+    return t
+
+
+def _part_name(slot, part):
+    """The registry name of a part object (config and restart files: "coulomb", "luding")."""
+    import mesocontact as mc
+
+    for name, cls in mc.part_names[slot].items():
+        if isinstance(part, cls):
+            return name
+    raise ValueError(f"{part!r} is not a {slot} part")
+
+
+def _part(slot, t, base, changed, mc):
+    """The part of a [law.<slot>] table over the preset's part ``base``."""
+    where = f"law.{slot}"
+    if not isinstance(t, dict):
+        raise ValueError(f"config key {where} must be a table (type = one of {', '.join(mc.part_names[slot])}), got {t!r}")
+    t = dict(t)
+    registry = mc.part_names[slot]
+    old = _part_name(slot, base)
+    kind = _value(t.pop("type", old), str, f"{where}.type")
+    by_class = {cls.__name__: name for name, cls in registry.items()}
+    kind = by_class.get(kind, kind)
+    if kind not in registry:
+        raise ValueError(f"config key {where}.type must be one of " +
+                         ", ".join(f"{n} ({c.__name__})" for n, c in registry.items()) + f", got {kind!r}")
+    cls = registry[kind]
+    same = kind == old
+    params = dict(base.parameters) if same else {}
+    names, required = _law_arguments(cls)
+    _unknown(t, names, f"{where}.")
+    fields = {f["name"]: f for f in cls.field_table}
+    for k in names:
+        if k in t:
+            option = fields[k]["range"].startswith("one of")  # a named choice (length = "a*"), else a number
+            params[k] = _value(t[k], str if option else float, f"{where}.{k}", "" if option else fields[k]["unit"])
+    missing = [k for k in required if k not in params]
+    if missing:
+        raise ValueError(f"config [{where}] {kind} needs {', '.join(where + '.' + k for k in missing)} (its parameters: "
+                         f"{', '.join(names)})")
+    try:
+        part = cls(**params)
+        # what changed: against the preset's part, or for another type against its defaults
+        reference = base if same else cls(**{k: params[k] for k in required})
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"config [{where}] {kind}: {e}") from None
+    if not same:
+        changed.append(f"{where}.type = {kind}")
+    for k, v in part.parameters.items():
+        if (not same and k in required) or (k in t and reference.parameters.get(k) != v):
+            changed.append(f"{where}.{k} = {v:g}" if isinstance(v, float) else f"{where}.{k} = {v}")
+    return part
 
 
 def _law_arguments(cls):
@@ -425,7 +508,7 @@ def _note(unit, meaning, valid):
 
 def key_notes(law_type):
     """{dotted key: "[unit] meaning; valid range"} of every key of a config whose normal law is
-    ``law_type`` (the tables of the set-up, the law and the tangential part)."""
+    ``law_type`` (the tables of the set-up, the law and its parts)."""
     import mesocontact as mc
 
     notes = {k: _note(u, m, r) for k, (_, u, m, r) in {**SETUP_KEYS, **RUN_KEYS}.items()}
@@ -433,8 +516,23 @@ def key_notes(law_type):
     notes["law.type"] = "the normal law: " + ", ".join(f"{c.__name__} ({n})" for n, c in mc.law_names.items())
     for f in mc.law_fields[mc.law_class(law_type).__name__]:
         notes[f"law.{f['name']}"] = _note(f["unit"], f["meaning"], f["range"]) + f" ({f['equation']})"
-    notes.update({f"law.{k}": _note(u, m, r) for k, (_, u, m, r) in TANGENTIAL_KEYS.items()})
+    for slot in PART_SLOTS:
+        notes[f"law.{slot}.type"] = f"the {slot} part: " + ", ".join(
+            f"{n} ({c.__name__})" for n, c in mc.part_names[slot].items())
+        for f in _part_fields(slot):
+            notes.setdefault(f"law.{slot}.{f['name']}", _note(f["unit"], f["meaning"], f["range"]) + f" ({f['equation']})")
     return notes
+
+
+def _part_fields(slot, name=None):
+    """The field tables of a slot's parts (or of the part `name`), in registry order."""
+    import mesocontact as mc
+
+    out = []
+    for n, cls in mc.part_names[slot].items():
+        if name is None or n == name:
+            out += list(cls.field_table)
+    return out
 
 
 def describe_keys():
@@ -450,9 +548,19 @@ def describe_keys():
            "", "top level:"]
     out += rows(base, list(RUN_KEYS) + list(SETUP_KEYS))
     out += ["", "[geometry]:"] + rows(base, [f"geometry.{k}" for k in GEOMETRY_KEYS])
-    out += ["", "[law]:"] + rows(base, ["law.type"] + [f"law.{k}" for k in TANGENTIAL_KEYS])
+    out += ["", "[law]:"] + rows(base, ["law.type"])
     for cls in mc.law_classes:
         notes = key_notes(cls.__name__)
         out += [f"  law.type = {cls.__name__!r}: its parameters"] + ["  " + r for r in rows(
             notes, [f"law.{f['name']}" for f in mc.law_fields[cls.__name__]])]
+    for slot in PART_SLOTS:
+        out += ["", f"[law.{slot}]:"] + rows(base, [f"law.{slot}.type"])
+        for name, cls in mc.part_names[slot].items():
+            fields = _part_fields(slot, name)
+            if fields:
+                out += [f"  law.{slot}.type = {name!r} ({cls.__name__}): its parameters"]
+                out += [f"    {f'law.{slot}.' + f['name']:28s} " + _note(f["unit"], f["meaning"], f["range"]) +
+                        f" ({f['equation']})" for f in fields]
+    out += ["", "Earlier configs' flat [law] keys " + ", ".join(f"law.{k}" for k in FLAT_TANGENTIAL) +
+            " are read as law.tangential.* (G_star_t > 0: the mindlin part's G_star)."]
     return "\n".join(out) + "\n"

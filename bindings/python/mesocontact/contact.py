@@ -1,39 +1,51 @@
 """A contact model composed of parts, as the bulk engine takes it: a normal law (the objects
-mc.collide takes: LinearSpringDashpot, WaltonBraun, Luding, Hertz) and a tangential part.
+mc.collide takes: LinearSpringDashpot, WaltonBraun, Luding, Hertz) and a tangential, a rolling
+and a torsion part, each an entry of its slot's registry (contact/tangential.hpp,
+contact/rolling_torsion.hpp), as LAMMPS's pair granular composes normal, tangential, rolling and
+twisting sub-models.
 
     >>> import mesocontact as mc
     >>> c = mc.Contact(normal=mc.Luding(k1=100, kp=500, kc=20, phi_f=0.05, gamma=0.002),
-    ...                tangential=mc.Coulomb(kt=200 / 7, gamma_t=0.0005, mu=0.5))
-    >>> c.normal.registry_name, c.mu
-    ('luding', 0.5)
+    ...                tangential=mc.Coulomb(kt=200 / 7, gamma_t=0.0005, mu=0.5),
+    ...                rolling=mc.LudingRolling(kr=50, mu_r=0.1))
+    >>> c.normal.registry_name, c.tangential.mu, c.rolling.length
+    ('luding', 0.5, 'a*')
 
-The result is a mesocontact.bulk.ContactLaw (the C++ bulk::ContactLaw: contact::NormalLaw plus
-the Coulomb spring of contact/tangential.hpp). Coulomb and Mindlin are the tangential parts'
-classes, built from their C++ tables (contact/tangential.hpp) as the normal laws are. Rolling
-and torsion resistance (appendix 3.D) are not parts yet.
+The result is a mesocontact.bulk.ContactLaw (the C++ bulk::ContactLaw). The parts' classes are
+built from their C++ tables, as the normal laws are; `part_names` lists them by slot and
+registry name (the names config files use: ``[law.rolling] type = "luding"``).
 """
-from ._core import Coulomb, Mindlin  # noqa: F401  (the tangential parts, from their C++ tables)
+from ._core import part_names  # noqa: F401  (slot -> {registry name -> class})
+from ._core import Coulomb, Mindlin  # noqa: F401  (the tangential parts)
+from ._core import LudingRolling, NoRolling, SdsRolling  # noqa: F401  (the rolling parts)
+from ._core import LudingTorsion, NoTorsion, SdsTwisting  # noqa: F401  (the torsion parts)
+
+SLOTS = ("tangential", "rolling", "torsion")
 
 
-def Contact(normal, tangential=None):  # noqa: N802  (reads as a type: mc.Contact(normal=..., tangential=...))
-    """A contact model of a normal law and a tangential part.
+def Contact(normal, tangential=None, rolling=None, torsion=None):  # noqa: N802  (reads as a type)
+    """A contact model of a normal law and its parts.
 
     Parameters
     ----------
     normal : mesocontact law
         LinearSpringDashpot, WaltonBraun, Luding or Hertz (the object mc.collide takes).
     tangential : Coulomb or Mindlin, optional
-        Default: no tangential force.
+        Default: no tangential force (``Coulomb(kt=0)``).
+    rolling : NoRolling, LudingRolling or SdsRolling, optional
+        Default: none.
+    torsion : NoTorsion, LudingTorsion or SdsTwisting, optional
+        Default: none.
 
     Returns
     -------
     mesocontact.bulk.ContactLaw
+
+    Raises
+    ------
+    ValueError
+        A part of another slot's class (naming the classes the slot takes).
     """
     from .bulk import ContactLaw
 
-    t = tangential if tangential is not None else Coulomb(kt=0.0)
-    if isinstance(t, Mindlin):
-        return ContactLaw(normal, kt=0.0, gamma_t=float(t.gamma_t), mu=float(t.mu), G_star_t=float(t.G_star))
-    if not isinstance(t, Coulomb):
-        raise ValueError(f"tangential must be a mesocontact.Coulomb or Mindlin, got {t!r}")
-    return ContactLaw(normal, kt=float(t.kt), gamma_t=float(t.gamma_t), mu=float(t.mu))
+    return ContactLaw(normal, tangential if tangential is not None else Coulomb(kt=0.0), rolling, torsion)

@@ -4,7 +4,9 @@
 //
 // Forces come only from contact/: the normal force from NormalModel::update
 // (history + new overlap -> new history) and NormalModel::line(...).force(d, v),
-// the tangential force from CoulombFriction::update. Nothing here restates a law.
+// the tangential force from the tangential part's model (contact/tangential.hpp), the
+// rolling and torsion torques from theirs (contact/rolling_torsion.hpp). Nothing here
+// restates a law.
 //
 // Integration: velocity Verlet for positions and spins (the force of a step uses
 // the half-step velocities, as LAMMPS's nve/sphere), gravity, spheres with
@@ -13,7 +15,7 @@
 //
 // Neighbours: a Verlet list with a skin, built from a linked-cell grid (O(N)),
 // rebuilt when a particle has moved more than skin/2. Per-contact history (the
-// normal law's state, the tangential spring xi) lives in the pair list and is
+// normal law's state, the parts' springs) lives in the pair list and is
 // carried across rebuilds, matched by (i, j, periodic image).
 //
 // Periodicity: none; a box periodic in x and y (a floor at z = 0); or a wedge
@@ -27,13 +29,13 @@
 //
 // Units: SI (m, kg, s, N).
 #include <array>
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "mesocontact/contact/normal_law.hpp"
+#include "mesocontact/contact/rolling_torsion.hpp"
 #include "mesocontact/contact/tangential.hpp"
 #include "mesocontact/contact/vec3.hpp"
 
@@ -41,36 +43,32 @@ namespace mesocontact::bulk {
 
 using contact::Vec3;
 
-// The contact law of a run (chapters 4-6: spring-dashpot; chapter 5: elasto-plastic adhesive):
-// the normal law of contact/ (contact::NormalLaw, the same value a collision takes: every
-// piecewise-linear law, with viscosity and non-contact adhesion) and the Coulomb spring of
-// contact/tangential.hpp. Each pair gets the normal law for its reduced radius r12 = 2 a_i a_j/
-// (a_i + a_j) and mass; a wall is a sphere of infinite radius and mass (r12 = 2 a, m_r = m).
+// The contact model of a run, made of parts (chapters 4-6: spring-dashpot normal law with the
+// Coulomb spring; chapter 5: the elasto-plastic adhesive law; appendix 3.D: with rolling and
+// torsion resistance): the normal law of contact/ (contact::NormalLaw, the same value a
+// collision takes) and one part per slot, each an entry of its registry (contact/tangential.hpp,
+// contact/rolling_torsion.hpp), validated there. Each pair gets the normal law for its reduced
+// radius r12 = 2 a_i a_j/(a_i + a_j) and mass; a wall is a sphere of infinite radius and mass
+// (r12 = 2 a, m_r = m).
 struct ContactLaw {
   contact::NormalLaw normal = contact::NormalLaw::spring_dashpot_law(100.0, 0.002);
-  double tangential_stiffness = 200.0 / 7.0;  // kt [N/m]
-  double tangential_viscosity = 0.0005;       // gamma_t [kg/s]
-  double friction = 0.01;                      // mu_p [-]
-  // G* [Pa]: > 0 makes the spring Mindlin's k_t = 8 G* sqrt(R* d) instead of the constant kt
-  // (Hertz-Mindlin; contact/tangential.hpp)
-  double tangential_shear_modulus = 0.0;
+  // the thesis's Coulomb spring: kt = 2/7 kn, gamma_t = gamma_n/4, mu_p (sec. 4.2.1)
+  contact::TangentialPart tangential = contact::CoulombSpring{200.0 / 7.0, 0.0005, 0.01};
+  contact::RollingPart rolling;  // none
+  contact::TorsionPart torsion;  // none
 
-  // The tangential fields as config files, setup.json and Python name them (law.kt, law.gamma_t,
-  // law.mu, law.G_star_t): the parts' fields (contact/tangential.hpp) under the law's flat keys.
-  static constexpr std::array<contact::Field, 4> tangential_fields() {
-    return {{contact::kt_field, contact::gamma_t_field, contact::mu_field,
-             {"G_star_t", contact::G_star_field.unit,
-              "effective shear modulus G*: > 0 makes kt Mindlin's 8 G* sqrt(R* d) (0: the constant kt)",
-              contact::G_star_field.equation}}};
+  // Calls f(part) for each slot's part in slot order (tangential, rolling, torsion): what
+  // checkpoints, setup.json and the comparison of set-ups loop over, each part by its slot's
+  // name (Part::what) and its entry's name.
+  template <class F>
+  void for_each_part(F&& f) const {
+    f(tangential), f(rolling), f(torsion);
+  }
+  template <class F>
+  void for_each_part(F&& f) {
+    f(tangential), f(rolling), f(torsion);
   }
 };
-
-// The tangential part of a law (contact/tangential.hpp): Mindlin's with G* > 0, the constant
-// Coulomb spring otherwise; validated there, once (std::invalid_argument naming the value and
-// the rule; giving both kt and G* is refused).
-contact::TangentialPart tangential_part(const ContactLaw& law);
-// The law's tangential fields set from a part (the inverse of tangential_part).
-void set_tangential_part(ContactLaw& law, const contact::TangentialPart& part);
 
 struct Geometry {
   enum class Kind : unsigned char { open, box, ring };

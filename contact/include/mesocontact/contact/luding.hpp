@@ -105,6 +105,7 @@ class Luding {
   [[nodiscard]] const Params& params() const { return p_; }
   [[nodiscard]] double plasticity() const { return (kp_ - k1_) / k1_; }  // eta (3.26)
   [[nodiscard]] double adhesivity() const { return kc_ / k1_; }          // beta (3.26)
+  [[nodiscard]] double adhesive_stiffness() const { return kc_; }        // kc [N/m] (eq. 3.6)
   [[nodiscard]] double plastic_limit_overlap() const { return limit_overlap_; }  // d_max^p (3.11)
 
   // k2(d_max), eq. 3.10 / 3.44; kp on the limit branch.

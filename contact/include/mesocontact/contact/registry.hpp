@@ -1,7 +1,8 @@
 #pragma once
-// A registry of a contact model's slot (the normal laws, the tangential parts): the entries in
-// order, their variant, and a loop over them. Each entry is a plain struct with its name,
-// class_name, doc and parameters() table (parameter.hpp).
+// A registry of a contact model's slot (the normal laws; the tangential, rolling and torsion
+// parts): the entries in order, their variant, and a loop over them. Each entry is a plain
+// struct with its name, class_name, doc and parameters() table (parameter.hpp); a part's entry
+// also builds its runtime model (model(), validated there, once).
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -74,6 +75,59 @@ struct PartModels;
 template <class... Entry>
 struct PartModels<LawRegistry<Entry...>> {
   using type = typename detail::unique_variant<std::variant<>, decltype(std::declval<const Entry&>().model())...>::type;
+};
+
+// A part of a contact model as a value (the tangential, rolling and torsion slots): which entry
+// of the slot's registry and its parameters. Slot supplies `Registry`, `what` (the slot's name in
+// config and restart files and in messages: "tangential", "rolling", "torsion") and `none()`,
+// the part a contact has when none is given.
+template <class Slot>
+struct Part {
+  using Registry = typename Slot::Registry;
+  using Parts = typename Registry::Laws;
+  using Model = typename PartModels<Registry>::type;
+  static constexpr const char* what = Slot::what;
+
+  Parts part = Slot::none();
+
+  Part() = default;
+  template <class E>
+    requires requires { E::name; E::parameters(); E{}.model(); }
+  Part(E entry) : part(std::move(entry)) {  // NOLINT: an entry of the slot is a part
+    (void)model();
+  }
+  [[nodiscard]] const char* name() const {
+    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::name; }, part);
+  }
+  [[nodiscard]] const char* class_name() const {
+    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::class_name; }, part);
+  }
+  template <class E>
+  [[nodiscard]] bool is() const {
+    return std::holds_alternative<E>(part);
+  }
+  // The entry named `name` (config and restart files) with the given values, the others at
+  // their defaults, validated (std::invalid_argument naming what is wrong).
+  static Part build(std::string_view name, const ParameterValues& given) {
+    Part out;
+    out.part = Registry::build(name, given, (std::string(what) + " part").c_str());
+    (void)out.model();
+    return out;
+  }
+  static std::vector<ParameterInfo> parameters_of(std::string_view name) {
+    return Registry::parameters_of(Registry::unset(name, (std::string(what) + " part").c_str()));
+  }
+  // Every parameter's value, in table order.
+  [[nodiscard]] ParameterValues values() const { return Registry::values(part); }
+  // "Coulomb(kt=28.6, gamma_t=0.0005, mu=0.01)": the constructor call that rebuilds it.
+  [[nodiscard]] std::string describe() const { return table::describe(class_name(), values()); }
+  // The part's model, validated (std::invalid_argument naming the value and the rule).
+  [[nodiscard]] Model model() const {
+    return std::visit([](const auto& e) { return Model(e.model()); }, part);
+  }
+  friend bool operator==(const Part& a, const Part& b) {
+    return std::string_view(a.name()) == b.name() && a.values() == b.values();
+  }
 };
 
 }  // namespace mesocontact::contact

@@ -33,6 +33,9 @@
 // (MercuryDPM's choice): it multiplies the rolling stiffness k L^2 by 4 and the torque cap by 2.
 // A wall is a body of infinite radius: L = a_i' (rolling) or a_i (torsion), or twice that.
 // Units: k [N/m], gamma [kg/s], mu [-], L [m].
+//
+// The slots (registry.hpp): rolling = none | luding | sds, torsion = none | luding | sds, the
+// sds entries LAMMPS's `rolling sds` and `twisting sds` with LAMMPS's coefficients.
 #include <array>
 #include <cmath>
 
@@ -100,6 +103,7 @@ struct RollingResistance {
   double damping = 0.0;    // gamma_r [kg/s]
   double friction = 0.0;   // mu_r [-]
   LeverLength length = LeverLength::reduced_radius;
+  bool corrected_radii = true;  // L from a - d/2 (Luding 2008) or from the undeformed radii (LAMMPS's sds)
   using History = RollingHistory;
 
   void validate() const {
@@ -107,8 +111,12 @@ struct RollingResistance {
     check::non_negative("RollingResistance", "damping gamma_r", damping);
     check::non_negative("RollingResistance", "friction mu_r", friction);
   }
-  // L_r [m] for radii ai, aj (aj = 0: a wall) at overlap d: the corrected radii a - d/2.
+  // Whether the element exerts a torque at all (mu_r = 0 caps it at zero; none: no spring).
+  [[nodiscard]] bool active() const { return friction > 0.0 && (stiffness > 0.0 || damping > 0.0); }
+  // L_r [m] for radii ai, aj (aj = 0: a wall) at overlap d: the corrected radii a - d/2, or the
+  // undeformed ones.
   [[nodiscard]] double lever(double ai, double aj, double d) const {
+    if (!corrected_radii) return lever_length(length, ai, aj);
     return lever_length(length, ai - 0.5 * d, aj > 0.0 ? aj - 0.5 * d : 0.0);
   }
   // n: unit normal from i to j; wi, wj: the spins [rad/s]; L [m] (lever); F [N] >= 0, the load
@@ -132,12 +140,21 @@ struct TorsionResult {
   bool sliding = false;
 };
 
+// In slip, the capped force takes the sign of the trial force (Luding 2008, eq. 20) or that of
+// the twist rate (LAMMPS's twisting sds: the torque opposes the twist; the two agree whenever
+// the spring resists the motion, and differ when the spring drives it).
+enum class SlipSign : unsigned char { trial_force, twist_rate };
+
 // Luding's torsion element (eq. 16, 18-20), its spring along n.
 struct TorsionResistance {
   double stiffness = 0.0;  // k_o [N/m]
   double damping = 0.0;    // gamma_o [kg/s]
   double friction = 0.0;   // mu_o [-]
   LeverLength length = LeverLength::reduced_radius;
+  // > 0: L is this fixed length [m] instead of the radii's (LAMMPS's twisting sds: L = 1 m makes
+  // s the twist angle [rad m], k_o a torque per radian [N m/rad], mu_o F a torque [N m])
+  double fixed_lever = 0.0;
+  SlipSign slip_sign = SlipSign::trial_force;
   using History = TorsionHistory;
 
   void validate() const {
@@ -145,8 +162,11 @@ struct TorsionResistance {
     check::non_negative("TorsionResistance", "damping gamma_o", damping);
     check::non_negative("TorsionResistance", "friction mu_o", friction);
   }
-  // L_o [m]: the uncorrected radii.
-  [[nodiscard]] double lever(double ai, double aj, double /*d*/) const { return lever_length(length, ai, aj); }
+  [[nodiscard]] bool active() const { return friction > 0.0 && (stiffness > 0.0 || damping > 0.0); }
+  // L_o [m]: the uncorrected radii (or the fixed lever).
+  [[nodiscard]] double lever(double ai, double aj, double /*d*/) const {
+    return fixed_lever > 0.0 ? fixed_lever : lever_length(length, ai, aj);
+  }
   [[nodiscard]] TorsionResult update(double s, const Vec3& n, const Vec3& wi, const Vec3& wj, double L, double load,
                                      double dt) const {
     const double v = L * dot(n, wi - wj);  // eq. 16, along n
@@ -155,7 +175,7 @@ struct TorsionResistance {
     const double limit = friction * std::fabs(load);
     const bool sliding = std::fabs(f) > limit;
     if (sliding) {
-      f = std::copysign(limit, f);
+      f = slip_sign == SlipSign::trial_force ? std::copysign(limit, f) : -limit * ((v > 0.0) - (v < 0.0));
       s = stiffness > 0.0 ? -(f + damping * v) / stiffness : 0.0;
     }
     return {(L * f) * n, f, s, sliding};
@@ -189,6 +209,7 @@ struct LudingRolling {
             .in(non_negative),
         option<P, &P::length, lever_length_names>(length_field)};
   }
+  void validate() const { (void)model(); }
   [[nodiscard]] RollingResistance model() const {
     const RollingResistance m{kr, gamma_r, mu_r, length};
     m.validate();
@@ -216,6 +237,7 @@ struct LudingTorsion {
             .in(non_negative),
         option<P, &P::length, lever_length_names>(length_field)};
   }
+  void validate() const { (void)model(); }
   [[nodiscard]] TorsionResistance model() const {
     const TorsionResistance m{ko, gamma_o, mu_o, length};
     m.validate();
@@ -223,8 +245,110 @@ struct LudingTorsion {
   }
 };
 
+// No rolling or no torsion resistance (the default: the thesis's contacts have neither).
+struct NoRolling {
+  static constexpr const char* name = "none";
+  static constexpr const char* class_name = "NoRolling";
+  static constexpr const char* doc = "No rolling resistance: the spins are coupled by the tangential force only.";
+  static constexpr std::array<Parameter<NoRolling>, 0> parameters() { return {}; }
+  void validate() const { (void)model(); }
+  [[nodiscard]] RollingResistance model() const { return {}; }
+};
+struct NoTorsion {
+  static constexpr const char* name = "none";
+  static constexpr const char* class_name = "NoTorsion";
+  static constexpr const char* doc = "No torsion resistance: nothing resists a relative spin about the normal.";
+  static constexpr std::array<Parameter<NoTorsion>, 0> parameters() { return {}; }
+  void validate() const { (void)model(); }
+  [[nodiscard]] TorsionResistance model() const { return {}; }
+};
+
+// LAMMPS's `rolling sds k_roll gamma_roll mu_roll` (pair granular), so that its coefficients
+// carry over: Luding's element with L = R* of the undeformed radii. What still differs from
+// LAMMPS: the load of the limit is f_n + kc d floored at 0 here (LAMMPS: |f_n|, or its critical
+// force for JKR and DMT), and the spring also turns with the pair's mean spin about n.
+struct SdsRolling {
+  static constexpr const char* name = "sds";
+  static constexpr const char* class_name = "SdsRolling";
+  static constexpr const char* doc =
+      "LAMMPS's rolling sds (pair granular): a spring-dashpot-slider on the rolling displacement,\n"
+      "v_r = -R* n x (w_i - w_j) with R* from the undeformed radii, capped at mu_roll F.";
+
+  double k_roll = required_value, gamma_roll = 0.0, mu_roll = 0.0;
+
+  static constexpr auto parameters() {
+    using P = SdsRolling;
+    return std::array<Parameter<P>, 3>{
+        number<P>({"k_roll", "N/m", "rolling stiffness", "LAMMPS pair granular, rolling sds"}, &P::k_roll, true)
+            .in(non_negative),
+        number<P>({"gamma_roll", "kg/s", "rolling damping", "LAMMPS pair granular, rolling sds"}, &P::gamma_roll)
+            .in(non_negative),
+        number<P>({"mu_roll", "1", "rolling friction coefficient: |f_r| <= mu_roll F", "LAMMPS pair granular"},
+                  &P::mu_roll)
+            .in(non_negative)};
+  }
+  void validate() const { (void)model(); }
+  [[nodiscard]] RollingResistance model() const {
+    RollingResistance m{k_roll, gamma_roll, mu_roll, LeverLength::reduced_radius};
+    m.corrected_radii = false;
+    m.validate();
+    return m;
+  }
+};
+
+// LAMMPS's `twisting sds k_twist gamma_twist mu_twist`: a torque spring on the twist angle,
+// M = -k_twist theta - gamma_twist (n . (w_i - w_j)), |M| <= mu_twist F, the capped torque
+// opposing the twist rate (Marshall 2009 as LAMMPS writes it). It is the torsion element with
+// a fixed lever of 1 m (s = theta [rad m]) and SlipSign::twist_rate.
+struct SdsTwisting {
+  static constexpr const char* name = "sds";
+  static constexpr const char* class_name = "SdsTwisting";
+  static constexpr const char* doc =
+      "LAMMPS's twisting sds (pair granular): a torque spring-dashpot-slider on the twist angle,\n"
+      "M = -k_twist theta - gamma_twist (n . (w_i - w_j)), capped at mu_twist F, opposing the twist rate.";
+
+  double k_twist = required_value, gamma_twist = 0.0, mu_twist = 0.0;
+
+  static constexpr auto parameters() {
+    using P = SdsTwisting;
+    return std::array<Parameter<P>, 3>{
+        number<P>({"k_twist", "N m/rad", "twisting stiffness", "LAMMPS pair granular, twisting sds"}, &P::k_twist, true)
+            .in(non_negative),
+        number<P>({"gamma_twist", "N m s/rad", "twisting damping", "LAMMPS pair granular, twisting sds"},
+                  &P::gamma_twist)
+            .in(non_negative),
+        number<P>({"mu_twist", "m", "twisting friction: |M| <= mu_twist F", "LAMMPS pair granular, twisting sds"},
+                  &P::mu_twist)
+            .in(non_negative)};
+  }
+  void validate() const { (void)model(); }
+  [[nodiscard]] TorsionResistance model() const {
+    TorsionResistance m{k_twist, gamma_twist, mu_twist, LeverLength::reduced_radius, 1.0, SlipSign::twist_rate};
+    m.validate();
+    return m;
+  }
+};
+
 // The registries of the rolling and torsion slots: one line per part.
-using RollingParts = LawRegistry<LudingRolling>;
-using TorsionParts = LawRegistry<LudingTorsion>;
+using RollingParts = LawRegistry<NoRolling,     // the default
+                                 LudingRolling,  // Luding 2008
+                                 SdsRolling>;    // LAMMPS's rolling sds
+using TorsionParts = LawRegistry<NoTorsion,      // the default
+                                 LudingTorsion,  // Luding 2008
+                                 SdsTwisting>;   // LAMMPS's twisting sds
+
+// The rolling and torsion slots of a contact model (registry.hpp's Part); none given: none.
+struct RollingSlot {
+  using Registry = RollingParts;
+  static constexpr const char* what = "rolling";
+  static Registry::Laws none() { return NoRolling{}; }
+};
+struct TorsionSlot {
+  using Registry = TorsionParts;
+  static constexpr const char* what = "torsion";
+  static Registry::Laws none() { return NoTorsion{}; }
+};
+using RollingPart = Part<RollingSlot>;
+using TorsionPart = Part<TorsionSlot>;
 
 }  // namespace mesocontact::contact

@@ -210,49 +210,17 @@ struct MindlinSpring {
 using TangentialParts = LawRegistry<CoulombSpring,   // the constant spring
                                     MindlinSpring>;  // Mindlin's k_t(d)
 
-// A tangential part as a value: which part and its parameters (the bulk engine's ContactLaw
-// holds one, the kernel takes its model).
-struct TangentialPart {
-  using Parts = TangentialParts::Laws;
-  using Model = PartModels<TangentialParts>::type;  // CoulombFriction, MindlinFriction
-
-  Parts part{};  // default: a Coulomb spring without stiffness (no tangential force)
-
-  TangentialPart() { std::get<CoulombSpring>(part).kt = 0.0; }
-  template <class E>
-    requires requires { E::name; E::parameters(); }
-  TangentialPart(E entry) : part(std::move(entry)) {  // NOLINT: a part entry is a part
-    (void)model();
-  }
-  [[nodiscard]] const char* name() const {
-    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::name; }, part);
-  }
-  [[nodiscard]] const char* class_name() const {
-    return std::visit([](const auto& e) { return std::decay_t<decltype(e)>::class_name; }, part);
-  }
-  template <class E>
-  [[nodiscard]] bool is() const {
-    return std::holds_alternative<E>(part);
-  }
-  // The part named `name` (config and restart files) with the given values, the others at their
-  // defaults, validated (std::invalid_argument naming what is wrong).
-  static TangentialPart build(std::string_view name, const ParameterValues& given) {
-    TangentialPart out;
-    out.part = TangentialParts::build(name, given, "tangential part");
-    (void)out.model();
-    return out;
-  }
-  static std::vector<ParameterInfo> parameters_of(std::string_view name) {
-    return TangentialParts::parameters_of(TangentialParts::unset(name, "tangential part"));
-  }
-  // Every parameter's value, in table order.
-  [[nodiscard]] ParameterValues values() const { return TangentialParts::values(part); }
-  // "Coulomb(kt=28.6, gamma_t=0.0005, mu=0.01)".
-  [[nodiscard]] std::string describe() const { return table::describe(class_name(), values()); }
-  // The part's model, validated (std::invalid_argument naming the value and the rule).
-  [[nodiscard]] Model model() const {
-    return std::visit([](const auto& e) { return Model(e.model()); }, part);
+// The tangential slot of a contact model: a part as a value (registry.hpp's Part), which entry
+// and its parameters; none given: a Coulomb spring without stiffness (no tangential force).
+struct TangentialSlot {
+  using Registry = TangentialParts;
+  static constexpr const char* what = "tangential";
+  static Registry::Laws none() {
+    CoulombSpring e;
+    e.kt = 0.0;
+    return e;
   }
 };
+using TangentialPart = Part<TangentialSlot>;
 
 }  // namespace mesocontact::contact

@@ -348,14 +348,18 @@ and mass.)doc")
 
   py::class_<Simulation>(m, "Simulation", R"doc(
 A bulk DEM run. Simulation(law, geometry, dt, positions, radii, density=2000, velocities=None,
-spins=None, kinds=None, gravity=(0, 0, -9.81), skin=0, threads=0, max_impact_speed=0). Arrays are
-numpy copies in the engine's (spatially sorted) order; `ids` maps them to the input order.
-max_impact_speed [m/s]: the fastest impact expected, which a Hertz law's time-step check needs.)doc")
+spins=None, kinds=None, gravity=(0, 0, -9.81), skin=0, threads=0, max_impact_speed=0,
+background_damping=0, background_rotational_damping=0). Arrays are numpy copies in the engine's
+(spatially sorted) order; `ids` maps them to the input order. max_impact_speed [m/s]: the fastest
+impact expected, which a Hertz law's time-step check needs. background_damping gamma_b and
+background_rotational_damping gamma_br [kg/s]: Luding's (2008, eq. 22-23) background friction on
+each mobile particle, f -= gamma_b v, q -= gamma_br a^2 w (not objective; off by default).)doc")
       .def(py::init([](const ContactLaw& law, const Geometry& g, double dt,
                        const py::array_t<double, py::array::c_style | py::array::forcecast>& positions,
                        const py::array_t<double, py::array::c_style | py::array::forcecast>& radii, py::object density,
                        py::object velocities, py::object spins, py::object kinds, std::array<double, 3> gravity, double skin,
-                       int threads, double max_impact_speed) {
+                       int threads, double max_impact_speed, double background_damping,
+                       double background_rotational_damping) {
              if (radii.ndim() != 1) throw std::invalid_argument("radii must be a 1-d array");
              const std::size_t n = static_cast<std::size_t>(radii.shape(0));
              const auto x = to_vectors(positions, "positions", n);
@@ -382,13 +386,15 @@ max_impact_speed [m/s]: the fastest impact expected, which a Hertz law's time-st
              }
              Config c;
              c.max_impact_speed = max_impact_speed;
+             c.background_damping = background_damping, c.background_rotational_damping = background_rotational_damping;
              c.law = law, c.geometry = g, c.time_step = dt, c.gravity = {gravity[0], gravity[1], gravity[2]}, c.skin = skin,
              c.threads = threads;
              return Simulation(c, p);
            }),
            "law"_a, "geometry"_a, "dt"_a, "positions"_a, "radii"_a, "density"_a = py::none(), "velocities"_a = py::none(),
            "spins"_a = py::none(), "kinds"_a = py::none(), "gravity"_a = std::array<double, 3>{0, 0, -9.81}, "skin"_a = 0.0,
-           "threads"_a = 0, "max_impact_speed"_a = 0.0)
+           "threads"_a = 0, "max_impact_speed"_a = 0.0, "background_damping"_a = 0.0,
+           "background_rotational_damping"_a = 0.0)
       .def_static("from_preset", [](const RingShear& s, int threads) {
              return Simulation(simulation_config(s, threads), fill(s));
            }, "setup"_a, "threads"_a = 0, "The preset's filling (not yet settled), rotating at the preset's Omega.")

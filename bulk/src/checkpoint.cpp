@@ -210,6 +210,8 @@ void write_config(CheckpointWriter& w, const Config& c) {
   w.key("skin", c.skin);
   w.key("threads", static_cast<double>(c.threads));
   w.key("max_impact_speed", c.max_impact_speed);
+  w.key("background_damping", c.background_damping);
+  w.key("background_rotational_damping", c.background_rotational_damping);
 }
 
 Config read_config(const CheckpointReader& r) {
@@ -278,6 +280,9 @@ Config read_config(const CheckpointReader& r) {
   c.skin = r.number("skin");
   c.threads = static_cast<int>(r.integer("threads"));
   c.max_impact_speed = r.number("max_impact_speed");
+  // written since the background friction existed (earlier files: off)
+  c.background_damping = r.has("background_damping") ? r.number("background_damping") : 0.0;
+  c.background_rotational_damping = r.has("background_rotational_damping") ? r.number("background_rotational_damping") : 0.0;
   return c;
 }
 

@@ -81,13 +81,13 @@ MESOCONTACT_HOT_INLINE double adhesive_line_stiffness(const Model& m) {
 }
 
 // The bodies of a contact in the first one's frame: rel = x_j - x_i (through the image),
-// radii (0 for a wall: a body of infinite radius), velocities and spins (a wall's: its rigid
-// rotation's, which enters the rolling and torsion velocities only; the wall's contact-point
-// velocity is vj).
+// radii (0 for a wall: a body of infinite radius), velocities and spins. A wall's vj is the
+// velocity of its contact point and its wj zero; its rigid rotation (Omega z where it turns)
+// is spin_j, which only the rolling and torsion velocities read (for a particle spin_j = wj).
 struct Kinematics {
   Vec3 rel;
   double ai, aj;
-  Vec3 vi, wi, vj, wj;
+  Vec3 vi, wi, vj, wj, spin_j;
 };
 // R* = a_i a_j/(a_i + a_j) [m]; a_j = 0 stands for a wall (infinite radius): R* = a_i.
 MESOCONTACT_HOT_INLINE double reduced_radius(double ai, double aj) { return aj > 0.0 ? ai * aj / (ai + aj) : ai; }
@@ -114,8 +114,7 @@ MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Fricti
   if constexpr (contact::PiecewiseLinear<Model>) fn = m.line(h.normal).force(d, vn);
   else fn = m.force(h.normal, d, vn);  // Hertz: clipped at zero for the force end
   Vec3 ft{};
-  // lever arms to the contact point (a wall's is 0: its contact-point velocity is vj)
-  const double li = k.ai - 0.5 * d, lj = k.aj > 0.0 ? k.aj - 0.5 * d : 0.0;
+  const double li = k.ai - 0.5 * d, lj = k.aj - 0.5 * d;  // lever arms to the contact point
   if (friction_on && d > 0.0) {
     const Vec3 vc = vrel + cross(li * k.wi + lj * k.wj, n);
     const Vec3 vt = vc - dot(vc, n) * n;
@@ -137,13 +136,13 @@ MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Fricti
       const double load = std::max(0.0, fn + adhesive_line_stiffness(m) * d);
       if (resist.rolling_on) {
         const double L = resist.rolling.lever(k.ai, k.aj, d);
-        const contact::RollingResult r = resist.rolling.update(h.resist.rolling, n, k.wi, k.wj, L, load, dt);
+        const contact::RollingResult r = resist.rolling.update(h.resist.rolling, n, k.wi, k.spin_j, L, load, dt);
         h.resist.rolling = r.spring;
         out.torque_i += r.torque_i, out.torque_j -= r.torque_i;
       }
       if (resist.torsion_on) {
         const double L = resist.torsion.lever(k.ai, k.aj, d);
-        const contact::TorsionResult r = resist.torsion.update(h.resist.torsion, n, k.wi, k.wj, L, load, dt);
+        const contact::TorsionResult r = resist.torsion.update(h.resist.torsion, n, k.wi, k.spin_j, L, load, dt);
         h.resist.torsion = r.spring;
         out.torque_i += r.torque_i, out.torque_j -= r.torque_i;
       }

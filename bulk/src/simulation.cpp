@@ -52,6 +52,11 @@ void validate(const Config& c, const Particles& p) {
   if (!(c.time_step > 0.0 && std::isfinite(c.time_step))) bad("time_step must be finite and > 0");
   if (!(c.skin >= 0.0 && std::isfinite(c.skin))) bad("skin must be finite and >= 0");
   if (!finite_vec(c.gravity)) bad("gravity must be finite");
+  if (!(c.background_damping >= 0.0 && std::isfinite(c.background_damping)))
+    bad("background_damping gamma_b must be finite and >= 0 [kg/s], got " + std::to_string(c.background_damping));
+  if (!(c.background_rotational_damping >= 0.0 && std::isfinite(c.background_rotational_damping)))
+    bad("background_rotational_damping gamma_br must be finite and >= 0 [kg/s], got " +
+        std::to_string(c.background_rotational_damping));
   const ContactLaw& l = c.law;
   l.normal.validate();
   if (l.normal.adhesion().active()) {
@@ -135,7 +140,8 @@ std::unique_ptr<detail::Engine> make_engine(const Config& c, const Particles& p,
     if (p.kind[i] == Kind::mobile)
       mmin = std::min(mmin, 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3) * p.density[i]);
   const double gamma_t = std::visit([](const auto& f) { return f.damping; }, c.law.tangential.model());
-  for (auto [gamma, what] : {std::pair{c.law.normal.viscosity(), "normal"}, {gamma_t, "tangential"}})
+  for (auto [gamma, what] : {std::pair{c.law.normal.viscosity(), "normal"}, {gamma_t, "tangential"},
+                             {c.background_damping, "background"}})
     if (gamma > 0.0 && std::isfinite(mmin) && c.time_step * gamma > 0.5 * mmin)
       throw std::invalid_argument("bulk: time step " + num(c.time_step) + " s with " + what + " viscosity " + num(gamma) +
                                   " kg/s makes gamma dt / m_r = " + num(c.time_step * gamma / (0.5 * mmin)) +

@@ -501,11 +501,12 @@ class System final : public Engine {
   // One contact (contact_kernel.hpp), in the frame of its first particle.
   // `fr`, `on`, `dt`: the tangential model, whether it acts, the time step, as local copies in
   // the pair loop (read through `this` they are reloaded after every force store, which may alias).
+  // `spin_j`: the second body's rotation as the rolling and torsion parts see it (a wall's Omega z).
   MESOCONTACT_HOT_INLINE void contact_force(const Friction& fr, bool on, double dt, const Model& m, History& h,
                                             const Vec3& rel, double ai, double aj, const Vec3& vi, const Vec3& wi,
-                                            const Vec3& vj, const Vec3& wj, Vec3& f_on_i, Vec3& t_on_i, Vec3& t_on_j,
-                                            double& fn_out) const {
-    const ContactForces f = contact_forces(m, fr, on, resist_, dt, h, Kinematics{rel, ai, aj, vi, wi, vj, wj});
+                                            const Vec3& vj, const Vec3& wj, const Vec3& spin_j, Vec3& f_on_i,
+                                            Vec3& t_on_i, Vec3& t_on_j, double& fn_out) const {
+    const ContactForces f = contact_forces(m, fr, on, resist_, dt, h, Kinematics{rel, ai, aj, vi, wi, vj, wj, spin_j});
     f_on_i = f.on_i, t_on_i = f.torque_i, t_on_j = f.torque_j, fn_out = f.normal;
   }
 
@@ -542,12 +543,14 @@ class System final : public Engine {
       Vec3 f, ti, tj;
       double fn;
       if constexpr (Rotating) {
+        const Vec3 wj = domain_.rotate(q.image, w[q.j]);
         contact_force(fr, on, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], domain_.rotate(q.image, v[q.j]),
-                      domain_.rotate(q.image, w[q.j]), f, ti, tj, fn);
+                      wj, wj, f, ti, tj, fn);
         F[q.j] -= domain_.rotate_back(q.image, f);
         T[q.j] += domain_.rotate_back(q.image, tj);
       } else {
-        contact_force(fr, on, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], v[q.j], w[q.j], f, ti, tj, fn);
+        contact_force(fr, on, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], v[q.j], w[q.j], w[q.j], f, ti, tj,
+                      fn);
         F[q.j] -= f;
         T[q.j] += tj;
       }
@@ -603,6 +606,8 @@ class System final : public Engine {
     const double omega = config.geometry.rotation_rate;
     const double half = 0.5 * config.time_step;
     const Vec3 g = config.gravity;
+    const double gamma_b = config.background_damping, gamma_br = config.background_rotational_damping;
+    const bool background = gamma_b > 0.0 || gamma_br > 0.0;
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads()))
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f{}, t{};
@@ -634,12 +639,16 @@ class System final : public Engine {
           Vec3 fw, ti, tj;
           double fn;
           contact_force(friction_, friction_on_, config.time_step, wall_model(i), h, rel, a, 0.0, p.velocity[i], p.spin[i],
-                        vw, ww, fw, ti, tj, fn);
+                        vw, {}, ww, fw, ti, tj, fn);
           f += fw;
           t += ti;
           wall_force_[slot] = fw;
           wall_normal_[slot] = fn;
         }
+      if (background && p.kind[i] == Kind::mobile) {  // eq. 22-23 of Luding (2008), on the half-step velocities
+        f -= gamma_b * p.velocity[i];
+        t -= (gamma_br * p.radius[i] * p.radius[i]) * p.spin[i];
+      }
       force_[i] = f;
       torque_[i] = t;
       if (kick && p.kind[i] == Kind::mobile) {

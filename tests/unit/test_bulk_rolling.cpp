@@ -255,3 +255,53 @@ BOOST_AUTO_TEST_CASE(a_checkpoint_names_the_parts_and_continues_bit_identically)
   BOOST_TEST(same);
   std::filesystem::remove(path);
 }
+
+BOOST_AUTO_TEST_CASE(background_friction_damps_a_free_particle_exponentially) {
+  // Luding's eq. 22-23 on a particle without contacts: m dv/dt = -gamma_b v and
+  // I dw/dt = -gamma_br a^2 w, so v = v0 exp(-gamma_b t/m) and w = w0 exp(-gamma_br a^2 t/I).
+  // The forces use the half-step velocities (as every dashpot of the engine), a first-order
+  // scheme for a velocity-proportional force: each step multiplies v by 1 - c, c = gamma dt/m,
+  // against exp(-c), a relative error of about (t/dt) c^2/2, which halves with dt.
+  const double m = mass(kA), inertia = 0.4 * m * kA * kA;
+  auto errors = [&](double dt) {
+    Config c;
+    c.gravity = {0, 0, 0};
+    c.time_step = dt;
+    c.background_damping = 0.2 * m / 0.01;             // m/gamma_b = 50 ms
+    c.background_rotational_damping = 0.5 * m / 0.01;  // I/(gamma_br a^2) = 8 ms
+    Particles p;
+    p.add({0, 0, 0}, kA, kRho, Kind::mobile, {0.1, -0.05, 0.02}, {30.0, 0.0, -10.0});
+    Simulation s(c, p);
+    s.step(static_cast<long>(std::lround(0.02 / dt)));  // 20 ms
+    const double t = s.time();
+    const double fv = std::exp(-c.background_damping * t / m);
+    const double fw = std::exp(-c.background_rotational_damping * kA * kA * t / inertia);
+    const double cv = c.background_damping * dt / m, cw = c.background_rotational_damping * kA * kA * dt / inertia;
+    const double ev = s.particles().velocity[0].x / (0.1 * fv) - 1, ew = s.particles().spin[0].z / (-10.0 * fw) - 1;
+    BOOST_TEST(s.particles().velocity[0].y / (-0.05 * fv) - 1 == ev, boost::test_tools::tolerance(1e-9));  // one factor
+    BOOST_TEST(std::fabs(ev) <= 1.2 * t / dt * cv * cv / 2);
+    BOOST_TEST(std::fabs(ew) <= 1.2 * t / dt * cw * cw / 2);
+    return std::pair{ev, ew};
+  };
+  const auto [ev1, ew1] = errors(1e-5);
+  const auto [ev2, ew2] = errors(5e-6);
+  BOOST_TEST_MESSAGE("relative errors at dt = 1e-5, 5e-6 s: v " << ev1 << ", " << ev2 << "; w " << ew1 << ", " << ew2);
+  BOOST_TEST(ev1 / ev2 == 2.0, boost::test_tools::tolerance(0.05));  // first order: halves with dt
+  BOOST_TEST(ew1 / ew2 == 2.0, boost::test_tools::tolerance(0.05));
+  // a checkpoint carries it (a restart without it would stop damping)
+  Config c;
+  c.gravity = {0, 0, 0};
+  c.time_step = 1e-5;
+  c.background_damping = 1e-3, c.background_rotational_damping = 2e-3;
+  Particles p;
+  p.add({0, 0, 0}, kA, kRho, Kind::mobile, {0.1, 0, 0});
+  const auto path = (std::filesystem::temp_directory_path() / "mesocontact_background.bin").string();
+  Simulation(c, p).save(path);
+  const Simulation back = Simulation::load(path);
+  BOOST_TEST(back.config().background_damping == c.background_damping);
+  BOOST_TEST(back.config().background_rotational_damping == c.background_rotational_damping);
+  std::filesystem::remove(path);
+  Config bad = c;
+  bad.background_damping = -1.0;
+  BOOST_CHECK_THROW(Simulation(bad, p), std::invalid_argument);
+}

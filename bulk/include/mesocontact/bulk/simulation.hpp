@@ -115,6 +115,13 @@ struct Config {
   // The fastest impact expected [m/s]: a Hertz contact is the shorter the faster the impact, so
   // the time-step check of a Hertz law needs it (the piecewise-linear laws do not).
   double max_impact_speed = 0;
+  // Background friction (Luding 2008, eq. 22-23), on each mobile particle's absolute motion:
+  // f_i -= gamma_b v_i and q_i -= gamma_br a_i^2 w_i (the length of eq. 23 taken as the particle's
+  // radius a_i: an uncertain reading, stated). It damps the slow collective modes of a
+  // quasi-static test; it is not objective (a rigid motion is damped too) and does not conserve
+  // momentum. 0 (the default): off.
+  double background_damping = 0;             // gamma_b [kg/s]
+  double background_rotational_damping = 0;  // gamma_br [kg/s]
 };
 
 // One contact of a snapshot (both particles, force on the first, branch vector from

@@ -346,20 +346,72 @@ and mass.)doc")
   m.def("check", &check, "setup"_a,
         "Refuse (ValueError naming the field and the rule) a set-up that run() would refuse; fills it, steps nothing.");
 
+  py::class_<PlanarWall>(m, "PlanarWall", R"doc(
+A flat wall of a run: the plane through `point` [m] with the unit `normal` towards the particles.
+PlanarWall(name="wall", point=(0, 0, 0), normal=(0, 0, 1), motion="fixed", velocity=(0, 0, 0),
+target_force=0, response_time=0): motion "fixed", "velocity" (it moves at `velocity` [m/s]; change
+it between steps with Simulation.set_plane for a path) or "servo" (along its normal, to hold
+`target_force` [N], the force the particles press on it with; response_time tau [s], 0: 20 contact
+times; the control law u = (F* - F)/(k N tau): bulk/README.md, "Walls"). Its contacts take the
+run's contact model, the wall a body of infinite radius and mass.)doc")
+      .def(py::init([](const std::string& name, std::array<double, 3> point, std::array<double, 3> normal,
+                       const std::string& motion, std::array<double, 3> velocity, double target_force,
+                       double response_time) {
+             PlanarWall w;
+             w.name = name, w.point = {point[0], point[1], point[2]}, w.normal = {normal[0], normal[1], normal[2]};
+             w.motion = wall_motion_from_name(motion), w.velocity = {velocity[0], velocity[1], velocity[2]};
+             w.target_force = target_force, w.response_time = response_time;
+             return w;
+           }),
+           "name"_a = "wall", "point"_a = std::array<double, 3>{0, 0, 0}, "normal"_a = std::array<double, 3>{0, 0, 1},
+           "motion"_a = "fixed", "velocity"_a = std::array<double, 3>{0, 0, 0}, "target_force"_a = 0.0,
+           "response_time"_a = 0.0)
+      .def_readonly("name", &PlanarWall::name)
+      .def_property_readonly("point", [](const PlanarWall& w) { return std::array<double, 3>{w.point.x, w.point.y, w.point.z}; })
+      .def_property_readonly("normal", [](const PlanarWall& w) { return std::array<double, 3>{w.normal.x, w.normal.y, w.normal.z}; })
+      .def_property_readonly("motion", [](const PlanarWall& w) { return name(w.motion); })
+      .def_property_readonly("velocity",
+                             [](const PlanarWall& w) { return std::array<double, 3>{w.velocity.x, w.velocity.y, w.velocity.z}; })
+      .def_readonly("target_force", &PlanarWall::target_force)
+      .def_readonly("response_time", &PlanarWall::response_time)
+      .def("__repr__", [](const PlanarWall& w) {
+        auto v = [](const Vec3& x) { return "(" + num(x.x) + ", " + num(x.y) + ", " + num(x.z) + ")"; };
+        return "PlanarWall(name='" + w.name + "', point=" + v(w.point) + ", normal=" + v(w.normal) + ", motion='" +
+               name(w.motion) + "', velocity=" + v(w.velocity) + ", target_force=" + num(w.target_force) +
+               ", response_time=" + num(w.response_time) + ")";
+      });
+
+  py::class_<WallState>(m, "WallState", "A wall after the last step: name, point and velocity [m, m/s] (a plane's), the "
+                                        "force [N] and torque [N m] the particles exert on it (about its point), its "
+                                        "normal_force [N] (> 0: pressed) and how many particles touch it.")
+      .def_readonly("name", &WallState::name)
+      .def_property_readonly("point", [](const WallState& w) { return std::array<double, 3>{w.point.x, w.point.y, w.point.z}; })
+      .def_property_readonly("velocity",
+                             [](const WallState& w) { return std::array<double, 3>{w.velocity.x, w.velocity.y, w.velocity.z}; })
+      .def_property_readonly("force", [](const WallState& w) { return std::array<double, 3>{w.force.x, w.force.y, w.force.z}; })
+      .def_property_readonly("torque", [](const WallState& w) { return std::array<double, 3>{w.torque.x, w.torque.y, w.torque.z}; })
+      .def_readonly("normal_force", &WallState::normal_force)
+      .def_readonly("contacts", &WallState::contacts)
+      .def("__repr__", [](const WallState& w) {
+        return "WallState(name='" + w.name + "', normal_force=" + num(w.normal_force) + ", contacts=" +
+               std::to_string(w.contacts) + ")";
+      });
+
   py::class_<Simulation>(m, "Simulation", R"doc(
 A bulk DEM run. Simulation(law, geometry, dt, positions, radii, density=2000, velocities=None,
 spins=None, kinds=None, gravity=(0, 0, -9.81), skin=0, threads=0, max_impact_speed=0,
-background_damping=0, background_rotational_damping=0). Arrays are numpy copies in the engine's
+background_damping=0, background_rotational_damping=0, planes=[]). Arrays are numpy copies in the engine's
 (spatially sorted) order; `ids` maps them to the input order. max_impact_speed [m/s]: the fastest
 impact expected, which a Hertz law's time-step check needs. background_damping gamma_b and
 background_rotational_damping gamma_br [kg/s]: Luding's (2008, eq. 22-23) background friction on
-each mobile particle, f -= gamma_b v, q -= gamma_br a^2 w (not objective; off by default).)doc")
+each mobile particle, f -= gamma_b v, q -= gamma_br a^2 w (not objective; off by default).
+planes: PlanarWall objects, walls after the geometry's own (fixed, moving or servo-controlled).)doc")
       .def(py::init([](const ContactLaw& law, const Geometry& g, double dt,
                        const py::array_t<double, py::array::c_style | py::array::forcecast>& positions,
                        const py::array_t<double, py::array::c_style | py::array::forcecast>& radii, py::object density,
                        py::object velocities, py::object spins, py::object kinds, std::array<double, 3> gravity, double skin,
                        int threads, double max_impact_speed, double background_damping,
-                       double background_rotational_damping) {
+                       double background_rotational_damping, const std::vector<PlanarWall>& planes) {
              if (radii.ndim() != 1) throw std::invalid_argument("radii must be a 1-d array");
              const std::size_t n = static_cast<std::size_t>(radii.shape(0));
              const auto x = to_vectors(positions, "positions", n);
@@ -387,6 +439,7 @@ each mobile particle, f -= gamma_b v, q -= gamma_br a^2 w (not objective; off by
              Config c;
              c.max_impact_speed = max_impact_speed;
              c.background_damping = background_damping, c.background_rotational_damping = background_rotational_damping;
+             c.planes = planes;
              c.law = law, c.geometry = g, c.time_step = dt, c.gravity = {gravity[0], gravity[1], gravity[2]}, c.skin = skin,
              c.threads = threads;
              return Simulation(c, p);
@@ -394,7 +447,14 @@ each mobile particle, f -= gamma_b v, q -= gamma_br a^2 w (not objective; off by
            "law"_a, "geometry"_a, "dt"_a, "positions"_a, "radii"_a, "density"_a = py::none(), "velocities"_a = py::none(),
            "spins"_a = py::none(), "kinds"_a = py::none(), "gravity"_a = std::array<double, 3>{0, 0, -9.81}, "skin"_a = 0.0,
            "threads"_a = 0, "max_impact_speed"_a = 0.0, "background_damping"_a = 0.0,
-           "background_rotational_damping"_a = 0.0)
+           "background_rotational_damping"_a = 0.0, "planes"_a = std::vector<PlanarWall>{})
+      .def_property_readonly("wall_names", &Simulation::wall_names,
+                             "every wall in slot order (a contact with wall slot w has second = -1 - w)")
+      .def("walls", &Simulation::walls, "each wall's WallState after the last step, in slot order")
+      .def("set_plane", &Simulation::set_plane, "index"_a, "plane"_a,
+           "re-set plane `index` (its motion, velocity, target, position) before the next step")
+      .def_property_readonly("planes", [](const Simulation& s) { return s.config().planes; },
+                             "the planar walls as they are now (positions and velocities after the last step)")
       .def_static("from_preset", [](const RingShear& s, int threads) {
              return Simulation(simulation_config(s, threads), fill(s));
            }, "setup"_a, "threads"_a = 0, "The preset's filling (not yet settled), rotating at the preset's Omega.")

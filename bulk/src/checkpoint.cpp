@@ -210,6 +210,18 @@ void write_config(CheckpointWriter& w, const Config& c) {
   w.key("skin", c.skin);
   w.key("threads", static_cast<double>(c.threads));
   w.key("max_impact_speed", c.max_impact_speed);
+  // the planar walls: their set-up and (as they move) their current point and velocity
+  w.key("planes", static_cast<double>(c.planes.size()));
+  for (std::size_t k = 0; k < c.planes.size(); ++k) {
+    const PlanarWall& pl = c.planes[k];
+    const std::string at = "plane." + std::to_string(k) + ".";
+    w.key(at + "name", pl.name);
+    w.key(at + "motion", name(pl.motion));
+    for (auto [what, v] : {std::pair{"point", pl.point}, {"normal", pl.normal}, {"velocity", pl.velocity}})
+      w.key(at + what + ".x", v.x), w.key(at + what + ".y", v.y), w.key(at + what + ".z", v.z);
+    w.key(at + "target_force", pl.target_force);
+    w.key(at + "response_time", pl.response_time);
+  }
   w.key("background_damping", c.background_damping);
   w.key("background_rotational_damping", c.background_rotational_damping);
 }
@@ -282,6 +294,21 @@ Config read_config(const CheckpointReader& r) {
   c.max_impact_speed = r.number("max_impact_speed");
   // written since the background friction existed (earlier files: off)
   c.background_damping = r.has("background_damping") ? r.number("background_damping") : 0.0;
+  const long planes = r.has("planes") ? r.integer("planes") : 0;  // earlier files: none
+  if (planes < 0 || planes > 1000) throw std::invalid_argument("bulk: checkpoint: planes = " + std::to_string(planes));
+  for (long k = 0; k < planes; ++k) {
+    PlanarWall pl;
+    const std::string at = "plane." + std::to_string(k) + ".";
+    auto vec = [&](const std::string& what) {
+      return Vec3{r.number(at + what + ".x"), r.number(at + what + ".y"), r.number(at + what + ".z")};
+    };
+    pl.name = r.text(at + "name");
+    pl.motion = wall_motion_from_name(r.text(at + "motion"));
+    pl.point = vec("point"), pl.normal = vec("normal"), pl.velocity = vec("velocity");
+    pl.target_force = r.number(at + "target_force");
+    pl.response_time = r.number(at + "response_time");
+    c.planes.push_back(pl);
+  }
   c.background_rotational_damping = r.has("background_rotational_damping") ? r.number("background_rotational_damping") : 0.0;
   return c;
 }

@@ -32,6 +32,25 @@ using contact::SpringDashpotModel;
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("bulk: " + what); }
 
+// A planar wall's rules (simulation.hpp, PlanarWall), naming the wall and the value.
+void validate_plane(const std::vector<PlanarWall>& planes, std::size_t k) {
+  auto finite_vec = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  const PlanarWall& w = planes[k];
+  const std::string who = "plane " + std::to_string(k) + " (\"" + w.name + "\")";
+  if (w.name.empty() || w.name.find_first_of(" \t\n=,") != std::string::npos)
+    bad(who + ": a wall's name must be a non-empty word (no spaces, '=' or ',')");
+  for (std::size_t j = 0; j < k; ++j)
+    if (planes[j].name == w.name) bad(who + ": the name is taken by plane " + std::to_string(j));
+  if (!finite_vec(w.point) || !finite_vec(w.velocity)) bad(who + ": point and velocity must be finite");
+  const double len = norm(w.normal);
+  if (!(std::fabs(len - 1.0) < 1e-9))
+    bad(who + ": the normal must be a unit vector, got length " + std::to_string(len));
+  if (!std::isfinite(w.target_force)) bad(who + ": target_force must be finite [N]");
+  if (!(w.response_time >= 0.0 && std::isfinite(w.response_time)))
+    bad(who + ": response_time must be finite and >= 0 [s] (0: 20 contact times)");
+  if (static_cast<unsigned>(w.motion) > 2) bad(who + ": unknown motion");
+}
+
 void validate(const Config& c, const Particles& p) {
   auto finite_vec = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
   const std::size_t n = p.size();
@@ -78,6 +97,8 @@ void validate(const Config& c, const Particles& p) {
   });
   const Geometry& g = c.geometry;
   if (g.kind == Geometry::Kind::ring && !std::isfinite(g.rotation_rate)) bad("rotation_rate must be finite");
+  if (c.planes.size() > 1000) bad("at most 1000 planar walls, got " + std::to_string(c.planes.size()));
+  for (std::size_t k = 0; k < c.planes.size(); ++k) validate_plane(c.planes, k);
 }
 
 // The rolling and torsion parts' models, and whether either acts (otherwise the engine takes
@@ -244,6 +265,32 @@ Energies Simulation::energies() const { return impl_->engine->energies(); }
 std::size_t Simulation::neighbour_rebuilds() const { return impl_->engine->rebuilds(); }
 std::size_t Simulation::pair_count() const { return impl_->engine->pair_count(); }
 double Simulation::shortest_contact_time() const { return impl_->engine->shortest_contact_time(); }
+std::vector<std::string> Simulation::wall_names() const { return impl_->engine->wall_names(); }
+std::vector<WallState> Simulation::walls() const { return impl_->engine->walls(); }
+void Simulation::set_plane(std::size_t k, const PlanarWall& plane) {
+  auto& e = *impl_->engine;
+  if (k >= e.config.planes.size())
+    throw std::invalid_argument("bulk: set_plane: plane " + std::to_string(k) + " of " +
+                                std::to_string(e.config.planes.size()));
+  std::vector<PlanarWall> planes = e.config.planes;
+  planes[k] = plane;
+  validate_plane(planes, k);
+  e.set_plane(k, plane);
+}
+
+std::string name(PlanarWall::Motion m) {
+  switch (m) {
+    case PlanarWall::Motion::fixed: return "fixed";
+    case PlanarWall::Motion::velocity: return "velocity";
+    case PlanarWall::Motion::servo: return "servo";
+  }
+  return "?";
+}
+PlanarWall::Motion wall_motion_from_name(const std::string& n) {
+  for (auto m : {PlanarWall::Motion::fixed, PlanarWall::Motion::velocity, PlanarWall::Motion::servo})
+    if (n == name(m)) return m;
+  throw std::invalid_argument("bulk: a wall's motion is fixed, velocity or servo, got \"" + n + "\"");
+}
 
 Vec3 Simulation::momentum() const { return impl_->engine->momentum(); }
 Vec3 Simulation::angular_momentum() const { return impl_->engine->angular_momentum(); }

@@ -52,6 +52,9 @@ struct Engine {
   virtual void set_speed_limit(double limit) = 0;  // of the mobile particles [m/s]; 0: none
   [[nodiscard]] virtual double speed_limit() const = 0;
   virtual void refresh() = 0;  // after external changes of the kinematics
+  virtual std::vector<std::string> wall_names() const = 0;
+  virtual std::vector<WallState> walls() const = 0;
+  virtual void set_plane(std::size_t k, const PlanarWall& plane) = 0;
 };
 
 template <class Model, class Friction, class Resist>
@@ -64,7 +67,6 @@ class System final : public Engine {
     Image image;
     History h;
   };
-  static constexpr int kWalls = 3;  // floor, inner cylinder, outer cylinder (ring); floor (box)
 
   // fresh = false: the state comes from a checkpoint next (load), nothing is wrapped or built.
   System(const Config& c, const Particles& particles, const Model& model, const Friction& friction, const Resist& resist,
@@ -77,6 +79,13 @@ class System final : public Engine {
       for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
     }
     wall_bodies_ = Wall::of(c.geometry);
+    geometry_walls_ = static_cast<int>(wall_bodies_.size());
+    for (const PlanarWall& w : c.planes) wall_bodies_.push_back(Wall::plane(w));
+    // per-particle wall slots: at least the three of the ring (so that every earlier checkpoint
+    // reads), one per wall beyond
+    slots_ = std::max(3, wall_count());
+    radial_walls_ = false;
+    for (const Wall& w : wall_bodies_) radial_walls_ = radial_walls_ || w.needs_radial();
     const std::size_t n = p.size();
     mass_.resize(n), inv_mass_.resize(n), inv_inertia_.resize(n);
     double amax = 0, asum = 0;
@@ -96,9 +105,9 @@ class System final : public Engine {
     check_domain();
     force_.assign(n, {});
     torque_.assign(n, {});
-    walls_.assign(n * kWalls, History{model_.far_apart(), Friction::History::fresh()});
-    wall_force_.assign(n * kWalls, {});
-    wall_normal_.assign(n * kWalls, 0.0);
+    walls_.assign(n * slots_, History{model_.far_apart(), Friction::History::fresh()});
+    wall_force_.assign(n * slots_, {});
+    wall_normal_.assign(n * slots_, 0.0);
     if (!fresh) return;
     wrap_all();
     rebuild();
@@ -143,7 +152,9 @@ class System final : public Engine {
         wrap_all();
         rebuild();
       }
+      if (!config.planes.empty()) advance_planes(dt);  // to where they are at t + dt, as the particles
       compute_forces(true);  // with the second half-kick
+      if (!config.planes.empty()) servo_planes();  // their velocities for the next step
       time += dt;
       ++steps;
     }
@@ -185,6 +196,95 @@ class System final : public Engine {
     }
   }
 
+  // ---- walls ----
+ public:
+  std::vector<std::string> wall_names() const override {
+    static const char* const kinds[] = {"floor", "inner_cylinder", "outer_cylinder"};
+    std::vector<std::string> out;
+    for (int w = 0; w < wall_count(); ++w)
+      out.push_back(w < geometry_walls_ ? kinds[static_cast<int>(wall_bodies_[static_cast<std::size_t>(w)].kind())]
+                                        : config.planes[static_cast<std::size_t>(w - geometry_walls_)].name);
+    return out;
+  }
+  std::vector<WallState> walls() const override {
+    const auto names = wall_names();
+    std::vector<WallState> out(names.size());
+    for (int w = 0; w < wall_count(); ++w) {
+      WallState& s = out[static_cast<std::size_t>(w)];
+      s.name = names[static_cast<std::size_t>(w)];
+      const bool plane = w >= geometry_walls_;
+      if (plane) {
+        const PlanarWall& pl = config.planes[static_cast<std::size_t>(w - geometry_walls_)];
+        s.point = pl.point, s.velocity = pl.velocity;
+      }
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const std::size_t slot = i * static_cast<std::size_t>(slots_) + static_cast<std::size_t>(w);
+        if (wall_normal_[slot] == 0.0 && wall_force_[slot].x == 0.0 && wall_force_[slot].y == 0.0 &&
+            wall_force_[slot].z == 0.0)
+          continue;
+        Vec3 nrm;
+        const double d = wall_overlap(i, w, Radial::of(p.position[i]), nrm);
+        const Vec3 xc = p.position[i] + (p.radius[i] - 0.5 * d) * nrm;  // the contact point
+        const Vec3 f = -1.0 * wall_force_[slot];  // on the wall
+        s.force += f;
+        s.torque += cross(xc - s.point, f);
+        s.normal_force += wall_normal_[slot];
+        ++s.contacts;
+      }
+    }
+    return out;
+  }
+  void set_plane(std::size_t k, const PlanarWall& plane) override {
+    config.planes.at(k) = plane;
+    wall_bodies_[static_cast<std::size_t>(geometry_walls_) + k].move_to(plane);
+  }
+
+ private:
+  // Each moving plane advances by its velocity over the step (before the step's forces).
+  void advance_planes(double dt) {
+    for (std::size_t k = 0; k < config.planes.size(); ++k) {
+      PlanarWall& pl = config.planes[k];
+      if (pl.motion == PlanarWall::Motion::fixed) continue;
+      pl.point += dt * pl.velocity;
+      wall_bodies_[static_cast<std::size_t>(geometry_walls_) + k].move_to(pl);
+    }
+  }
+  // Each servo plane's velocity from the force the particles exert now (the control law of
+  // PlanarWall, simulation.hpp).
+  void servo_planes() {
+    for (std::size_t k = 0; k < config.planes.size(); ++k) {
+      PlanarWall& pl = config.planes[k];
+      if (pl.motion != PlanarWall::Motion::servo) continue;
+      const std::size_t w = static_cast<std::size_t>(geometry_walls_) + k;
+      double f = 0.0;
+      int touching = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double fn = wall_normal_[i * static_cast<std::size_t>(slots_) + w];
+        f += fn, touching += fn != 0.0;
+      }
+      if (!(servo_k_ > 0.0)) servo_k_ = servo_stiffness(), contact_time_ = shortest_contact_time();
+      const double tau = pl.response_time > 0.0 ? pl.response_time : 20.0 * contact_time_;
+      // at most the smallest radius per response time; touching nothing, it approaches at that speed
+      const double u_max = smallest_radius_ / tau;
+      double u = touching > 0 ? (pl.target_force - f) / (servo_k_ * touching * tau)
+                              : (pl.target_force > 0.0 ? u_max : pl.target_force < 0.0 ? -u_max : 0.0);
+      u = std::clamp(u, -u_max, u_max);
+      pl.velocity = u * pl.normal;
+      wall_bodies_[w].move_to(pl);
+    }
+  }
+  // k of the servo's gain: the stiffest contact stiffness, m_r,min (pi/t_c)^2 (what the time
+  // step is checked against).
+  [[nodiscard]] double servo_stiffness() {
+    double mmin = INFINITY;
+    smallest_radius_ = INFINITY;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == Kind::mobile) mmin = std::min(mmin, mass_[i]), smallest_radius_ = std::min(smallest_radius_, p.radius[i]);
+    const double tc = shortest_contact_time();
+    return 0.5 * mmin * std::pow(std::numbers::pi / tc, 2);
+  }
+
+ public:
   // ---- observables ----
   std::vector<ContactRecord> contacts() const override {
     std::vector<ContactRecord> out;
@@ -197,7 +297,7 @@ class System final : public Engine {
     }
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int w = 0; w < wall_count(); ++w) {
-        const std::size_t slot = i * kWalls + static_cast<std::size_t>(w);
+        const std::size_t slot = i * slots_ + static_cast<std::size_t>(w);
         if (walls_[slot].normal.phase == Model::Phase::apart) continue;
         Vec3 nrm;
         const double d = wall_overlap(i, w, Radial::of(p.position[i]), nrm);
@@ -239,7 +339,7 @@ class System final : public Engine {
     }
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int w = 0; w < wall_count(); ++w) {
-        const History& h = walls_[i * kWalls + static_cast<std::size_t>(w)];
+        const History& h = walls_[i * slots_ + static_cast<std::size_t>(w)];
         if (h.normal.phase == Model::Phase::apart) continue;
         Vec3 nrm;
         const double d = wall_overlap(i, w, Radial::of(p.position[i]), nrm);
@@ -311,22 +411,22 @@ class System final : public Engine {
       if (pi[k] >= n || pj[k] >= n) throw std::runtime_error("bulk: checkpoint corrupt (pair " + std::to_string(k) + " index)");
       pairs_[k] = {pi[k], pj[k], Image{ia[k], ib[k]}, History{Model::restore_history(ph.data() + k * nf), ps[k]}};
     }
-    const auto wh = r.doubles("wall.history", n * kWalls * nf);
-    const auto ws = r.vectors("wall.spring", n * kWalls);
-    walls_.resize(n * kWalls);
+    const auto wh = r.doubles("wall.history", n * slots_ * nf);
+    const auto ws = r.vectors("wall.spring", n * slots_);
+    walls_.resize(n * slots_);
     for (std::size_t k = 0; k < walls_.size(); ++k) walls_[k] = {Model::restore_history(wh.data() + k * nf), ws[k]};
     if constexpr (Resist::enabled) {
       if (!r.has_section("pair.rolling"))
         throw std::runtime_error("bulk: checkpoint: the law has rolling or torsion resistance, the checkpoint holds no "
                                  "rolling and torsion springs (pair.rolling)");
-      const auto pr = r.vectors("pair.rolling", np), wr = r.vectors("wall.rolling", n * kWalls);
-      const auto po = r.doubles("pair.torsion", np), wo = r.doubles("wall.torsion", n * kWalls);
+      const auto pr = r.vectors("pair.rolling", np), wr = r.vectors("wall.rolling", n * slots_);
+      const auto po = r.doubles("pair.torsion", np), wo = r.doubles("wall.torsion", n * slots_);
       for (std::size_t k = 0; k < np; ++k) pairs_[k].h.resist = {pr[k], po[k]};
       for (std::size_t k = 0; k < walls_.size(); ++k) walls_[k].resist = {wr[k], wo[k]};
     }
     force_ = r.vectors("force", n), torque_ = r.vectors("torque", n);
     pair_force_ = r.vectors("pair.force", np), pair_normal_ = r.doubles("pair.normal_force", np);
-    wall_force_ = r.vectors("wall.force", n * kWalls), wall_normal_ = r.doubles("wall.normal_force", n * kWalls);
+    wall_force_ = r.vectors("wall.force", n * slots_), wall_normal_ = r.doubles("wall.normal_force", n * slots_);
     spans_pairs_ = static_cast<std::size_t>(-1);
   }
 
@@ -410,8 +510,8 @@ class System final : public Engine {
       p.spin[i] = domain_.rotate(m, p.spin[i]);
       force_[i] = domain_.rotate(m, force_[i]);
       torque_[i] = domain_.rotate(m, torque_[i]);
-      for (int w = 0; w < kWalls; ++w) {
-        History& h = walls_[i * kWalls + static_cast<std::size_t>(w)];
+      for (int w = 0; w < slots_; ++w) {
+        History& h = walls_[i * slots_ + static_cast<std::size_t>(w)];
         h = h.in_frame(domain_, m);
       }
     }
@@ -446,8 +546,8 @@ class System final : public Engine {
       auto old_f = wall_force_;
       auto old_n = wall_normal_;
       for (std::size_t k = 0; k < n; ++k)
-        for (int w = 0; w < kWalls; ++w) {
-          const std::size_t a = k * kWalls + static_cast<std::size_t>(w), b = order[k] * kWalls + static_cast<std::size_t>(w);
+        for (int w = 0; w < slots_; ++w) {
+          const std::size_t a = k * slots_ + static_cast<std::size_t>(w), b = order[k] * slots_ + static_cast<std::size_t>(w);
           walls_[a] = old[b], wall_force_[a] = old_f[b], wall_normal_[a] = old_n[b];
         }
     }
@@ -616,10 +716,10 @@ class System final : public Engine {
           f += acc.force[i - acc.lo];
           t += acc.torque[i - acc.lo];
         }
-      const Radial rad = nw > 1 && p.kind[i] == Kind::mobile ? Radial::of(p.position[i]) : Radial{};
+      const Radial rad = radial_walls_ && p.kind[i] == Kind::mobile ? Radial::of(p.position[i]) : Radial{};
       if (p.kind[i] == Kind::mobile)
         for (int w = 0; w < nw; ++w) {
-          const std::size_t slot = i * kWalls + static_cast<std::size_t>(w);
+          const std::size_t slot = i * slots_ + static_cast<std::size_t>(w);
           History& h = walls_[slot];
           Vec3 nrm;
           const double d = wall_overlap(i, w, rad, nrm);
@@ -632,8 +732,9 @@ class System final : public Engine {
           const double a = p.radius[i];
           // the wall as a body: contact point velocity, no spin, infinite radius
           const Vec3 xc = p.position[i] + (a - 0.5 * d) * nrm;
-          const bool moving = wall_bodies_[static_cast<std::size_t>(w)].moves_at(std::hypot(xc.x, xc.y));
-          const Vec3 vw = moving ? Vec3{-omega * xc.y, omega * xc.x, 0.0} : Vec3{};
+          const Wall& body = wall_bodies_[static_cast<std::size_t>(w)];
+          const bool moving = !body.is_plane() && body.moves_at(std::hypot(xc.x, xc.y));
+          const Vec3 vw = body.is_plane() ? body.velocity() : moving ? Vec3{-omega * xc.y, omega * xc.x, 0.0} : Vec3{};
           const Vec3 ww = moving ? Vec3{0.0, 0.0, omega} : Vec3{};  // its spin: for rolling and torsion only
           const Vec3 rel = (a - d) * nrm;  // to the mirror point: dist = a - d, so a + 0 - dist = d
           Vec3 fw, ti, tj;
@@ -667,7 +768,12 @@ class System final : public Engine {
   }
 
   Model model_;
-  std::vector<Wall> wall_bodies_;  // walls.hpp, in slot order
+  std::vector<Wall> wall_bodies_;  // walls.hpp, in slot order: the geometry's, then the planes
+  int geometry_walls_ = 0;         // how many of them are the geometry's
+  int slots_ = 3;                  // wall slots per particle (max(3, walls))
+  bool radial_walls_ = false;      // a cylinder among them
+  double servo_k_ = 0.0, contact_time_ = 0.0;  // the servo's k and t_c, once (masses and law are fixed)
+  double smallest_radius_ = 0.0;                // of the mobile particles (the servo's speed limit)
   Domain domain_;
   Friction friction_;  // the tangential part's model (contact/tangential.hpp)
   bool friction_on_;

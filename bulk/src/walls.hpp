@@ -1,8 +1,11 @@
 #pragma once
-// The smooth walls behind the glued particles (bulk/README.md): the flat floor z = 0 of the
-// box and the ring (in the ring it rotates at Omega beyond the split radius R_s) and the two
-// cylinders of the ring, r = R_i at rest and r = R_o rotating. A wall is a body of infinite
-// radius and mass: its contacts take the normal law for r12 = 2 a and m_r = m.
+// The walls of a run (bulk/README.md, "Walls"): the geometry's smooth walls behind the glued
+// particles (the flat floor z = 0 of the box and the ring, which in the ring rotates at Omega
+// beyond the split radius R_s, and the two cylinders of the ring, r = R_i at rest and r = R_o
+// rotating), then the run's planar walls (Config::planes: fixed, moving or servo-controlled).
+// A wall is a body of infinite radius and mass: its contacts take the normal law for r12 = 2 a
+// and m_r = m. Each offers a sphere its overlap, the normal towards it and the velocity of its
+// surface there.
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -23,7 +26,7 @@ struct Radial {
 
 class Wall {
  public:
-  enum class Kind : std::uint8_t { floor, inner_cylinder, outer_cylinder };
+  enum class Kind : std::uint8_t { floor, inner_cylinder, outer_cylinder, plane };
 
   // The walls of a geometry, in the order of the engine's per-particle wall slots (floor,
   // inner, outer); none for an open domain or walls = false.
@@ -35,6 +38,13 @@ class Wall {
     if (ring) w.push_back({Kind::inner_cylinder, g.inner_radius, INFINITY}), w.push_back({Kind::outer_cylinder, g.outer_radius, 0.0});
     return w;
   }
+  // A planar wall (its point and velocity follow the plane: move_to).
+  static Wall plane(const PlanarWall& p) {
+    Wall w{Kind::plane, 0.0, INFINITY};
+    w.move_to(p);
+    return w;
+  }
+  void move_to(const PlanarWall& p) { point_ = p.point, normal_ = p.normal, velocity_ = p.velocity; }
 
   // The overlap of a sphere (centre x, radius a; rad its radial position) with the wall [m],
   // and n, the unit normal from the sphere's centre towards the wall.
@@ -43,6 +53,7 @@ class Wall {
       case Kind::floor: n = {0, 0, -1}; return a - x.z;
       case Kind::inner_cylinder: n = -1.0 * rad.er; return a - (rad.r - radius_);
       case Kind::outer_cylinder: n = rad.er; return a - (radius_ - rad.r);
+      case Kind::plane: n = -1.0 * normal_; return a - dot(x - point_, normal_);
     }
     return -INFINITY;
   }
@@ -50,13 +61,17 @@ class Wall {
   // from the axis touches it: the floor beyond R_s, the outer cylinder everywhere.
   [[nodiscard]] bool moves_at(double r) const { return r > moves_beyond_; }
   [[nodiscard]] Kind kind() const { return kind_; }
-  [[nodiscard]] bool needs_radial() const { return kind_ != Kind::floor; }
+  [[nodiscard]] bool needs_radial() const { return kind_ == Kind::inner_cylinder || kind_ == Kind::outer_cylinder; }
+  [[nodiscard]] bool is_plane() const { return kind_ == Kind::plane; }
+  [[nodiscard]] const Vec3& velocity() const { return velocity_; }  // a plane's (translation)
+  [[nodiscard]] const Vec3& point() const { return point_; }
 
  private:
   Wall(Kind k, double radius, double moves_beyond) : kind_(k), radius_(radius), moves_beyond_(moves_beyond) {}
   Kind kind_;
   double radius_;        // cylinders [m]
   double moves_beyond_;  // the surface moves where r > this [m] (inf: never)
+  Vec3 point_{}, normal_{0, 0, 1}, velocity_{};  // a plane's
 };
 
 }  // namespace mesocontact::bulk::detail

@@ -411,3 +411,36 @@ def test_checkpoints_name_the_tangential_part_and_still_read_the_flat_keys(tmp_p
     _rewrite_header(old, lambda t: t.replace("law.kt", "law.tangential = sticky\nlaw.kt", 1))
     with pytest.raises((ValueError, RuntimeError), match=re.escape('tangential part "sticky" is not one of coulomb, mindlin')):
         bulk.Simulation.load(old)
+
+
+def test_planar_walls_from_python_servo_and_state(tmp_path):
+    # a servo lid over a small pile: from Python the walls are objects with names, a state and a
+    # checkpoint, and the lid holds its force (the C++ suite checks the force balance)
+    a, box = 1e-3, 0.012
+    g = (np.arange(4) + 0.5) * box / 4  # a 4 x 4 x 3 lattice, 3 mm apart
+    x = np.array([(i, j, a + 2.5 * a * k) for k in range(3) for j in g for i in g]) + [0, 0, 0]
+    x[:, 0] += 1e-4 * np.arange(len(x)) % 3  # not a perfect lattice
+    n = len(x)
+    law = mc.Contact(mc.LinearSpringDashpot(k=1000.0, gamma=0.02), mc.Coulomb(kt=285.0, gamma_t=0.005, mu=0.5))
+    weight = n * 4 / 3 * np.pi * a**3 * 2000 * 9.81
+    lid = bulk.PlanarWall(name="lid", point=(0, 0, 0.035), normal=(0, 0, -1), motion="servo", target_force=3 * weight)
+    assert "motion='servo'" in repr(lid)
+    sim = bulk.Simulation(law, bulk.Geometry("box", length_x=box, length_y=box), 2e-6, x, np.full(n, a), planes=[lid])
+    assert sim.wall_names == ["floor", "lid"]
+    sim.step(int(1.5 / 2e-6))
+    lids = []
+    for _ in range(50):
+        sim.step(100)
+        lids.append(sim.walls()[1].normal_force)
+    assert np.mean(lids) == pytest.approx(3 * weight, rel=1e-2)
+    assert sim.planes[0].point[2] < 0.02 and sim.walls()[1].contacts > 0
+    sim.save(str(tmp_path / "c.bin"))
+    keys, _ = bulk.read_checkpoint(str(tmp_path / "c.bin"))
+    assert keys["plane.0.name"] == "lid" and keys["plane.0.motion"] == "servo"
+    again = bulk.Simulation.load(str(tmp_path / "c.bin"))
+    assert again.planes[0].point == sim.planes[0].point
+    with pytest.raises(ValueError, match="unit vector"):
+        bulk.Simulation(law, bulk.Geometry("box", length_x=box, length_y=box), 2e-6, x, np.full(n, a),
+                        planes=[bulk.PlanarWall(normal=(0, 0, 2))])
+    with pytest.raises(ValueError, match="fixed, velocity or servo"):
+        bulk.PlanarWall(motion="wobble")

@@ -17,7 +17,8 @@ import numpy as np
 
 from . import _files
 
-from ._core.bulk import ContactLaw, Geometry, RingShear, Simulation, check, preset, preset_names, run, settle_speed_limit  # noqa: F401
+from ._core.bulk import (ContactLaw, Geometry, PlanarWall, RingShear, Simulation, WallState, check, preset,  # noqa: F401
+                         preset_names, run, settle_speed_limit)
 
 __all__ = ["ContactLaw", "Geometry", "RingShear", "Simulation", "check", "preset", "preset_names", "run", "settle_speed_limit", "read_snapshot",
            "angular_velocity_profile", "plot_profile", "plot_snapshot", "main"]
@@ -28,11 +29,15 @@ _CONTACT = np.dtype([("first", "<i8"), ("second", "<i8"), ("force", "<f8", 3), (
                      ("overlap", "<f8"), ("normal_force", "<f8")])
 
 
+MAX_WALLS = 1003  # the geometry's three and at most 1000 planes (bulk::Config::planes)
+
+
 def read_snapshot(path):
     """A snapshot written by Simulation.write_snapshot / run(): a dict with time, rotation_rate,
     particles (structured array: position, velocity, spin, radius, density, kind, id) and contacts
     (first, second, force on first, branch vector first->second, overlap, normal_force; walls as
-    second = -1 floor, -2 inner cylinder, -3 outer cylinder). Layout: bulk/README.md.
+    second = -1 - w for wall slot w: -1 floor, -2 inner cylinder, -3 outer cylinder, then the
+    planes, Simulation.wall_names). Layout: bulk/README.md.
 
     A header whose counts the file cannot hold, or (version 2) a CRC-32 that does not match, is
     refused with ValueError before anything is allocated, and so are values no run writes (a
@@ -70,7 +75,7 @@ def read_snapshot(path):
         bad = np.flatnonzero(~(np.isfinite(particles[f]) & (particles[f] > 0)))
         if bad.size:
             raise ValueError(f"{path}: particle {bad[0]} has {f} {particles[f][bad[0]]} {unit} (must be finite and > 0)")
-    bad = np.flatnonzero((contacts["first"] < 0) | (contacts["first"] >= n) | (contacts["second"] < -3)
+    bad = np.flatnonzero((contacts["first"] < 0) | (contacts["first"] >= n) | (contacts["second"] < -MAX_WALLS)
                          | (contacts["second"] >= n))
     if bad.size:
         c = contacts[bad[0]]

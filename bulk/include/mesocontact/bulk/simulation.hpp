@@ -105,9 +105,38 @@ struct Particles {
   }
 };
 
+// A flat wall, an object of the run beside its geometry's walls (bulk/README.md, "Walls"): the
+// plane through `point` with the unit `normal` pointing to the particles' side. Its contacts take
+// the run's contact model with the wall as a body of infinite radius and mass (as the floor's).
+// It stays where it is (fixed), moves at `velocity` (any direction; a driver may change it
+// between steps, set_plane: a prescribed path), or is servo-controlled along its normal to hold
+// the normal force `target_force` the particles push it with. The servo's control law: the
+// normal velocity u = (F* - F)/(k N tau), F the force the particles exert now, k the stiffest
+// contact stiffness of the law, N >= 1 the particles touching the wall, tau the response time
+// (default 20 contact times): F relaxes to F* in about tau when the packing is as stiff as the
+// wall's contacts, slower when it is softer, and each step moves the wall by (F* - F) dt/(k N
+// tau), a fraction dt/tau of the gap (stable for any packing stiffness up to about 2 tau/dt times
+// k N: no gain to tune). |u| is capped at a_min/tau (the smallest radius per response time), the
+// speed at which it approaches while it touches nothing. A servo wall starts at rest.
+struct PlanarWall {
+  enum class Motion : std::uint8_t { fixed, velocity, servo };
+  std::string name = "wall";  // in wall_names(), checkpoints and the Python time series
+  Vec3 point{};               // a point of the plane [m]; the wall's position, updated as it moves
+  Vec3 normal{0, 0, 1};       // unit normal towards the particles
+  Motion motion = Motion::fixed;
+  Vec3 velocity{};            // velocity: its velocity [m/s]; servo: its current one (u along the normal)
+  double target_force = 0;    // servo: F* [N] (> 0: the particles press on the wall)
+  double response_time = 0;   // servo: tau [s]; 0: 20 times the shortest contact time
+};
+// "fixed", "velocity", "servo" (config files, checkpoints, Python).
+std::string name(PlanarWall::Motion m);
+PlanarWall::Motion wall_motion_from_name(const std::string& name);  // std::invalid_argument otherwise
+
 struct Config {
   ContactLaw law;
   Geometry geometry;
+  // The planar walls (after the geometry's own walls in the wall slots: wall_names()).
+  std::vector<PlanarWall> planes;
   double time_step = 0;             // dt [s]; refused above t_c/10 of the shortest contact
   Vec3 gravity{0, 0, -9.81};        // [m/s^2]
   double skin = 0;                  // Verlet skin [m]; 0: 0.1 mean diameter
@@ -125,13 +154,24 @@ struct Config {
 };
 
 // One contact of a snapshot (both particles, force on the first, branch vector from
-// the first to the second centre, overlap). Walls appear with second = -1 - wall index.
+// the first to the second centre, overlap). Walls appear with second = -1 - wall slot
+// (Simulation::wall_names()).
 struct ContactRecord {
   std::int64_t first = 0, second = 0;
   Vec3 force;   // on `first` (normal + tangential) [N]
   Vec3 branch;  // x_second - x_first (through the periodic image) [m]
   double overlap = 0;  // [m]
   double normal_force = 0;  // signed, repulsive > 0 [N]
+};
+
+// A wall's state after the last step: the force and the torque (about the wall's point, or the
+// origin for the geometry's walls) the particles exert on it, and how many touch it.
+struct WallState {
+  std::string name;
+  Vec3 point, velocity;  // the plane's point and velocity (zero for the geometry's walls)
+  Vec3 force, torque;    // [N], [N m]
+  double normal_force = 0;  // along -normal for a plane: the particles press on it (> 0) [N]
+  int contacts = 0;
 };
 
 struct Energies {
@@ -174,6 +214,12 @@ class Simulation {
   [[nodiscard]] std::size_t neighbour_rebuilds() const;
   [[nodiscard]] std::size_t pair_count() const;
   [[nodiscard]] double shortest_contact_time() const;  // pi sqrt(m_r,min / k_stiffest) [s]
+  // Every wall in slot order (a contact with slot w has second = -1 - w): the geometry's
+  // ("floor", "inner_cylinder", "outer_cylinder") then the planes by their names.
+  [[nodiscard]] std::vector<std::string> wall_names() const;
+  [[nodiscard]] std::vector<WallState> walls() const;  // in slot order
+  // Re-set plane k (its motion, velocity, target, position) between steps: a driver's path.
+  void set_plane(std::size_t k, const PlanarWall& plane);
 
   // Output (formats in bulk/README.md): a binary snapshot, a VTK unstructured grid,
   // and a checkpoint from which load() continues bit-identically.

@@ -349,23 +349,25 @@ and mass.)doc")
   py::class_<PlanarWall>(m, "PlanarWall", R"doc(
 A flat wall of a run: the plane through `point` [m] with the unit `normal` towards the particles.
 PlanarWall(name="wall", point=(0, 0, 0), normal=(0, 0, 1), motion="fixed", velocity=(0, 0, 0),
-target_force=0, response_time=0): motion "fixed", "velocity" (it moves at `velocity` [m/s]; change
+target_force=0, response_time=0, law=None): motion "fixed", "velocity" (it moves at `velocity` [m/s]; change
 it between steps with Simulation.set_plane for a path) or "servo" (along its normal, to hold
 `target_force` [N], the force the particles press on it with; response_time tau [s], 0: 20 contact
 times; the control law u = (F* - F)/(k N tau): bulk/README.md, "Walls"). Its contacts take the
-run's contact model, the wall a body of infinite radius and mass.)doc")
+run's contact model, or `law` (a ContactLaw of the run's kinds with other values), the wall a body of
+infinite radius and mass.)doc")
       .def(py::init([](const std::string& name, std::array<double, 3> point, std::array<double, 3> normal,
                        const std::string& motion, std::array<double, 3> velocity, double target_force,
-                       double response_time) {
+                       double response_time, std::optional<ContactLaw> law) {
              PlanarWall w;
              w.name = name, w.point = {point[0], point[1], point[2]}, w.normal = {normal[0], normal[1], normal[2]};
              w.motion = wall_motion_from_name(motion), w.velocity = {velocity[0], velocity[1], velocity[2]};
-             w.target_force = target_force, w.response_time = response_time;
+             w.target_force = target_force, w.response_time = response_time, w.law = std::move(law);
              return w;
            }),
            "name"_a = "wall", "point"_a = std::array<double, 3>{0, 0, 0}, "normal"_a = std::array<double, 3>{0, 0, 1},
            "motion"_a = "fixed", "velocity"_a = std::array<double, 3>{0, 0, 0}, "target_force"_a = 0.0,
-           "response_time"_a = 0.0)
+           "response_time"_a = 0.0, "law"_a = py::none())
+      .def_readonly("law", &PlanarWall::law, "its contacts' model (None: the run's)")
       .def_readonly("name", &PlanarWall::name)
       .def_property_readonly("point", [](const PlanarWall& w) { return std::array<double, 3>{w.point.x, w.point.y, w.point.z}; })
       .def_property_readonly("normal", [](const PlanarWall& w) { return std::array<double, 3>{w.normal.x, w.normal.y, w.normal.z}; })
@@ -378,7 +380,7 @@ run's contact model, the wall a body of infinite radius and mass.)doc")
         auto v = [](const Vec3& x) { return "(" + num(x.x) + ", " + num(x.y) + ", " + num(x.z) + ")"; };
         return "PlanarWall(name='" + w.name + "', point=" + v(w.point) + ", normal=" + v(w.normal) + ", motion='" +
                name(w.motion) + "', velocity=" + v(w.velocity) + ", target_force=" + num(w.target_force) +
-               ", response_time=" + num(w.response_time) + ")";
+               ", response_time=" + num(w.response_time) + (w.law ? ", law=" + law_repr(*w.law) : std::string()) + ")";
       });
 
   py::class_<WallState>(m, "WallState", "A wall after the last step: name, point and velocity [m, m/s] (a plane's), the "

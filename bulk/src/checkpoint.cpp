@@ -173,19 +173,18 @@ std::vector<std::int8_t> CheckpointReader::i8(const std::string& name, std::size
 
 // ---- the configuration ----
 
-void write_config(CheckpointWriter& w, const Config& c) {
-  const contact::NormalLaw& n = c.law.normal;
-  w.key("mesocontact", mesocontact::version);
-  // the law by its registry name and its parameters by their table's names (contact/normal_law.hpp)
-  w.key("law.normal", std::string(n.name()));
+// A contact model under `prefix` ("law", or a plane's "plane.<k>.law"): the normal law by its
+// registry name and its parameters by their table's names (contact/normal_law.hpp), each part
+// the same way (<prefix>.<slot> = <name>, <prefix>.<slot>.<name>.<field>).
+void write_law(CheckpointWriter& w, const std::string& prefix, const ContactLaw& law) {
+  const contact::NormalLaw& n = law.normal;
+  w.key(prefix + ".normal", std::string(n.name()));
   for (const auto& [key, value] : n.values()) {
-    if (const double* x = std::get_if<double>(&value)) w.key("law.normal." + key, *x);
-    else w.key("law.normal." + key, std::get<std::string>(value));
+    if (const double* x = std::get_if<double>(&value)) w.key(prefix + ".normal." + key, *x);
+    else w.key(prefix + ".normal." + key, std::get<std::string>(value));
   }
-  // each part the same way (law.<slot> = <name>, law.<slot>.<name>.<field>: contact/tangential.hpp,
-  // contact/rolling_torsion.hpp)
-  c.law.for_each_part([&](const auto& part) {
-    const std::string slot = std::string("law.") + part.what;
+  law.for_each_part([&](const auto& part) {
+    const std::string slot = prefix + "." + part.what;
     w.key(slot, std::string(part.name()));
     for (const auto& [key, value] : part.values()) {
       const std::string k = slot + "." + part.name() + "." + key;
@@ -193,6 +192,11 @@ void write_config(CheckpointWriter& w, const Config& c) {
       else w.key(k, std::get<std::string>(value));
     }
   });
+}
+
+void write_config(CheckpointWriter& w, const Config& c) {
+  w.key("mesocontact", mesocontact::version);
+  write_law(w, "law", c.law);
   const Geometry& g = c.geometry;
   w.key("geometry.kind", name(g.kind));
   w.key("geometry.length_x", g.length_x);
@@ -221,35 +225,41 @@ void write_config(CheckpointWriter& w, const Config& c) {
       w.key(at + what + ".x", v.x), w.key(at + what + ".y", v.y), w.key(at + what + ".z", v.z);
     w.key(at + "target_force", pl.target_force);
     w.key(at + "response_time", pl.response_time);
+    w.key(at + "own_law", pl.law ? 1.0 : 0.0);
+    if (pl.law) write_law(w, at + "law", *pl.law);
   }
   w.key("background_damping", c.background_damping);
   w.key("background_rotational_damping", c.background_rotational_damping);
 }
 
-Config read_config(const CheckpointReader& r) {
-  Config c;
+// The contact model under `prefix` (write_law); a key the file lacks takes the law's default (or,
+// under its older name, the value an earlier build wrote); a slot the file lacks was written
+// before it existed: the tangential part then under the law's flat keys (law.kt, law.gamma_t,
+// law.mu, law.G_star_t), rolling and torsion as none.
+ContactLaw read_law(const CheckpointReader& r, const std::string& prefix) {
+  ContactLaw law;
   try {
     // The law's own parameters by name; a key the checkpoint lacks takes the law's default
     // (or, under its older name, the value an earlier build wrote).
-    const std::string name = r.text("law.normal");
+    const std::string name = r.text(prefix + ".normal");
     contact::NormalLaw::Values given;
     for (const contact::ParameterInfo& p : contact::NormalLaw::parameters_of(name)) {
-      std::string key = "law.normal." + std::string(p.field.name);
-      if (!r.has(key) && p.alias) key = "law.normal." + std::string(p.alias);
+      std::string key = prefix + ".normal." + std::string(p.field.name);
+      if (!r.has(key) && p.alias) key = prefix + ".normal." + std::string(p.alias);
       if (!r.has(key)) continue;
       if (p.option) given.emplace_back(p.field.name, r.text(key));
       else given.emplace_back(p.field.name, r.number(key));
     }
-    c.law.normal = contact::NormalLaw::build(name, given);
+    law.normal = contact::NormalLaw::build(name, given);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("bulk: checkpoint: law.normal: ") + e.what());
+    throw std::invalid_argument("bulk: checkpoint: " + prefix + ".normal: " + e.what());
   }
   // each part by name; a slot the file lacks was written before it existed: the tangential
   // part then under the law's flat keys (law.kt, law.gamma_t, law.mu, law.G_star_t), rolling and
   // torsion as none
-  c.law.for_each_part([&](auto& part) {
+  law.for_each_part([&](auto& part) {
     using P = std::decay_t<decltype(part)>;
-    const std::string slot = std::string("law.") + part.what;
+    const std::string slot = prefix + "." + part.what;
     try {
       if (r.has(slot)) {
         const std::string name = r.text(slot);
@@ -261,10 +271,14 @@ Config read_config(const CheckpointReader& r) {
           else given.emplace_back(p.field.name, r.number(key));
         }
         part = P::build(name, given);
-      } else if constexpr (std::is_same_v<P, contact::TangentialPart>) {
-        const double G = r.has("law.G_star_t") ? r.number("law.G_star_t") : 0.0;  // before Mindlin: kt only
-        if (G != 0.0) part = contact::MindlinSpring{G, r.number("law.gamma_t"), r.number("law.mu")};
-        else part = contact::CoulombSpring{r.number("law.kt"), r.number("law.gamma_t"), r.number("law.mu")};
+      } else if (prefix == "law") {
+        if constexpr (std::is_same_v<P, contact::TangentialPart>) {
+          const double G = r.has("law.G_star_t") ? r.number("law.G_star_t") : 0.0;  // before Mindlin: kt only
+          if (G != 0.0) part = contact::MindlinSpring{G, r.number("law.gamma_t"), r.number("law.mu")};
+          else part = contact::CoulombSpring{r.number("law.kt"), r.number("law.gamma_t"), r.number("law.mu")};
+        } else {
+          part = P{};
+        }
       } else {
         part = P{};
       }
@@ -272,6 +286,12 @@ Config read_config(const CheckpointReader& r) {
       throw std::invalid_argument("bulk: checkpoint: " + slot + ": " + e.what());
     }
   });
+  return law;
+}
+
+Config read_config(const CheckpointReader& r) {
+  Config c;
+  c.law = read_law(r, "law");
   Geometry& g = c.geometry;
   const std::string& kind = r.text("geometry.kind");
   try {
@@ -307,6 +327,7 @@ Config read_config(const CheckpointReader& r) {
     pl.point = vec("point"), pl.normal = vec("normal"), pl.velocity = vec("velocity");
     pl.target_force = r.number(at + "target_force");
     pl.response_time = r.number(at + "response_time");
+    if (r.integer(at + "own_law") != 0) pl.law = read_law(r, at + "law");
     c.planes.push_back(pl);
   }
   c.background_rotational_damping = r.has("background_rotational_damping") ? r.number("background_rotational_damping") : 0.0;

@@ -49,6 +49,15 @@ struct RollingTorsion {
   }
 };
 
+// The rolling and torsion parts' models of a law, and whether either acts.
+inline RollingTorsion rolling_torsion_of(const ContactLaw& l) {
+  RollingTorsion r;
+  r.rolling = std::get<contact::RollingResistance>(l.rolling.model());
+  r.torsion = std::get<contact::TorsionResistance>(l.torsion.model());
+  r.rolling_on = r.rolling.active(), r.torsion_on = r.torsion.active();
+  return r;
+}
+
 // The history of one contact: the normal law's state (scalars, the same in every periodic
 // image), the tangential part's (contact/tangential.hpp) and the rolling and torsion parts'
 // (none for NoResistance), each transforming by its part's rule: into the frame of a periodic

@@ -50,6 +50,26 @@ void validate_plane(const std::vector<PlanarWall>& planes, std::size_t k) {
     bad(who + ": response_time must be finite and >= 0 [s] (0: 20 contact times)");
   if (static_cast<unsigned>(w.motion) > 2) bad(who + ": unknown motion");
 }
+// A wall's own law: valid, and of the run's kinds (the engine's kernel is compiled for them).
+void validate_wall_law(const ContactLaw& run, const PlanarWall& w, std::size_t k) {
+  if (!w.law) return;
+  const std::string who = "plane " + std::to_string(k) + " (\"" + w.name + "\")'s law";
+  w.law->normal.validate();
+  w.law->for_each_part([&](const auto& part) {
+    try {
+      (void)part.model();
+    } catch (const std::invalid_argument& e) {
+      bad(who + ": " + part.what + ": " + e.what());
+    }
+  });
+  const contact::Pair unit(1.0, 1.0);
+  if (w.law->normal.model(unit).index() != run.normal.model(unit).index())
+    bad(who + ": its normal law " + w.law->normal.describe() + " is not of the run's kind (" + run.normal.describe() +
+        "): a wall's law changes values, not the kind");
+  if (w.law->tangential.model().index() != run.tangential.model().index())
+    bad(who + ": its tangential part " + w.law->tangential.describe() + " is not of the run's kind (" +
+        run.tangential.describe() + ")");
+}
 
 void validate(const Config& c, const Particles& p) {
   auto finite_vec = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
@@ -98,17 +118,7 @@ void validate(const Config& c, const Particles& p) {
   const Geometry& g = c.geometry;
   if (g.kind == Geometry::Kind::ring && !std::isfinite(g.rotation_rate)) bad("rotation_rate must be finite");
   if (c.planes.size() > 1000) bad("at most 1000 planar walls, got " + std::to_string(c.planes.size()));
-  for (std::size_t k = 0; k < c.planes.size(); ++k) validate_plane(c.planes, k);
-}
-
-// The rolling and torsion parts' models, and whether either acts (otherwise the engine takes
-// NoResistance: no state, no torque).
-detail::RollingTorsion resistance_of(const ContactLaw& l) {
-  detail::RollingTorsion r;
-  r.rolling = std::get<contact::RollingResistance>(l.rolling.model());
-  r.torsion = std::get<contact::TorsionResistance>(l.torsion.model());
-  r.rolling_on = r.rolling.active(), r.torsion_on = r.torsion.active();
-  return r;
+  for (std::size_t k = 0; k < c.planes.size(); ++k) validate_plane(c.planes, k), validate_wall_law(c.law, c.planes[k], k);
 }
 
 // The engine for the run's normal law and parts: the normal law's model for a unit reduced
@@ -116,8 +126,14 @@ detail::RollingTorsion resistance_of(const ContactLaw& l) {
 // the rolling and torsion parts where either acts.
 std::unique_ptr<detail::Engine> make_system(const Config& c, const Particles& p, bool fresh) {
   const contact::NormalLaw::Model model = c.law.normal.model(contact::Pair(1.0, 1.0));
-  const detail::RollingTorsion resist = resistance_of(c.law);
-  const bool resisting = resist.rolling_on || resist.torsion_on;
+  // rolling and torsion where the run's law or a wall's has them (otherwise NoResistance: no state)
+  const detail::RollingTorsion resist = detail::rolling_torsion_of(c.law);
+  bool resisting = resist.rolling_on || resist.torsion_on;
+  for (const PlanarWall& w : c.planes)
+    if (w.law) {
+      const detail::RollingTorsion r = detail::rolling_torsion_of(*w.law);
+      resisting = resisting || r.rolling_on || r.torsion_on;
+    }
   return std::visit([&](const auto& m) -> std::unique_ptr<detail::Engine> {
     using M = std::decay_t<decltype(m)>;
     if constexpr (!contact::PiecewiseLinear<M>) {
@@ -275,6 +291,14 @@ void Simulation::set_plane(std::size_t k, const PlanarWall& plane) {
   std::vector<PlanarWall> planes = e.config.planes;
   planes[k] = plane;
   validate_plane(planes, k);
+  validate_wall_law(e.config.law, plane, k);
+  if (static_cast<bool>(plane.law) != static_cast<bool>(e.config.planes[k].law) ||
+      (plane.law && plane.law->normal.describe() + plane.law->tangential.describe() + plane.law->rolling.describe() +
+                            plane.law->torsion.describe() !=
+                        e.config.planes[k].law->normal.describe() + e.config.planes[k].law->tangential.describe() +
+                            e.config.planes[k].law->rolling.describe() + e.config.planes[k].law->torsion.describe()))
+    bad("set_plane: plane " + std::to_string(k) + ": its law is fixed for the run (set its motion, velocity, target "
+        "or position)");
   e.set_plane(k, plane);
 }
 

@@ -86,6 +86,17 @@ class System final : public Engine {
     slots_ = std::max(3, wall_count());
     radial_walls_ = false;
     for (const Wall& w : wall_bodies_) radial_walls_ = radial_walls_ || w.needs_radial();
+    // each wall's contact model: the run's, or a plane's own (of the same kinds: validated before)
+    wall_laws_.assign(wall_bodies_.size(), WallLaw{model_, friction_, friction_on_, resist_});
+    for (std::size_t k = 0; k < c.planes.size(); ++k)
+      if (c.planes[k].law) {
+        const ContactLaw& l = *c.planes[k].law;
+        WallLaw& wl = wall_laws_[static_cast<std::size_t>(geometry_walls_) + k];
+        wl.model = std::get<Model>(l.normal.model(contact::Pair(1.0, 1.0)));
+        wl.friction = std::get<Friction>(l.tangential.model());
+        wl.friction_on = wl.friction.active();
+        if constexpr (Resist::enabled) wl.resist = rolling_torsion_of(l);
+      }
     const std::size_t n = p.size();
     mass_.resize(n), inv_mass_.resize(n), inv_inertia_.resize(n);
     double amax = 0, asum = 0;
@@ -183,17 +194,23 @@ class System final : public Engine {
       if (p.kind[i] == Kind::mobile) mmin = std::min(mmin, mass_[i]), ++mobile;
     if (mobile == 0) return INFINITY;
     const double mr = mmin / 2.0;
-    if constexpr (contact::PiecewiseLinear<Model>) {
-      return std::numbers::pi * std::sqrt(mr / model_.elastic().stiffest_stiffness());
-    } else {
-      // Hertz: the contact is shortest for the fastest impact (config.max_impact_speed) of the
-      // lightest pair with the smallest radius: pi sqrt(m_r / (f/d at the elastic d_max))
-      double amin = INFINITY;
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.kind[i] == Kind::mobile) amin = std::min(amin, p.radius[i]);
-      const Model small = model_.for_reduced_radius(amin);
-      return std::numbers::pi * std::sqrt(mr / small.characteristic_stiffness(mr, config.max_impact_speed));
-    }
+    double amin = INFINITY;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == Kind::mobile) amin = std::min(amin, p.radius[i]);
+    auto contact_time = [&](const Model& m) {
+      if constexpr (contact::PiecewiseLinear<Model>) {
+        return std::numbers::pi * std::sqrt(mr / m.elastic().stiffest_stiffness());
+      } else {
+        // Hertz: the contact is shortest for the fastest impact (config.max_impact_speed) of the
+        // lightest pair with the smallest radius: pi sqrt(m_r / (f/d at the elastic d_max))
+        const Model small = m.for_reduced_radius(amin);
+        return std::numbers::pi * std::sqrt(mr / small.characteristic_stiffness(mr, config.max_impact_speed));
+      }
+    };
+    double tc = contact_time(model_);
+    for (std::size_t w = static_cast<std::size_t>(geometry_walls_); w < wall_laws_.size(); ++w)  // a wall's own law
+      tc = std::min(tc, contact_time(wall_laws_[w].model));
+    return tc;
   }
 
   // ---- walls ----
@@ -335,7 +352,7 @@ class System final : public Engine {
       const double d = overlap(q, rel);
       e.elastic += pair_model(q.i, q.j).potential(q.h.normal, d);
       e.elastic += 0.5 * friction_.stiffness_at(reduced_radius(p.radius[q.i], p.radius[q.j]), d) * dot(q.h.spring, q.h.spring);
-      e.elastic += resistance_energy(q.h);
+      e.elastic += resistance_energy(q.h, resist_);
     }
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int w = 0; w < wall_count(); ++w) {
@@ -343,8 +360,9 @@ class System final : public Engine {
         if (h.normal.phase == Model::Phase::apart) continue;
         Vec3 nrm;
         const double d = wall_overlap(i, w, Radial::of(p.position[i]), nrm);
-        e.elastic += wall_model(i).potential(h.normal, d) +
-                     0.5 * friction_.stiffness_at(p.radius[i], d) * dot(h.spring, h.spring) + resistance_energy(h);
+        const WallLaw& wl = wall_laws_[static_cast<std::size_t>(w)];
+        e.elastic += wall_model(i, w).potential(h.normal, d) +
+                     0.5 * wl.friction.stiffness_at(p.radius[i], d) * dot(h.spring, h.spring) + resistance_energy(h, wl.resist);
       }
     return e;
   }
@@ -480,9 +498,11 @@ class System final : public Engine {
       return model_;
     }
   }
-  [[nodiscard]] auto wall_model(std::size_t i) const -> std::conditional_t<kLengthScale, Model, const Model&> {
-    if constexpr (kLengthScale) return model_.for_reduced_radius(2.0 * p.radius[i]);
-    else return (void)i, model_;
+  // The law of particle i's contact with wall w (the wall's own or the run's).
+  [[nodiscard]] auto wall_model(std::size_t i, int w) const -> std::conditional_t<kLengthScale, Model, const Model&> {
+    const Model& m = wall_laws_[static_cast<std::size_t>(w)].model;
+    if constexpr (kLengthScale) return m.for_reduced_radius(2.0 * p.radius[i]);
+    else return (void)i, m;
   }
 
   // Overlap of a listed pair and its branch vector rel = x_j (through the image) - x_i.
@@ -587,12 +607,12 @@ class System final : public Engine {
   }
 
   // The rolling and torsion springs' energy, 1/2 k_r |xi_r|^2 + 1/2 k_o s^2 [J].
-  [[nodiscard]] double resistance_energy(const History& h) const {
+  [[nodiscard]] static double resistance_energy(const History& h, const Resist& rs) {
     if constexpr (Resist::enabled) {
-      return 0.5 * resist_.rolling.stiffness * dot(h.resist.rolling, h.resist.rolling) +
-             0.5 * resist_.torsion.stiffness * h.resist.torsion * h.resist.torsion;
+      return 0.5 * rs.rolling.stiffness * dot(h.resist.rolling, h.resist.rolling) +
+             0.5 * rs.torsion.stiffness * h.resist.torsion * h.resist.torsion;
     } else {
-      (void)h;
+      (void)h, (void)rs;
       return 0.0;
     }
   }
@@ -602,11 +622,11 @@ class System final : public Engine {
   // `fr`, `on`, `dt`: the tangential model, whether it acts, the time step, as local copies in
   // the pair loop (read through `this` they are reloaded after every force store, which may alias).
   // `spin_j`: the second body's rotation as the rolling and torsion parts see it (a wall's Omega z).
-  MESOCONTACT_HOT_INLINE void contact_force(const Friction& fr, bool on, double dt, const Model& m, History& h,
-                                            const Vec3& rel, double ai, double aj, const Vec3& vi, const Vec3& wi,
-                                            const Vec3& vj, const Vec3& wj, const Vec3& spin_j, Vec3& f_on_i,
-                                            Vec3& t_on_i, Vec3& t_on_j, double& fn_out) const {
-    const ContactForces f = contact_forces(m, fr, on, resist_, dt, h, Kinematics{rel, ai, aj, vi, wi, vj, wj, spin_j});
+  MESOCONTACT_HOT_INLINE void contact_force(const Friction& fr, bool on, const Resist& rs, double dt, const Model& m,
+                                            History& h, const Vec3& rel, double ai, double aj, const Vec3& vi,
+                                            const Vec3& wi, const Vec3& vj, const Vec3& wj, const Vec3& spin_j,
+                                            Vec3& f_on_i, Vec3& t_on_i, Vec3& t_on_j, double& fn_out) const {
+    const ContactForces f = contact_forces(m, fr, on, rs, dt, h, Kinematics{rel, ai, aj, vi, wi, vj, wj, spin_j});
     f_on_i = f.on_i, t_on_i = f.torque_i, t_on_j = f.torque_j, fn_out = f.normal;
   }
 
@@ -644,13 +664,13 @@ class System final : public Engine {
       double fn;
       if constexpr (Rotating) {
         const Vec3 wj = domain_.rotate(q.image, w[q.j]);
-        contact_force(fr, on, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], domain_.rotate(q.image, v[q.j]),
-                      wj, wj, f, ti, tj, fn);
+        contact_force(fr, on, resist_, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i],
+                      domain_.rotate(q.image, v[q.j]), wj, wj, f, ti, tj, fn);
         F[q.j] -= domain_.rotate_back(q.image, f);
         T[q.j] += domain_.rotate_back(q.image, tj);
       } else {
-        contact_force(fr, on, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], v[q.j], w[q.j], w[q.j], f, ti, tj,
-                      fn);
+        contact_force(fr, on, resist_, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], v[q.j], w[q.j], w[q.j], f,
+                      ti, tj, fn);
         F[q.j] -= f;
         T[q.j] += tj;
       }
@@ -739,7 +759,9 @@ class System final : public Engine {
           const Vec3 rel = (a - d) * nrm;  // to the mirror point: dist = a - d, so a + 0 - dist = d
           Vec3 fw, ti, tj;
           double fn;
-          contact_force(friction_, friction_on_, config.time_step, wall_model(i), h, rel, a, 0.0, p.velocity[i], p.spin[i],
+          const WallLaw& wl = wall_laws_[static_cast<std::size_t>(w)];
+          contact_force(wl.friction, wl.friction_on, wl.resist, config.time_step, wall_model(i, w), h, rel, a, 0.0,
+                        p.velocity[i], p.spin[i],
                         vw, {}, ww, fw, ti, tj, fn);
           f += fw;
           t += ti;
@@ -778,6 +800,14 @@ class System final : public Engine {
   Friction friction_;  // the tangential part's model (contact/tangential.hpp)
   bool friction_on_;
   Resist resist_;  // the rolling and torsion parts (contact_kernel.hpp)
+  // Each wall's contact model, in slot order (the run's, or a plane's own: PlanarWall::law).
+  struct WallLaw {
+    Model model;
+    Friction friction;
+    bool friction_on;
+    Resist resist;
+  };
+  std::vector<WallLaw> wall_laws_;
   double speed_limit_ = 0.0;  // a run control, not part of the state (checkpoints do not hold it)
   double max_radius_ = 0, cutoff_ = 0;
   std::vector<double> mass_, inv_mass_, inv_inertia_;

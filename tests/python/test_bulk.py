@@ -444,3 +444,11 @@ def test_planar_walls_from_python_servo_and_state(tmp_path):
                         planes=[bulk.PlanarWall(normal=(0, 0, 2))])
     with pytest.raises(ValueError, match="fixed, velocity or servo"):
         bulk.PlanarWall(motion="wobble")
+    # a wall's own law (the 3.D loading walls' kind): kept, written and read back by name
+    sticky = mc.Contact(mc.LinearSpringDashpot(k=1000.0, gamma=0.02, fa=1e-4, kc_adh=100.0), mc.Coulomb(kt=285.0, mu=10.0))
+    wall = bulk.PlanarWall(name="glue", point=(0, 0, 0.03), normal=(0, 0, -1), law=sticky)
+    assert wall.law == sticky and "law=Contact(" in repr(wall)
+    s2 = bulk.Simulation(law, bulk.Geometry("box", length_x=box, length_y=box), 2e-6, x, np.full(n, a), planes=[wall])
+    s2.save(str(tmp_path / "d.bin"))
+    keys, _ = bulk.read_checkpoint(str(tmp_path / "d.bin"))
+    assert keys["plane.0.law.tangential.coulomb.mu"] == "10" and bulk.Simulation.load(str(tmp_path / "d.bin")).planes[0].law == sticky

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "mesocontact/bulk/simulation.hpp"
+#include "mesocontact/collision/collision.hpp"
 
 using namespace mesocontact;
 using bulk::Config;
@@ -159,4 +160,71 @@ BOOST_AUTO_TEST_CASE(planes_are_refused_when_wrong_and_restart_bit_identically) 
     same = same && a.particles().position[i].z == b.particles().position[i].z;
   BOOST_TEST(same);
   std::filesystem::remove(path);
+}
+
+BOOST_AUTO_TEST_CASE(a_plane_with_its_own_law_bounces_a_sphere_as_that_law_does) {
+  // The run's primaries are not adhesive (kc = 0); the plane's law is (kc = k1): a sphere
+  // thrown at it leaves with the restitution collision/ gives for the plane's law and the pair
+  // (m, r12 = 2a) of a sphere on a wall of infinite mass, not the run's.
+  using contact::NormalLaw;
+  const auto run_law = NormalLaw::luding_law({1e2, 5e2, 0.0, 0.05, contact::Luding::Interpolation::linear}, 0.0);
+  const auto wall_law = NormalLaw::luding_law({1e2, 5e2, 1e2, 0.05, contact::Luding::Interpolation::linear}, 0.0);
+  const double m = mass(kA);
+  const contact::Pair pair(m, 2.0 * kA);
+  auto restitution = [&](bool own, double v) {
+    Config c;
+    c.law.normal = run_law;
+    c.law.tangential = contact::CoulombSpring{0.0, 0.0, 0.0};
+    c.gravity = {0, 0, 0};
+    c.time_step = std::numbers::pi * std::sqrt(pair.reduced_mass / 5e2) / 50.0;
+    PlanarWall w;
+    w.name = "sticky", w.point = {0, 0, 0}, w.normal = {0, 0, 1};
+    if (own) {
+      bulk::ContactLaw l = c.law;
+      l.normal = wall_law;
+      w.law = l;
+    }
+    c.planes.push_back(w);
+    Particles p;
+    const double gap = 0.37 * v * c.time_step;
+    p.add({0, 0, kA + gap}, kA, kRho, Kind::mobile, {0, 0, -v});
+    Simulation s(c, p);
+    for (int k = 0; k < 400000; ++k) {
+      s.step(1);
+      if (k > 10 && s.particles().position[0].z - kA > 2 * gap + 1e-9) return s.particles().velocity[0].z / v;
+    }
+    return 0.0;  // stuck
+  };
+  collision::Options exact;
+  exact.method = collision::Method::exact;
+  for (double v : {0.05, 0.3}) {
+    const double e_wall = std::visit([&](const auto& md) { return collision::collide(md, pair, v, exact).e; },
+                                     wall_law.model(pair));
+    const double e_run = std::visit([&](const auto& md) { return collision::collide(md, pair, v, exact).e; },
+                                    run_law.model(pair));
+    const double own = restitution(true, v), shared = restitution(false, v);
+    BOOST_TEST_MESSAGE("v = " << v << ": e with the plane's law " << own << " (collision/: " << e_wall
+                              << "), with the run's " << shared << " (" << e_run << ")");
+    BOOST_TEST(std::fabs(e_wall - e_run) > 0.02);  // the two laws differ visibly
+    BOOST_TEST(std::fabs(own - e_wall) < 2e-3);
+    BOOST_TEST(std::fabs(shared - e_run) < 2e-3);
+  }
+  // a law of another kind than the run's is refused, naming the plane
+  Config c;
+  c.law.normal = run_law;
+  c.time_step = 1e-6;
+  PlanarWall w;
+  w.name = "other";
+  bulk::ContactLaw spring = c.law;
+  spring.normal = NormalLaw::spring_dashpot_law(100.0, 0.0);
+  w.law = spring;
+  c.planes.push_back(w);
+  Particles p;
+  p.add({0, 0, 0.01}, kA, kRho);
+  try {
+    Simulation s(c, p);
+    BOOST_ERROR("a spring-dashpot wall in a Luding run was accepted");
+  } catch (const std::invalid_argument& e) {
+    BOOST_TEST(std::string(e.what()).find("plane 0 (\"other\")'s law") != std::string::npos, e.what());
+  }
 }

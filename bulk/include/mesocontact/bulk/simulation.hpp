@@ -31,6 +31,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -107,7 +108,8 @@ struct Particles {
 
 // A flat wall, an object of the run beside its geometry's walls (bulk/README.md, "Walls"): the
 // plane through `point` with the unit `normal` pointing to the particles' side. Its contacts take
-// the run's contact model with the wall as a body of infinite radius and mass (as the floor's).
+// the run's contact model (or its own, `law`) with the wall as a body of infinite radius and
+// mass (as the floor's).
 // It stays where it is (fixed), moves at `velocity` (any direction; a driver may change it
 // between steps, set_plane: a prescribed path), or is servo-controlled along its normal to hold
 // the normal force `target_force` the particles push it with. The servo's control law: the
@@ -127,6 +129,9 @@ struct PlanarWall {
   Vec3 velocity{};            // velocity: its velocity [m/s]; servo: its current one (u along the normal)
   double target_force = 0;    // servo: F* [N] (> 0: the particles press on the wall)
   double response_time = 0;   // servo: tau [s]; 0: 20 times the shortest contact time
+  // Its contacts' model; none: the run's. Another model's values, of the run's kinds (the same
+  // normal model and tangential part: the 3.D loading walls are more adhesive than the primaries).
+  std::optional<ContactLaw> law;
 };
 // "fixed", "velocity", "servo" (config files, checkpoints, Python).
 std::string name(PlanarWall::Motion m);

@@ -15,6 +15,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -378,6 +379,27 @@ static std::string parts_json(const ContactLaw& l) {
   });
   return o.str();
 }
+
+namespace detail {
+// A setup.json "law" line of a build before the contact model had parts (its tangential part as
+// flat "kt", "gamma_t", "mu" and, later, "G_star_t") as this build writes the same law; any other
+// line unchanged.
+std::string law_line_of_earlier_build(const std::string& line) {
+  static const std::regex flat(R"re(, "kt": ([^,]+), "gamma_t": ([^,]+), "mu": ([^,}]+)(, "G_star_t": ([^,}]+))?\},$)re");
+  std::smatch m;
+  if (line.rfind("  \"law\": {", 0) != 0 || !std::regex_search(line, m, flat)) return line;
+  ContactLaw l;
+  const double kt = std::stod(m[1].str()), gamma_t = std::stod(m[2].str()), mu = std::stod(m[3].str());
+  const double G = m[5].matched ? std::stod(m[5].str()) : 0.0;
+  try {
+    if (G != 0.0) l.tangential = contact::MindlinSpring{G, gamma_t, mu};
+    else l.tangential = contact::CoulombSpring{kt, gamma_t, mu};
+  } catch (const std::invalid_argument&) {
+    return line;  // not a law this build can hold: the comparison reports the line as it is
+  }
+  return line.substr(0, static_cast<std::size_t>(m.position(0))) + parts_json(l) + "},";
+}
+}  // namespace detail
 
 std::string to_json(const RingShear& s) {
   std::ostringstream o;

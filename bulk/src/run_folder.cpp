@@ -68,6 +68,7 @@ void prepare_run_folder(const std::string& dir, bool resume, bool overwrite, con
   text << in.rdbuf();
   auto old = setup_lines(text.str());
   const auto now = setup_lines(setup_json);
+  for (std::string& l : old) l = law_line_of_earlier_build(l);  // written before the parts had tables
   // a folder written before settle_overlap was a set-up field settled with free fall: settle_overlap = 0
   const auto is_overlap = [](const std::string& l) { return l.rfind("  \"settle_overlap\":", 0) == 0; };
   if (std::none_of(old.begin(), old.end(), is_overlap)) {

@@ -17,6 +17,9 @@ namespace mesocontact::bulk::detail {
 // set-up (its setup.json equal to `setup_json` but for run_time, which a continuation may
 // extend, and the labels name and why). std::invalid_argument naming the folder and the rule otherwise.
 void prepare_run_folder(const std::string& dir, bool resume, bool overwrite, const std::string& setup_json);
+// setup.json's "law" line as an earlier build wrote it (the flat tangential fields), written as
+// this build writes the same law (ring_shear.cpp); other lines unchanged.
+std::string law_line_of_earlier_build(const std::string& line);
 // Removes the snapshots and VTK files numbered `first` and later (an interrupted attempt's files
 // from after its last checkpoint: the continuation writes them again, bit for bit).
 void remove_snapshots_from(const std::string& dir, long first);

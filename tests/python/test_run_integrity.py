@@ -455,3 +455,24 @@ def test_small_api_defects(pair, law37):
     assert repr(c).startswith("Contact(normal=Luding(") and repr(eval(repr(c), vars(mc))) == repr(c)
     with pytest.raises(ValueError, match="atol must be finite and > 0"):
         mc.collide(law37, pair, 0.1, atol=-1.0)
+
+
+def test_a_run_folder_of_an_earlier_build_resumes(tmp_path):
+    # setup.json as builds before the contact model had parts wrote its law (the tangential part
+    # as flat kt, gamma_t, mu, G_star_t): the same set-up, so --resume continues it; a changed mu
+    # in that form is still another set-up
+    import re
+
+    out = str(tmp_path / "run")
+    assert main(["ringshear", "--preset", "ci", "--time", "0.05", "--out", out, "--quiet", "--no-vtk"]) == 0
+    path = os.path.join(out, "setup.json")
+    text = open(path).read()
+    law = json.loads(text)["law"]
+    t = law["tangential"]["parameters"]
+    parts = re.search(r', "tangential": .*"torsion": \{"part": "none", "parameters": \{\}\}\}', text).group(0)
+    old = text.replace(parts, f', "kt": {t["kt"]!r}, "gamma_t": {t["gamma_t"]!r}, "mu": {t["mu"]!r}, "G_star_t": 0}}')
+    assert '"G_star_t": 0}' in old and '"tangential"' not in old
+    open(path, "w").write(old)
+    assert main(["ringshear", "--resume", "--out", out, "--time", "0.1", "--quiet"]) == 0
+    open(path, "w").write(old.replace(f'"mu": {t["mu"]!r}', '"mu": 0.3'))
+    assert main(["ringshear", "--resume", "--out", out, "--time", "0.15", "--quiet"]) == 2

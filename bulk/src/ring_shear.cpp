@@ -15,7 +15,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
-#include <regex>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -385,19 +385,30 @@ namespace detail {
 // flat "kt", "gamma_t", "mu" and, later, "G_star_t") as this build writes the same law; any other
 // line unchanged.
 std::string law_line_of_earlier_build(const std::string& line) {
-  static const std::regex flat(R"re(, "kt": ([^,]+), "gamma_t": ([^,]+), "mu": ([^,}]+)(, "G_star_t": ([^,}]+))?\},$)re");
-  std::smatch m;
-  if (line.rfind("  \"law\": {", 0) != 0 || !std::regex_search(line, m, flat)) return line;
+  // `, "kt": X, "gamma_t": Y, "mu": Z[, "G_star_t": W]},` at the end of the law's line
+  const std::size_t at = line.find(", \"kt\": ");
+  if (line.rfind("  \"law\": {", 0) != 0 || at == std::string::npos || line.size() < 2 ||
+      line.compare(line.size() - 2, 2, "},") != 0)
+    return line;
+  auto number = [&](const char* key, double& x) {
+    const std::size_t k = line.find(key, at);
+    if (k == std::string::npos) return false;
+    const char* begin = line.c_str() + k + std::strlen(key);
+    char* end = nullptr;
+    x = std::strtod(begin, &end);
+    return end != begin;
+  };
+  double kt = 0, gamma_t = 0, mu = 0, G = 0;
+  if (!number("\"kt\": ", kt) || !number("\"gamma_t\": ", gamma_t) || !number("\"mu\": ", mu)) return line;
+  if (line.find("\"G_star_t\": ", at) != std::string::npos && !number("\"G_star_t\": ", G)) return line;
   ContactLaw l;
-  const double kt = std::stod(m[1].str()), gamma_t = std::stod(m[2].str()), mu = std::stod(m[3].str());
-  const double G = m[5].matched ? std::stod(m[5].str()) : 0.0;
   try {
     if (G != 0.0) l.tangential = contact::MindlinSpring{G, gamma_t, mu};
     else l.tangential = contact::CoulombSpring{kt, gamma_t, mu};
   } catch (const std::invalid_argument&) {
     return line;  // not a law this build can hold: the comparison reports the line as it is
   }
-  return line.substr(0, static_cast<std::size_t>(m.position(0))) + parts_json(l) + "},";
+  return line.substr(0, at) + parts_json(l) + "},";
 }
 }  // namespace detail
 

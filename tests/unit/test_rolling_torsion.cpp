@@ -174,7 +174,8 @@ BOOST_AUTO_TEST_CASE(the_length_is_a_stated_choice_and_the_parts_refuse_bad_valu
   const std::vector<std::string_view> rolling{"none", "luding", "sds"}, torsion = rolling;
   BOOST_TEST(contact::RollingParts::names() == rolling, boost::test_tools::per_element());
   BOOST_TEST(contact::TorsionParts::names() == torsion, boost::test_tools::per_element());
-  BOOST_TEST(!std::get<contact::RollingResistance>(contact::RollingPart().model()).active());
+  BOOST_TEST(contact::RollingPart().is<contact::NoRolling>());  // the default: none
+  BOOST_TEST(!contact::NoRolling{}.model().active());
   const auto roll = contact::table::build<contact::LudingRolling>({{"kr", 100.0}, {"mu_r", 0.1}, {"length", std::string("2a*")}});
   BOOST_TEST((roll.model().length == contact::LeverLength::twice_reduced_radius));
   expect_invalid([] { (void)contact::table::build<contact::LudingRolling>({{"mu_r", 0.1}}); }, "needs kr");

@@ -223,10 +223,7 @@ and mass.)doc")
                              "the tangential part's mu_p (law.tangential.mu)")
       .def("__repr__", &law_repr)
       .def("__eq__", [](const ContactLaw& a, const py::object& b) {
-        if (!py::isinstance<ContactLaw>(b)) return false;
-        const ContactLaw& c = b.cast<const ContactLaw&>();
-        return a.normal.describe() == c.normal.describe() && a.tangential == c.tangential && a.rolling == c.rolling &&
-               a.torsion == c.torsion;
+        return py::isinstance<ContactLaw>(b) && a == b.cast<const ContactLaw&>();
       })
       .def(py::pickle([](const ContactLaw& l) {  // by value: the law object and the parts
              return py::make_tuple(normal_object(l.normal), part_object(l.tangential), part_object(l.rolling),

@@ -292,11 +292,7 @@ void Simulation::set_plane(std::size_t k, const PlanarWall& plane) {
   planes[k] = plane;
   validate_plane(planes, k);
   validate_wall_law(e.config.law, plane, k);
-  if (static_cast<bool>(plane.law) != static_cast<bool>(e.config.planes[k].law) ||
-      (plane.law && plane.law->normal.describe() + plane.law->tangential.describe() + plane.law->rolling.describe() +
-                            plane.law->torsion.describe() !=
-                        e.config.planes[k].law->normal.describe() + e.config.planes[k].law->tangential.describe() +
-                            e.config.planes[k].law->rolling.describe() + e.config.planes[k].law->torsion.describe()))
+  if (plane.law != e.config.planes[k].law)  // std::optional<ContactLaw>: both none, or equal laws
     bad("set_plane: plane " + std::to_string(k) + ": its law is fixed for the run (set its motion, velocity, target "
         "or position)");
   e.set_plane(k, plane);

@@ -69,6 +69,11 @@ struct ContactLaw {
   void for_each_part(F&& f) {
     f(tangential), f(rolling), f(torsion);
   }
+  // The same law and parts with the same values (the normal law by its description).
+  friend bool operator==(const ContactLaw& a, const ContactLaw& b) {
+    return a.normal.describe() == b.normal.describe() && a.tangential == b.tangential && a.rolling == b.rolling &&
+           a.torsion == b.torsion;
+  }
 };
 
 struct Geometry {

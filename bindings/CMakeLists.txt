@@ -14,7 +14,7 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.10 CONFIG REQUIRED)  # pybind11-dev
 
 set(MESOCONTACT_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
-pybind11_add_module(mesocontact_python src/module.cpp src/bulk.cpp src/cg.cpp)
+pybind11_add_module(mesocontact_python src/module.cpp src/bulk.cpp src/cg.cpp src/agglomerate.cpp)
 target_link_libraries(mesocontact_python PRIVATE mesocontact::collision mesocontact::analytics mesocontact::bulk)
 set_target_properties(mesocontact_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${MESOCONTACT_PYTHON_DIR}/mesocontact)

@@ -1,7 +1,7 @@
 # The bulk DEM engine (split-bottom ring shear). Forces come from contact/ through
 # NormalModel::update and CoulombFriction::update; OpenMP over pairs and particles.
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # GCC's libgomp
-add_library(mesocontact_bulk src/simulation.cpp src/checkpoint.cpp src/ring_shear.cpp src/run_folder.cpp src/coarse_graining.cpp src/cg_volume.cpp)
+add_library(mesocontact_bulk src/simulation.cpp src/checkpoint.cpp src/ring_shear.cpp src/run_folder.cpp src/coarse_graining.cpp src/cg_volume.cpp src/agglomerate.cpp)
 add_library(mesocontact::bulk ALIAS mesocontact_bulk)
 target_include_directories(mesocontact_bulk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -18,3 +18,10 @@ set_target_properties(mesocontact-ringshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 install(DIRECTORY include/ DESTINATION include)
 install(TARGETS mesocontact_bulk EXPORT mesocontact-targets)
 install(TARGETS mesocontact-ringshear)
+
+# The agglomerate test of appendix 3.D from C++ (the Python one, which also draws the loops, is
+# `mesocontact agglomerate`).
+add_executable(mesocontact-agglomerate agglomerate_main.cpp)
+target_link_libraries(mesocontact-agglomerate PRIVATE mesocontact::bulk)
+set_target_properties(mesocontact-agglomerate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS mesocontact-agglomerate)

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "mesocontact/bulk/ring_shear.hpp"
-#include "mesocontact/version.hpp"
+#include "cli_flags.hpp"
 
 namespace {
 void usage(std::FILE* to) {
@@ -42,20 +42,14 @@ int main(int argc, char** argv) {
   RunOptions o;
   bool out_given = false;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
+    cli::Arguments args(argc, argv);
+    while (args.next()) {
+      const std::string& a = args.flag;
+      auto value = [&] { return args.value(); };
       if (a == "--preset") name = value();
       else if (a == "--out") o.output_dir = value(), out_given = true;
       else if (a == "--time") o.run_time = number(a, value());
-      else if (a == "--threads") {
-        const double t = number(a, value());
-        if (t != std::floor(t) || t < 0 || t > 4096) throw std::invalid_argument(std::string("--threads must be an integer in [0, 4096], got ") + argv[i]);
-        o.threads = static_cast<int>(t);
-      }
+      else if (a == "--threads") o.threads = args.threads();
       else if (a == "--resume") o.resume = value();
       else if (a == "--overwrite") o.overwrite = true;
       else if (a == "--no-vtk") o.vtk = false;
@@ -63,16 +57,8 @@ int main(int argc, char** argv) {
       else if (a == "--list") {
         for (const auto& n : preset_names()) std::printf("%s: %s\n\n", n.c_str(), preset(n).why.c_str());
         return 0;
-      } else if (a == "--version") {
-        std::printf("mesocontact %s\n", mesocontact::version);
-        return 0;
-      } else if (a == "--help" || a == "-h") {
-        usage(stdout);
-        return 0;
       } else {
-        usage(stderr);
-        std::fprintf(stderr, "unknown argument %s\n", a.c_str());
-        return 2;
+        return cli::last_flag(a, usage);
       }
     }
     if (!out_given) o.output_dir = "ringshear-" + name;

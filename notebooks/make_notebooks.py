@@ -517,6 +517,76 @@ for ax, f in zip(axes, ("mu", "nu", "F_dev")):
 plt.tight_layout(); plt.show()"""),
 ]
 
+AGGLOMERATE = [
+    ("md", """# The mesoscopic contact law of an agglomerate
+
+Appendix 3.D of the thesis (after Luding 2008, *Cohesive, frictional powders*): a cubic
+agglomerate of adhesive elasto-plastic primaries (Luding's law, with rolling and torsion
+resistance) is **pressure-sintered** between six servo walls at $p_s d_0/k_p = 0.02$, **released**
+to $p_r/p_s = 10^{-3}$, and then pulled (tension, $D < 0$) or pushed (compression, $D > 0$) between
+two adhesive loading walls in cycles $0 \\to D_0 \\to 0$. Its force-displacement loops are the
+contact law of the agglomerate as a whole: the thesis reports one elastic re-loading branch of
+positive slope at small amplitudes, incomplete detachment, and plastic compression above
+$D_0 \\approx 0.1$ (figs. 3.18, 3.20).
+
+$D = (L_0 - L)/d_0$ with $L$ the distance of the loading walls and $L_0$ its released value;
+$F$ is their mean normal force in units of $k_p d_0$ (> 0 compression).
+
+This notebook runs the `small` preset (216 primaries, two amplitudes each way, two cycles: a few
+minutes on one core); the thesis's own sample (1728 primaries, four cycles, the rate check, the
+monotonic test) is `mesocontact agglomerate --preset thesis`, whose loops are in
+`results/agglomerate/`."""),
+    ("code", """import os
+import numpy as np
+import matplotlib.pyplot as plt
+import mesocontact.agglomerate as ag
+
+setup = ag.preset("small")
+print(setup)
+print(setup.why[:400], "...")
+print("tests:", setup.tests)
+print({k: f"{v:.3g}" for k, v in setup.scales.items()})"""),
+    ("md", """## Sintering and release
+
+Each stage servo-controls every wall to its stress until the walls are within 1% of it and the
+kinetic energy per primary stays below $10^{-8} k_p d_0^2$ for 100 contact times. The first call
+sinters, releases, saves the released state (`released.bin`: every test starts from it) and runs
+the first test; later calls resume the same folder."""),
+    ("code", """out = "agglomerate-small"
+result = ag.run(setup, out, only=setup.tests[:1])
+for st in result.stages.values():
+    print(f"{st.stage:9s}: nu = {st.solid_fraction:.3f}, C = {st.coordination:.2f}, box "
+          f"{' x '.join(f'{x:.2f}' for x in st.length)} d0, wall stress {st.stress.mean():.3g} kp/d0, "
+          f"after {st.stage_time:.0f} t_c")"""),
+    ("md", """The release lets the sample expand elastically by a few per cent (the primaries' contacts
+unload on their stiffer $k_2$ branches) and loses contacts. On 216 primaries most of them touch
+a wall, which lowers both the solid fraction and the coordination number: Luding (2008) reports
+$\\nu \\approx 0.675$, $C \\approx 7.16$ after sintering and $C \\approx 6.2$ after release for 1728
+primaries at $k_c/k_p = 0.5$ (the `luding2008` preset measures that comparison; its result is in
+`results/agglomerate/README.md`)."""),
+    ("code", """result = ag.run(setup, out, only=setup.tests[1:2])
+result = ag.run(setup, out, only=setup.tests[2:3])
+result = ag.run(setup, out, only=setup.tests[3:])
+print("loops:", [lp.name for lp in result.loops], "pending:", result.pending)"""),
+    ("code", """fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+result.plot_loops("tension", ax=axes[0]).set_title("unconfined tension (fig. 3.18)")
+result.plot_loops("compression", ax=axes[1]).set_title("unconfined compression (fig. 3.20)")
+plt.tight_layout(); plt.show()"""),
+    ("md", """## Reading the loops
+
+For each test: the re-loading slope of every cycle (a line through the leg $D_0 \\to 0$ of
+the cycle), the most tensile force, and the force back at $D = 0$. A positive, repeatable
+re-loading slope is the elastic branch the thesis describes; a force back at zero that is
+tensile after a tension cycle means the sample is not completely detached."""),
+    ("code", """for lp in result.loops:
+    print(f"{lp.name}:")
+    for c in range(1, lp.cycles + 1):
+        back = (lp.cycle == c) & (lp.leg == 2)
+        slope = np.polyfit(lp.D[back], lp.F[back], 1)[0]
+        print(f"  cycle {c}: slope of D0 -> 0 = {slope:8.4f} kp, min F = {lp.F[lp.cycle == c].min():+.5f}, "
+              f"F at the return = {lp.F[back][-1]:+.5f}, wall contacts at the return = {lp.wall_contacts[back][-1]}")"""),
+]
+
 
 def build(name, cells):
     nb = new_notebook()
@@ -535,6 +605,7 @@ NOTEBOOKS = {
     "friction_and_anisotropy.ipynb": FRICTION,
     "cohesion_and_the_bond_number.ipynb": COHESION,
     "softness_gravity_and_rate.ipynb": SOFTNESS,
+    "agglomerate_mesoscopic_contact_law.ipynb": AGGLOMERATE,
 }
 
 

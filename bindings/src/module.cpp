@@ -387,6 +387,7 @@ py::object mesocontact::bindings::law_object(const Law& law) {
 
 void bind_bulk(py::module_& root);  // bulk.cpp
 void bind_cg(py::module_& root);    // cg.cpp
+void bind_agglomerate(py::module_& root);  // agglomerate.cpp
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "mesocontact compiled core: contact laws, binary collisions (CVODE / exact / Verlet), closed forms.";
@@ -781,5 +782,6 @@ d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). NaN where the pair does not stick (st
 
   bind_bulk(m);
   bind_cg(m);
+  bind_agglomerate(m);
   m.attr("__version__") = mesocontact::version;
 }

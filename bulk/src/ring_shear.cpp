@@ -158,18 +158,7 @@ struct RadiusDistribution {
   }
 };
 
-void validate_setup(const RingShear& s) {
-  for (const SetupField& f : setup_fields()) {
-    if (!f.get) continue;
-    const double x = f.get(s);
-    if (!f.range.contains(x)) {
-      char got[40];
-      std::snprintf(got, sizeof got, "%.10g", x);
-      throw std::invalid_argument(std::string("bulk: ") + f.name + (*f.unit ? std::string(" [") + f.unit + "]" : "") +
-                                  " must be " + f.range.rule() + " (" + f.meaning + "), got " + got);
-    }
-  }
-}
+void validate_setup(const RingShear& s) { check_fields(setup_fields(), s); }
 
 }  // namespace
 
@@ -333,6 +322,7 @@ std::string duration(double s) {
 }
 }  // namespace
 
+namespace detail {
 std::string json_number(double x) {
   if (!std::isfinite(x)) return "null";
   std::ostringstream o;
@@ -340,8 +330,10 @@ std::string json_number(double x) {
   o << x;
   return o.str();
 }
+}  // namespace detail
+using detail::json_number;
 
-namespace {
+namespace detail {
 std::string json_escaped(const std::string& text) {
   std::string out;
   for (const char c : text) {
@@ -354,7 +346,8 @@ std::string json_escaped(const std::string& text) {
   }
   return out;
 }
-}  // namespace
+}  // namespace detail
+using detail::json_escaped;
 
 // A law's or a part's parameters as JSON members, by their table's names (contact/).
 static std::string parameters_json(const contact::ParameterValues& values) {
@@ -379,6 +372,13 @@ static std::string parts_json(const ContactLaw& l) {
   });
   return o.str();
 }
+
+namespace detail {
+std::string law_json(const ContactLaw& l) {
+  return "{\"normal\": \"" + std::string(l.normal.name()) + "\", \"parameters\": {" + parameters_json(l.normal.values()) +
+         "}, \"loading_stiffness\": " + json_number(l.normal.loading_stiffness()) + parts_json(l) + "}";
+}
+}  // namespace detail
 
 namespace detail {
 // A setup.json "law" line of a build before the contact model had parts (its tangential part as
@@ -421,9 +421,7 @@ std::string to_json(const RingShear& s) {
     << "  \"geometry\": {\"inner_radius\": " << g.inner_radius << ", \"outer_radius\": " << g.outer_radius
     << ", \"split_radius\": " << g.split_radius << ", \"wedge_angle\": " << g.wedge_angle
     << ", \"rotation_rate\": " << g.rotation_rate << "},\n"
-    << "  \"law\": {\"normal\": \"" << l.normal.name() << "\", \"parameters\": {" << parameters_json(l.normal.values())
-    << "}, \"loading_stiffness\": " << json_number(l.normal.loading_stiffness())
-    << parts_json(l) << "},\n"
+    << "  \"law\": " << detail::law_json(l) << ",\n"
     << "  \"mean_radius\": " << s.mean_radius << ",\n  \"density\": " << s.density << ",\n  \"fill_height\": "
     << s.fill_height << ",\n  \"solid_fraction\": " << s.solid_fraction << ",\n  \"glued_coverage\": "
     << s.glued_coverage << ",\n  \"time_step\": " << s.time_step << ",\n  \"settle_time\": " << s.settle_time

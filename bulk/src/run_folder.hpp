@@ -20,6 +20,11 @@ void prepare_run_folder(const std::string& dir, bool resume, bool overwrite, con
 // setup.json's "law" line as an earlier build wrote it (the flat tangential fields), written as
 // this build writes the same law (ring_shear.cpp); other lines unchanged.
 std::string law_line_of_earlier_build(const std::string& line);
+// JSON text: a string's escapes, a number, and a contact model as setup.json writes it ({"normal": name,
+// "parameters": {...}, "loading_stiffness": k, "<slot>": {"part": name, "parameters": {...}}, ...}).
+std::string json_escaped(const std::string& text);
+std::string json_number(double x);  // 17 digits; null for a non-finite x
+std::string law_json(const ContactLaw& law);
 // Removes the snapshots and VTK files numbered `first` and later (an interrupted attempt's files
 // from after its last checkpoint: the continuation writes them again, bit for bit).
 void remove_snapshots_from(const std::string& dir, long first);

@@ -292,10 +292,16 @@ void Simulation::set_plane(std::size_t k, const PlanarWall& plane) {
   planes[k] = plane;
   validate_plane(planes, k);
   validate_wall_law(e.config.law, plane, k);
-  if (plane.law != e.config.planes[k].law)  // std::optional<ContactLaw>: both none, or equal laws
-    bad("set_plane: plane " + std::to_string(k) + ": its law is fixed for the run (set its motion, velocity, target "
-        "or position)");
+  const PlanarWall before = e.config.planes[k];
   e.set_plane(k, plane);
+  if (plane.law != before.law) {  // a new law of the run's kinds: the time step must still resolve its contacts
+    const double tc = e.shortest_contact_time();
+    if (e.config.time_step > tc / 10.0) {
+      e.set_plane(k, before);
+      bad("set_plane: plane " + std::to_string(k) + " (\"" + plane.name + "\"): its law makes the shortest contact time " +
+          num(tc) + " s, and the run's time step " + num(e.config.time_step) + " s exceeds t_c/10");
+    }
+  }
 }
 
 std::string name(PlanarWall::Motion m) {

@@ -89,14 +89,7 @@ class System final : public Engine {
     // each wall's contact model: the run's, or a plane's own (of the same kinds: validated before)
     wall_laws_.assign(wall_bodies_.size(), WallLaw{model_, friction_, friction_on_, resist_});
     for (std::size_t k = 0; k < c.planes.size(); ++k)
-      if (c.planes[k].law) {
-        const ContactLaw& l = *c.planes[k].law;
-        WallLaw& wl = wall_laws_[static_cast<std::size_t>(geometry_walls_) + k];
-        wl.model = std::get<Model>(l.normal.model(contact::Pair(1.0, 1.0)));
-        wl.friction = std::get<Friction>(l.tangential.model());
-        wl.friction_on = wl.friction.active();
-        if constexpr (Resist::enabled) wl.resist = rolling_torsion_of(l);
-      }
+      wall_laws_[static_cast<std::size_t>(geometry_walls_) + k] = wall_law_of(c.planes[k]);
     const std::size_t n = p.size();
     mass_.resize(n), inv_mass_.resize(n), inv_inertia_.resize(n);
     double amax = 0, asum = 0;
@@ -252,8 +245,13 @@ class System final : public Engine {
     return out;
   }
   void set_plane(std::size_t k, const PlanarWall& plane) override {
-    config.planes.at(k) = plane;
-    wall_bodies_[static_cast<std::size_t>(geometry_walls_) + k].move_to(plane);
+    const std::size_t w = static_cast<std::size_t>(geometry_walls_) + k;
+    if (plane.law != config.planes.at(k).law) {  // another law of the same kinds (validated before): the
+      wall_laws_[w] = wall_law_of(plane);          // contacts' histories keep their layout and carry on
+      servo_k_ = 0.0;                              // the servo's k and t_c again, from the new law
+    }
+    config.planes[k] = plane;
+    wall_bodies_[w].move_to(plane);
   }
 
  private:
@@ -807,6 +805,16 @@ class System final : public Engine {
     bool friction_on;
     Resist resist;
   };
+  // A plane's contact model: its own law's (of the run's kinds), or the run's.
+  [[nodiscard]] WallLaw wall_law_of(const PlanarWall& plane) const {
+    if (!plane.law) return {model_, friction_, friction_on_, resist_};
+    const ContactLaw& l = *plane.law;
+    WallLaw wl{std::get<Model>(l.normal.model(contact::Pair(1.0, 1.0))), std::get<Friction>(l.tangential.model()), false,
+               resist_};
+    wl.friction_on = wl.friction.active();
+    if constexpr (Resist::enabled) wl.resist = rolling_torsion_of(l);
+    return wl;
+  }
   std::vector<WallLaw> wall_laws_;
   double speed_limit_ = 0.0;  // a run control, not part of the state (checkpoints do not hold it)
   double max_radius_ = 0, cutoff_ = 0;

@@ -271,10 +271,12 @@ def main(argv=None):
         matplotlib.use("Agg")
     except ImportError:
         pass
-    if argv[:1] in (["ringshear"], ["cg"], ["study"]):  # their own parsers (bulk, cg, study .main), flags passed through
+    if argv[:1] in (["ringshear"], ["cg"], ["study"], ["agglomerate"]):  # their own parsers (.main), flags passed through
         try:
             if argv[0] == "ringshear":
                 from . import bulk as mod
+            elif argv[0] == "agglomerate":
+                from . import agglomerate as mod
             elif argv[0] == "study":
                 from . import study as mod
             else:
@@ -326,6 +328,9 @@ def main(argv=None):
     st = sub.add_parser("study", help="ring-shear runs over swept parameters, coarse-grained: study FILE.toml; see "
                                       "study --help", add_help=False)
     st.add_argument("rest", nargs=argparse.REMAINDER)
+    ag = sub.add_parser("agglomerate", help="the agglomerate test of appendix 3.D: sintering, release, tension and "
+                                            "compression loops; see agglomerate --help", add_help=False)
+    ag.add_argument("rest", nargs=argparse.REMAINDER)
     try:
         args = ap.parse_args(argv)
         if args.command == "sweep" and not args.config and not (args.chi or args.v):

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mesocontact/bulk/setup_field.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 
 namespace mesocontact::bulk {
@@ -41,18 +42,11 @@ struct RingShear {
   double max_impact_speed = 0.0;
 };
 
-// A set-up field as config files, the bindings and setup.json name it ("fill_height",
-// "geometry.wedge_angle"): unit, meaning and the values it may take. validate_setup checks each
-// number against its range (the geometry's cross rules, R_i < R_s < R_o, are the engine's).
-struct SetupField {
-  enum class Type : unsigned char { number, integer, text };
-  const char* name;
-  const char* unit;
-  const char* meaning;
-  Type type = Type::number;
-  contact::Range range = contact::finite;
-  double (*get)(const RingShear&) = nullptr;  // a number's (or integer's) value
-};
+// The ring shear's set-up fields as config files, the bindings and setup.json name them
+// ("fill_height", "geometry.wedge_angle"): unit, meaning and the values each may take
+// (setup_field.hpp); validate_setup checks each number against its range (the geometry's cross
+// rules, R_i < R_s < R_o, are the engine's).
+using SetupField = SetupFieldOf<RingShear>;
 const std::vector<SetupField>& setup_fields();
 
 // "ci", "demo", "thesis", "quarter" (the thesis set-up on a 90 deg wedge).

@@ -228,7 +228,9 @@ class Simulation {
   // ("floor", "inner_cylinder", "outer_cylinder") then the planes by their names.
   [[nodiscard]] std::vector<std::string> wall_names() const;
   [[nodiscard]] std::vector<WallState> walls() const;  // in slot order
-  // Re-set plane k (its motion, velocity, target, position) between steps: a driver's path.
+  // Re-set plane k (its motion, velocity, target, position) between steps: a driver's path. Its law
+  // may change too, to another of the run's kinds (the 3.D loading walls turn adhesive when the test
+  // starts): its contacts keep their histories; refused if the time step no longer resolves it.
   void set_plane(std::size_t k, const PlanarWall& plane);
 
   // Output (formats in bulk/README.md): a binary snapshot, a VTK unstructured grid,

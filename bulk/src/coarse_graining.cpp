@@ -795,6 +795,6 @@ Fields derive(const Sums& sums, const Options& o) {
   return f;
 }
 
-Snapshot snapshot_of(const Simulation& sim) { return {sim.time(), sim.particles(), sim.contacts()}; }
+Snapshot snapshot_of(const Simulation& sim) { return {sim.time(), sim.particles(), sim.contacts(), sim.wall_names()}; }
 
 }  // namespace mesocontact::bulk::cg

@@ -498,6 +498,8 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   // the time series: every output interval, settling included; a resumed run keeps the rows up to its checkpoint
   const std::string series = (dir / "timeseries.csv").string();
   std::vector<std::string> rows = detail::timeseries_rows_until(series, sim.time() + 0.5 * dt);
+  const std::string walls_series = (dir / "walls.csv").string();  // every wall's force, torque, position
+  std::vector<std::string> wall_rows = detail::timeseries_rows_until(walls_series, sim.time() + 0.5 * dt);
   double next_sample = interval * (std::floor(sim.time() / interval + 1e-9) + 1);
   if (next_sample > t_shear + 0.5 * dt) next_sample = next_output;
   auto sample = [&] {
@@ -505,12 +507,16 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
     std::string text = detail::timeseries_header();
     for (const auto& r : rows) text += r;
     detail::write_file_atomically(series, text);
+    wall_rows.push_back(detail::walls_rows(sim));
+    text = detail::walls_header();
+    for (const auto& r : wall_rows) text += r;
+    detail::write_file_atomically(walls_series, text);
   };
   if (rows.empty()) sample();  // t = 0 (or the checkpoint's time)
   if (!o.resume.empty()) detail::remove_snapshots_from(o.output_dir, snapshot);
   // the second half's omega profile
   auto add_to_profile = [&](double time, const Particles& particles) {
-    if (time >= t_shear + 0.5 * run_time) profile.add(cg::coarse_grain(cg::Snapshot{time, particles, {}}, band));
+    if (time >= t_shear + 0.5 * run_time) profile.add(cg::coarse_grain(cg::Snapshot{time, particles, {}, {}}, band));
   };
   // what the snapshots kept by a resumed run (those before its checkpoint) contributed, in time order as the
   // uninterrupted run did: the profile (with a longer run_time, from its own half-time on) and the VTK series

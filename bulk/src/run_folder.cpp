@@ -223,6 +223,20 @@ std::string timeseries_row(const Simulation& sim, const RingShear& s) {
   return o.str();
 }
 
+std::string walls_header() {
+  return "time,wall,force_x,force_y,force_z,torque_x,torque_y,torque_z,point_x,point_y,point_z,velocity_x,velocity_y,"
+         "velocity_z,normal_force,contacts\n";
+}
+std::string walls_rows(const Simulation& sim) {
+  std::ostringstream o;
+  o.precision(10);
+  for (const WallState& w : sim.walls())
+    o << sim.time() << ',' << w.name << ',' << w.force.x << ',' << w.force.y << ',' << w.force.z << ',' << w.torque.x << ','
+      << w.torque.y << ',' << w.torque.z << ',' << w.point.x << ',' << w.point.y << ',' << w.point.z << ','
+      << w.velocity.x << ',' << w.velocity.y << ',' << w.velocity.z << ',' << w.normal_force << ',' << w.contacts << '\n';
+  return o.str();
+}
+
 std::vector<std::string> timeseries_rows_until(const std::string& path, double t_max) {
   std::vector<std::string> rows;
   std::ifstream in(path);

@@ -36,7 +36,12 @@ void check_resumable(const Simulation& sim, const RingShear& setup);
 // One row of timeseries.csv at the simulation's present state (header: timeseries_header()).
 std::string timeseries_header();
 std::string timeseries_row(const Simulation& sim, const RingShear& setup);
-// The rows of an existing timeseries.csv up to time t_max [s] (those a resumed run keeps).
+// walls.csv: a row per wall and output interval (header: walls_header()): time, the wall's name,
+// the force and torque the particles exert on it (about its point; the origin for the geometry's
+// walls), its point and velocity, its normal force and the particles touching it.
+std::string walls_header();
+std::string walls_rows(const Simulation& sim);  // the present state's rows, one per wall
+// The rows of an existing timeseries.csv (or walls.csv) up to time t_max [s] (those a resumed run keeps).
 std::vector<std::string> timeseries_rows_until(const std::string& path, double t_max);
 
 // vtk/snapshots.pvd: the VTK files of a run as one time series for ParaView.

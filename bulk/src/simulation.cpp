@@ -349,11 +349,17 @@ void Simulation::write_snapshot(const std::string& path) const {
     File f(tmp, "wb");
     const char magic[8] = {'M', 'E', 'S', 'O', 'S', 'N', 'A', 'P'};
     std::fwrite(magic, 1, 8, f.f);
-    put(f.f, std::uint32_t{2});  // 2: a CRC-32 checksum at the end
+    put(f.f, std::uint32_t{3});  // 2: a CRC-32 checksum at the end; 3: the walls' names after the counts
     put(f.f, e.time);
     put(f.f, e.config.geometry.rotation_rate);
     put(f.f, static_cast<std::uint64_t>(e.p.size()));
     put(f.f, static_cast<std::uint64_t>(contacts.size()));
+    const std::vector<std::string> walls = e.wall_names();  // wall slot w: a contact's second = -1 - w
+    put(f.f, static_cast<std::uint32_t>(walls.size()));
+    for (const std::string& w : walls) {
+      put(f.f, static_cast<std::uint16_t>(w.size()));
+      std::fwrite(w.data(), 1, w.size(), f.f);
+    }
     for (std::size_t i = 0; i < e.p.size(); ++i) {
       const double rec[11] = {e.p.position[i].x, e.p.position[i].y, e.p.position[i].z, e.p.velocity[i].x,
                               e.p.velocity[i].y, e.p.velocity[i].z, e.p.spin[i].x, e.p.spin[i].y, e.p.spin[i].z,
@@ -381,22 +387,43 @@ cg::Snapshot cg::read_snapshot(const std::string& path) {
     throw std::invalid_argument("bulk: " + path + " is not a mesocontact snapshot");
   std::uint32_t version = 0;
   get(f.f, version);
-  if (version != 1 && version != 2)
+  if (version < 1 || version > 3)
     throw std::invalid_argument("bulk: " + path + ": snapshot version " + std::to_string(version) + " is not supported");
   Snapshot s;
   double omega = 0;
   std::uint64_t n = 0, nc = 0;
   get(f.f, s.time), get(f.f, omega), get(f.f, n), get(f.f, nc);
-  // refuse counts the file cannot hold before allocating
   std::fseek(f.f, 0, SEEK_END);
   const auto size = static_cast<std::uint64_t>(std::ftell(f.f));
+  // version 3: the walls' names (u32 count, each u16 length + bytes); before: the ring's three
+  std::uint64_t head = 44;
+  if (version >= 3) {
+    std::fseek(f.f, 44, SEEK_SET);
+    std::uint32_t w = 0;
+    if (std::fread(&w, 4, 1, f.f) != 1 || w > kMaxWalls)
+      throw std::invalid_argument("bulk: " + path + ": its wall table is missing or claims more than " +
+                                  std::to_string(kMaxWalls) + " walls");
+    head += 4;
+    for (std::uint32_t k = 0; k < w; ++k) {
+      std::uint16_t len = 0;
+      if (std::fread(&len, 2, 1, f.f) != 1 || head + 2 + len > size)
+        throw std::invalid_argument("bulk: " + path + ": its wall table runs past the end of the file");
+      std::string name(len, '\0');
+      if (len && std::fread(name.data(), 1, len, f.f) != len) throw std::runtime_error("bulk: " + path + " truncated");
+      s.walls.push_back(name);
+      head += 2 + len;
+    }
+  } else {
+    s.walls = {"floor", "inner_cylinder", "outer_cylinder"};
+  }
+  // refuse counts the file cannot hold before allocating
   const std::uint64_t trailer = version >= 2 ? 4 : 0;
-  if (n > size || nc > size || 44 + n * 93 + nc * 80 + trailer != size)
+  if (n > size || nc > size || head + n * 93 + nc * 80 + trailer != size)
     throw std::invalid_argument("bulk: " + path + " claims " + std::to_string(n) + " particles and " + std::to_string(nc) +
-                                " contacts (" + std::to_string(44 + n * 93 + nc * 80 + trailer) + " bytes) but holds " +
+                                " contacts (" + std::to_string(head + n * 93 + nc * 80 + trailer) + " bytes) but holds " +
                                 std::to_string(size) + " bytes");
   if (version >= 2) detail::verified(path, "snapshot");
-  std::fseek(f.f, 44, SEEK_SET);
+  std::fseek(f.f, static_cast<long>(head), SEEK_SET);
   for (std::uint64_t i = 0; i < n; ++i) {
     double rec[11];
     std::uint8_t kind = 0;
@@ -424,7 +451,8 @@ cg::Snapshot cg::read_snapshot(const std::string& path) {
       if (!std::isfinite(x))
         throw std::invalid_argument("bulk: " + path + ": a contact of particles " + std::to_string(c.first) + ", " +
                                     std::to_string(c.second) + " has a non-finite force, branch or overlap");
-    if (c.first < 0 || static_cast<std::uint64_t>(c.first) >= n || c.second >= static_cast<std::int64_t>(n) || c.second < -3)
+    if (c.first < 0 || static_cast<std::uint64_t>(c.first) >= n || c.second >= static_cast<std::int64_t>(n) ||
+        c.second < -static_cast<std::int64_t>(s.walls.size()))
       throw std::invalid_argument("bulk: " + path + ": a contact refers to particles " + std::to_string(c.first) + ", " +
                                   std::to_string(c.second) + " of " + std::to_string(n));
   }

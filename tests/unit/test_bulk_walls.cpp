@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 
+#include "mesocontact/bulk/coarse_graining.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 #include "mesocontact/collision/collision.hpp"
 
@@ -227,4 +228,27 @@ BOOST_AUTO_TEST_CASE(a_plane_with_its_own_law_bounces_a_sphere_as_that_law_does)
   } catch (const std::invalid_argument& e) {
     BOOST_TEST(std::string(e.what()).find("plane 0 (\"other\")'s law") != std::string::npos, e.what());
   }
+}
+
+BOOST_AUTO_TEST_CASE(a_snapshot_names_its_walls_and_its_contacts_refer_to_them) {
+  Config c = box();
+  const Particles p = pile(150, 7);
+  PlanarWall lid;
+  lid.name = "lid", lid.point = {0, 0, 0.036}, lid.normal = {0, 0, -1};  // above the pile; it comes down
+  lid.motion = PlanarWall::Motion::servo, lid.target_force = 0.05;
+  c.planes.push_back(lid);
+  Simulation s(c, p);
+  s.step(static_cast<long>(2.0 / c.time_step));
+  const auto path = std::filesystem::temp_directory_path() / "mesocontact_walls_snapshot.bin";
+  s.write_snapshot(path.string());
+  const bulk::cg::Snapshot snap = bulk::cg::read_snapshot(path.string());
+  std::filesystem::remove(path);
+  BOOST_TEST(snap.walls == s.wall_names());
+  BOOST_TEST(snap.walls == (std::vector<std::string>{"floor", "lid"}));
+  int on_lid = 0, on_floor = 0;
+  for (const bulk::ContactRecord& r : snap.contacts)
+    if (r.second < 0) (snap.walls.at(static_cast<std::size_t>(-1 - r.second)) == "lid" ? on_lid : on_floor) += 1;
+  BOOST_TEST(on_floor > 0);
+  BOOST_TEST(on_lid > 0);
+  BOOST_TEST(on_lid == s.walls()[1].contacts);  // the lid's contacts, as walls() counts them
 }

@@ -36,8 +36,9 @@ def read_snapshot(path):
     """A snapshot written by Simulation.write_snapshot / run(): a dict with time, rotation_rate,
     particles (structured array: position, velocity, spin, radius, density, kind, id) and contacts
     (first, second, force on first, branch vector first->second, overlap, normal_force; walls as
-    second = -1 - w for wall slot w: -1 floor, -2 inner cylinder, -3 outer cylinder, then the
-    planes, Simulation.wall_names). Layout: bulk/README.md.
+    second = -1 - w for wall slot w) and walls (the walls' names by slot, walls[w]: version 3 files
+    name them, Simulation.wall_names; versions 1 and 2 had the ring's floor, inner_cylinder and
+    outer_cylinder). Layout: bulk/README.md.
 
     A header whose counts the file cannot hold, or (version 2) a CRC-32 that does not match, is
     refused with ValueError before anything is allocated, and so are values no run writes (a
@@ -51,18 +52,29 @@ def read_snapshot(path):
     if len(data) < 44 or data[:8] != b"MESOSNAP":
         raise ValueError(f"{path} is not a mesocontact snapshot")
     version = int(np.frombuffer(data[8:12], "<u4")[0])
-    if version not in (1, 2):
+    if version not in (1, 2, 3):
         raise ValueError(f"{path}: snapshot version {version} is not supported")
     t, omega = np.frombuffer(data[12:28], "<f8")
     n, nc = (int(x) for x in np.frombuffer(data[28:44], "<u8"))
+    head, walls = 44, ["floor", "inner_cylinder", "outer_cylinder"]
+    if version >= 3:  # the walls' names: u32 count, each u16 length + bytes
+        if len(data) < 48 or int(np.frombuffer(data[44:48], "<u4")[0]) > MAX_WALLS:
+            raise ValueError(f"{path}: its wall table is missing or claims more than {MAX_WALLS} walls")
+        walls, head = [], 48
+        for _ in range(int(np.frombuffer(data[44:48], "<u4")[0])):
+            if head + 2 > len(data) or head + 2 + int(np.frombuffer(data[head:head + 2], "<u2")[0]) > len(data):
+                raise ValueError(f"{path}: its wall table runs past the end of the file")
+            length = int(np.frombuffer(data[head:head + 2], "<u2")[0])
+            walls.append(data[head + 2:head + 2 + length].decode("utf-8", "replace"))
+            head += 2 + length
     trailer = 4 if version >= 2 else 0
-    need = 44 + n * _PARTICLE.itemsize + nc * _CONTACT.itemsize + trailer
+    need = head + n * _PARTICLE.itemsize + nc * _CONTACT.itemsize + trailer
     if need != len(data):
         raise ValueError(f"{path} claims {n} particles and {nc} contacts ({need} bytes) but holds {len(data)} bytes")
     if version >= 2 and zlib.crc32(data[:-4]) != int(np.frombuffer(data[-4:], "<u4")[0]):
         raise ValueError(f"{path} is corrupt: its CRC-32 checksum does not match")
-    particles = np.frombuffer(data, dtype=_PARTICLE, count=n, offset=44).copy()
-    contacts = np.frombuffer(data, dtype=_CONTACT, count=nc, offset=44 + n * _PARTICLE.itemsize).copy()
+    particles = np.frombuffer(data, dtype=_PARTICLE, count=n, offset=head).copy()
+    contacts = np.frombuffer(data, dtype=_CONTACT, count=nc, offset=head + n * _PARTICLE.itemsize).copy()
     # the values, as the C++ reader checks them
     bad = np.flatnonzero(particles["kind"] > 2)
     if bad.size:
@@ -75,7 +87,7 @@ def read_snapshot(path):
         bad = np.flatnonzero(~(np.isfinite(particles[f]) & (particles[f] > 0)))
         if bad.size:
             raise ValueError(f"{path}: particle {bad[0]} has {f} {particles[f][bad[0]]} {unit} (must be finite and > 0)")
-    bad = np.flatnonzero((contacts["first"] < 0) | (contacts["first"] >= n) | (contacts["second"] < -MAX_WALLS)
+    bad = np.flatnonzero((contacts["first"] < 0) | (contacts["first"] >= n) | (contacts["second"] < -len(walls))
                          | (contacts["second"] >= n))
     if bad.size:
         c = contacts[bad[0]]
@@ -85,7 +97,8 @@ def read_snapshot(path):
     bad = np.flatnonzero(~finite)
     if bad.size:
         raise ValueError(f"{path}: contact {bad[0]} has a non-finite force, branch or overlap")
-    return {"time": float(t), "rotation_rate": float(omega), "particles": particles, "contacts": contacts}
+    return {"time": float(t), "rotation_rate": float(omega), "particles": particles, "contacts": contacts,
+            "walls": walls}
 
 
 def read_checkpoint(path):

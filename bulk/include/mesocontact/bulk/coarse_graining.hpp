@@ -133,7 +133,9 @@ struct Snapshot {
   double time = 0.0;
   Particles particles;
   std::vector<ContactRecord> contacts;
+  std::vector<std::string> walls;  // by slot: a contact's second = -1 - w names walls[w] (Simulation::wall_names)
 };
+inline constexpr std::uint32_t kMaxWalls = 1003;  // the geometry's three and at most 1000 planes
 Snapshot snapshot_of(const Simulation& simulation);  // the live state, for coarse-graining during a run
 Snapshot read_snapshot(const std::string& path);     // a file written by Simulation::write_snapshot
 

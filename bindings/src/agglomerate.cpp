@@ -26,7 +26,7 @@ void bind_agglomerate(py::module_& root) {
       .def_readwrite("mean_radius", &Agglomerate::mean_radius)
       .def_readwrite("radius_spread", &Agglomerate::radius_spread)
       .def_readwrite("density", &Agglomerate::density)
-      .def_readwrite("gas_spacing", &Agglomerate::gas_spacing)
+      .def_readwrite("gas_fraction", &Agglomerate::gas_fraction)
       .def_readwrite("sinter_stress", &Agglomerate::sinter_stress)
       .def_readwrite("release_ratio", &Agglomerate::release_ratio)
       .def_readwrite("time_step", &Agglomerate::time_step)

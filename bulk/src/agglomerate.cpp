@@ -171,8 +171,8 @@ const std::vector<AgglomerateField>& agglomerate_fields() {
       {"radius_spread", "", "sigma_a/a0 of the Gaussian radii, truncated at 2 sigma", T::number, interval(0.0, 0.2, true, true),
        [](const S& s) { return s.radius_spread; }},
       {"density", "kg/m^3", "of the primaries", T::number, positive, [](const S& s) { return s.density; }},
-      {"gas_spacing", "d0", "the initial lattice's spacing (> the largest diameter plus the jitter 0.1 d0)", T::number,
-       interval(1.0, 5.0, false, true), [](const S& s) { return s.gas_spacing; }},
+      {"gas_fraction", "", "the solid fraction of the initial gas (random sequential insertion)", T::number,
+       interval(0.0, 0.35, false, true), [](const S& s) { return s.gas_fraction; }},
       {"sinter_stress", "k_p/d0", "p_s d0/k_p, every wall's stress while sintering", T::number, interval(1e-6, 0.2, false, true),
        [](const S& s) { return s.sinter_stress; }},
       {"release_ratio", "", "p_r/p_s, every wall's stress after the release", T::number, interval(0.0, 1.0, false, true),
@@ -227,9 +227,6 @@ AgglomerateScales scales(const Agglomerate& s) {
 
 void check(const Agglomerate& s) {
   check_fields(agglomerate_fields(), s);
-  if (s.gas_spacing < 1.0 + 4.0 * s.radius_spread + 0.1)
-    throw std::invalid_argument("bulk: gas_spacing [d0] must exceed the largest diameter 1 + 4 radius_spread plus the "
-                                "jitter 0.1 (primaries must not overlap at the start), got " + fmt(s.gas_spacing));
   s.law.normal.validate();
   if (!(kp_of(s.law) > 0.0 && std::isfinite(kp_of(s.law))))
     throw std::invalid_argument("bulk: the agglomerate's normal law needs a finite stiffness k_p (the scale of its "
@@ -273,24 +270,61 @@ Simulation agglomerate_gas(const Agglomerate& s, int threads) {
   check(s);
   const AgglomerateScales sc = scales(s);
   const int n = s.per_side;
-  const double spacing = s.gas_spacing * sc.d0;
+  const std::size_t N = static_cast<std::size_t>(n) * n * n;
   std::mt19937_64 rng(s.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<double> radii(N);
+  double volume = 0.0, amax = 0.0;
+  for (double& a : radii) {
+    double z = gauss(rng);
+    while (std::fabs(z) > 2.0) z = gauss(rng);  // truncated at 2 sigma
+    a = s.mean_radius * (1.0 + s.radius_spread * z);
+    volume += 4.0 / 3.0 * kPi * a * a * a, amax = std::max(amax, a);
+  }
+  // random sequential insertion of the centres into a cube of the gas's solid fraction (the walls
+  // a largest radius and a gap beyond it), no two primaries closer than a gap of 0.02 d0: a
+  // disordered start (a lattice start, even jittered, sinters into a compressed simple-cubic
+  // crystal when the contacts have friction)
+  const double side = std::cbrt(volume / s.gas_fraction), gap = 0.02 * sc.d0;
+  const double cell = 2.0 * amax + gap;
+  const int cells = std::max(1, static_cast<int>(side / cell));
+  const double h = side / cells;
+  std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(cells) * cells * cells);
+  auto cell_of = [&](double x) { return std::clamp(static_cast<int>((x + 0.5 * side) / h), 0, cells - 1); };
+  std::uniform_real_distribution<double> inside(0.0, 1.0);
   Particles p;
   const double v0 = 1e-4 * sc.d0 / sc.contact_time;  // small random velocities
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        double z = gauss(rng);
-        while (std::fabs(z) > 2.0) z = gauss(rng);  // truncated at 2 sigma
-        const double a = s.mean_radius * (1.0 + s.radius_spread * z);
-        const double c = 0.5 * (n - 1);
-        const Vec3 x{(i - c) * spacing + 0.05 * sc.d0 * unit(rng), (j - c) * spacing + 0.05 * sc.d0 * unit(rng),
-                     (k - c) * spacing + 0.05 * sc.d0 * unit(rng)};
-        const Vec3 v{v0 * unit(rng), v0 * unit(rng), v0 * unit(rng)};
-        p.add(x, a, s.density, Kind::mobile, v);
-      }
+  for (std::size_t i = 0; i < N; ++i) {
+    const double a = radii[i];
+    for (long attempt = 0;; ++attempt) {
+      if (attempt > 100000)
+        throw std::runtime_error("bulk: agglomerate_gas: no room for primary " + std::to_string(i) + " at gas_fraction " +
+                                 fmt(s.gas_fraction) + " after 1e5 attempts: lower gas_fraction");
+      const double span = side;
+      const Vec3 x{-0.5 * span + span * inside(rng), -0.5 * span + span * inside(rng), -0.5 * span + span * inside(rng)};
+      const int cx = cell_of(x.x), cy = cell_of(x.y), cz = cell_of(x.z);
+      bool free = true;
+      for (int dx = -1; dx <= 1 && free; ++dx)
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dz = -1; dz <= 1 && free; ++dz) {
+            const int gx = cx + dx, gy = cy + dy, gz = cz + dz;
+            if (gx < 0 || gy < 0 || gz < 0 || gx >= cells || gy >= cells || gz >= cells) continue;
+            for (std::size_t j : grid[(static_cast<std::size_t>(gx) * cells + gy) * cells + gz]) {
+              const Vec3 r = p.position[j] - x;
+              const double reach = a + p.radius[j] + gap;
+              if (dot(r, r) < reach * reach) {
+                free = false;
+                break;
+              }
+            }
+          }
+      if (!free) continue;
+      grid[(static_cast<std::size_t>(cx) * cells + cy) * cells + cz].push_back(p.size());
+      p.add(x, a, s.density, Kind::mobile, {v0 * unit(rng), v0 * unit(rng), v0 * unit(rng)});
+      break;
+    }
+  }
   Config c;
   c.law = s.law;
   c.geometry.kind = Geometry::Kind::open;
@@ -301,7 +335,7 @@ Simulation agglomerate_gas(const Agglomerate& s, int threads) {
   const double gamma = s.law.normal.viscosity();
   c.background_damping = s.background_damping * gamma;
   c.background_rotational_damping = s.background_rotational_damping * gamma;
-  const double half = 0.5 * n * spacing;
+  const double half = 0.5 * side + amax + gap;
   const ContactLaw quiet = quiet_wall_law(s.law);
   for (std::size_t w = 0; w < 6; ++w) {
     PlanarWall pl;

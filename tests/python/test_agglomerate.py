@@ -41,8 +41,8 @@ def test_config_keys_come_from_the_field_table_and_bad_values_name_the_key():
         ag.resolve({"law": {"rolling": {"mu_r": -1.0}}})
     with pytest.raises(ValueError, match="preset must be one of"):
         ag.resolve({"preset": "nope"})
-    with pytest.raises(ValueError, match="gas_spacing"):
-        ag.resolve({"gas_spacing": 1.05})
+    with pytest.raises(ValueError, match="gas_fraction"):
+        ag.resolve({"gas_fraction": 0.6})
 
 
 def test_a_tiny_agglomerate_runs_and_reads_back(tiny_run):
@@ -51,7 +51,7 @@ def test_a_tiny_agglomerate_runs_and_reads_back(tiny_run):
     rel = r.stages["released"]
     assert rel.stress == pytest.approx(s.sinter_stress * s.release_ratio, rel=s.stress_tolerance)
     assert r.stages["sintered"].stress == pytest.approx(s.sinter_stress, rel=s.stress_tolerance)
-    assert rel.length.min() > r.stages["sintered"].length.max() * 0.99  # released: the box grows back
+    assert (rel.length > r.stages["sintered"].length).all()  # released: the box grows back on every axis
     assert [lp.name for lp in r.loops] == list(s.tests) and not r.pending
     for lp in r.loops:
         assert len(lp.D) == 2 * 2 * s.samples_per_leg and set(lp.cycle) == {1, 2} and set(lp.leg) == {1, 2}

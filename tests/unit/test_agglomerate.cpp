@@ -191,8 +191,8 @@ BOOST_AUTO_TEST_CASE(bad_set_ups_are_refused_naming_the_field) {
     return false;
   };
   Agglomerate b = s;
-  b.gas_spacing = 1.1;  // the largest primaries would overlap
-  BOOST_TEST(refused(b, "gas_spacing"));
+  b.gas_fraction = 0.5;  // beyond random sequential insertion's reach
+  BOOST_TEST(refused(b, "gas_fraction"));
   b = s, b.snapshot_displacements = {10.0};
   BOOST_TEST(refused(b, "snapshot_displacements"));
   b = s, b.tension = {0.1, -0.2};

@@ -6,7 +6,8 @@
 // (figs. 3.18-3.20). The set-up, its reasons and the run folder: bulk/README.md, "Agglomerate".
 //
 // Stages (each a function of the one below it, all in one run folder):
-//   1. gas: N = n^3 primaries on a jittered cubic lattice inside six planar walls;
+//   1. gas: N = n^3 primaries inserted at random (no overlaps) in a cube at solid fraction
+//      gas_fraction, inside six planar walls;
 //   2. sintering: every wall servo-controlled to p_s times its face's area, until the walls'
 //      stresses are within stress_tolerance of p_s and the kinetic energy per primary stays below
 //      kinetic_tolerance k_p d0^2 for hold_time contact times (released.bin's predecessor,
@@ -44,7 +45,7 @@ struct Agglomerate {
   double mean_radius = 5e-6;      // a0 [m]
   double radius_spread = 0.05;    // sigma_a/a0 of the Gaussian radii, truncated at +-2 sigma
   double density = 2000.0;        // [kg/m^3]
-  double gas_spacing = 1.3;       // the initial lattice's spacing / d0 (a jitter of 0.05 d0)
+  double gas_fraction = 0.3;      // the initial gas's solid fraction (random sequential insertion)
   double sinter_stress = 0.02;    // p_s d0/k_p
   double release_ratio = 1e-3;    // p_r/p_s
   double time_step = 0.0;         // dt [s]; 0: t_c/50
@@ -90,7 +91,7 @@ struct AgglomerateScales {
 };
 AgglomerateScales scales(const Agglomerate& setup);
 
-// The primaries on their lattice, at rest but for small random velocities (seed), and the six
+// The primaries of the gas (stage 1), at rest but for small random velocities (seed), and the six
 // walls around them ("x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi": planes 0-5), servo walls
 // with the sintering target, frictionless and non-adhesive.
 Simulation agglomerate_gas(const Agglomerate& setup, int threads = 1);

@@ -156,3 +156,25 @@ def test_measures_of_a_run_are_written(tiny_run, tmp_path):
     path = ag.write_measures(r, str(tmp_path / "measures.csv"))
     rows = open(path).read().splitlines()
     assert rows[0].startswith("test,kind,amplitude") and len(rows) == 1 + 2 * len(r.loops)
+
+
+def test_a_vtk_snapshot_reads_back_and_is_drawn(tiny_run):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mesocontact.bulk import read_vtu
+
+    s, out, r, _ = tiny_run
+    v = read_vtu(out / "vtk" / "released.vtu")
+    assert v["position"].shape == (27, 3) and v["radius"].shape == (27,)
+    assert abs(v["radius"].mean() / s.mean_radius - 1) < 2 * s.radius_spread
+    # every centre inside the released box (its lengths in d0, centred near the origin)
+    half = 0.5 * r.stages["released"].length * 2 * s.mean_radius
+    assert (np.abs(v["position"] - v["position"].mean(axis=0)) < half).all()
+    fig, ax = plt.subplots()
+    assert ag.plot_sample(str(out / "vtk" / "released.vtu"), ax=ax) is ax and len(ax.collections) == 1
+    plt.close(fig)
+    with pytest.raises(ValueError, match="not a VTK"):
+        read_vtu(out / "stages.csv")

@@ -414,8 +414,9 @@ def run(setup="small", output_dir=None, *, threads=1, vtk=True, quiet=True, over
 
 
 def write_figures(result, folder=None):
-    """loops_tension.png, loops_compression.png and monotonic.png (those with loops) into folder
-    (default the run folder); returns the paths written."""
+    """loops_tension.png, loops_compression.png, monotonic.png (those with loops) and
+    monotonic_snapshots.png (fig. 3.19, from the monotonic test's VTK files) into folder (default
+    the run folder); returns the paths written."""
     import matplotlib.pyplot as plt
 
     folder = folder or result.folder
@@ -432,7 +433,53 @@ def write_figures(result, folder=None):
         _files.save_figure(ax.figure, path, dpi=130)
         plt.close(ax.figure)
         paths.append(path)
+    # fig. 3.19: the monotonic test's snapshots, |D| = 0 and the set-up's snapshot displacements
+    import glob
+
+    shots = sorted(glob.glob(os.path.join(result.folder, "vtk", "monotonic_*_D*.vtu")),
+                   key=lambda p: float(p.rsplit("_D", 1)[1][:-4]))
+    if shots:
+        fig, axes = plt.subplots(1, len(shots), figsize=(2.2 * len(shots), 3.2), squeeze=False)
+        for ax, shot in zip(axes[0], shots):
+            plot_sample(shot, ax=ax)
+            ax.set_title(f"$(L-L_0)/d_0$ = {float(shot.rsplit('_D', 1)[1][:-4]):g}", fontsize=8)
+            ax.tick_params(labelsize=6)
+        fig.tight_layout()
+        path = os.path.join(folder, "monotonic_snapshots.png")
+        _files.save_figure(fig, path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
     return paths
+
+
+def plot_sample(vtu, ax=None, d0=None, axis=1):
+    """A snapshot of the sample as fig. 3.19 draws it: the primaries projected on the plane
+    normal to ``axis`` (default y: the x-z plane, the loading direction horizontal), coloured by
+    their distance from the viewer (red near, blue far). vtu: a file of the run folder's vtk/;
+    d0 [m] scales the axes (default: twice the mean radius). Returns ax."""
+    from matplotlib.collections import EllipseCollection
+
+    from .bulk import read_vtu
+
+    v = read_vtu(vtu)
+    x, a = v["position"], v["radius"]
+    d0 = d0 or 2.0 * float(np.mean(a))
+    h, w = [k for k in range(3) if k != axis]
+    ax = _axes(ax)
+    order = np.argsort(-x[:, axis])  # far ones first, the near ones drawn over them
+    depth = (x[:, axis] - x[:, axis].min()) / max(np.ptp(x[:, axis]), 1e-300)
+    import matplotlib.pyplot as plt
+
+    ec = EllipseCollection(2 * a[order] / d0, 2 * a[order] / d0, 0.0, units="xy",
+                           offsets=np.column_stack([x[order, h], x[order, w]]) / d0, offset_transform=ax.transData,
+                           facecolors=plt.cm.jet_r(depth[order]), edgecolors="none")
+    ax.add_collection(ec)
+    ax.set_xlim(x[:, h].min() / d0 - 1, x[:, h].max() / d0 + 1)
+    ax.set_ylim(x[:, w].min() / d0 - 1, x[:, w].max() / d0 + 1)
+    ax.set_aspect("equal")
+    ax.set_xlabel(f"{'xyz'[h]}/$d_0$")
+    ax.set_ylabel(f"{'xyz'[w]}/$d_0$")
+    return ax
 
 
 def write_measures(result, path=None):

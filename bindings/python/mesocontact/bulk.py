@@ -101,6 +101,35 @@ def read_snapshot(path):
             "walls": walls}
 
 
+def read_vtu(path):
+    """A VTK file written by Simulation.write_vtu: a dict of numpy arrays, ``position`` (N, 3) [m]
+    and each point-data array by its name (``radius`` [m], ``velocity`` (N, 3) [m/s], ``kind``, ...).
+    ValueError for a file that is not one of these (layout: bulk/README.md)."""
+    import re
+
+    with open(path) as f:
+        text = f.read()
+    m = re.search(r'<Piece NumberOfPoints="(\d+)"', text)
+    if not text.startswith("<?xml") or m is None:
+        raise ValueError(f"{path} is not a VTK unstructured grid written by mesocontact")
+    n = int(m.group(1))
+    out = {}
+    for head, body in re.findall(r"<DataArray([^>]*)>(.*?)</DataArray>", text, flags=re.S):
+        name = re.search(r'Name="([^"]+)"', head)
+        comps = re.search(r'NumberOfComponents="(\d+)"', head)
+        key = name.group(1) if name else "position"
+        if key in ("connectivity", "offsets", "types"):
+            continue
+        values = np.array(body.split(), dtype=float)
+        k = int(comps.group(1)) if comps else 1
+        if values.size != n * k:
+            raise ValueError(f"{path}: {key} holds {values.size} values, not {n} x {k}")
+        out[key] = values.reshape(n, k) if k > 1 else values
+    if "position" not in out:
+        raise ValueError(f"{path} has no points")
+    return out
+
+
 def read_checkpoint(path):
     """The contents of a checkpoint (Simulation.save, a run's checkpoint.bin), read independently
     of the engine: (keys, sections) with the run by name and coefficients as text keys

@@ -352,6 +352,22 @@ Simulation agglomerate_gas(const Agglomerate& s, int threads) {
   return Simulation(c, p);
 }
 
+namespace {
+// The face of wall k (x_lo ... z_hi) in the box of lengths L [m^2].
+double face_area(const std::array<double, 3>& L, std::size_t k) {
+  const int a = axis_of(k);
+  return L[static_cast<std::size_t>((a + 1) % 3)] * L[static_cast<std::size_t>((a + 2) % 3)];
+}
+// Wall k's normal stress [k_p/d0].
+double wall_stress(const std::vector<WallState>& w, std::size_t first, const std::array<double, 3>& L, std::size_t k,
+                   const AgglomerateScales& sc) {
+  return w[first + k].normal_force / face_area(L, k) * sc.d0 / sc.kp;
+}
+double kinetic_per_particle(const Simulation& sim, const AgglomerateScales& sc) {
+  return sim.energies().kinetic / static_cast<double>(sim.particles().size()) / (sc.kp * sc.d0 * sc.d0);
+}
+}  // namespace
+
 StageState measure_stage(const Simulation& sim, const Agglomerate& s, const std::string& stage) {
   const AgglomerateScales sc = scales(s);
   const auto w = sim.walls();
@@ -365,13 +381,8 @@ StageState measure_stage(const Simulation& sim, const Agglomerate& s, const std:
   st.solid_fraction = volume / (L[0] * L[1] * L[2]);
   st.coordination = coordination_of(sim);
   for (int a = 0; a < 3; ++a) st.length[static_cast<std::size_t>(a)] = L[static_cast<std::size_t>(a)] / sc.d0;
-  for (std::size_t k = 0; k < 6; ++k) {
-    const int a = axis_of(k);
-    const double area = L[static_cast<std::size_t>((a + 1) % 3)] * L[static_cast<std::size_t>((a + 2) % 3)];
-    st.stress[k] = w[f + k].normal_force / area * sc.d0 / sc.kp;
-  }
-  st.kinetic_per_particle =
-      sim.energies().kinetic / static_cast<double>(sim.particles().size()) / (sc.kp * sc.d0 * sc.d0);
+  for (std::size_t k = 0; k < 6; ++k) st.stress[k] = wall_stress(w, f, L, k, sc);
+  st.kinetic_per_particle = kinetic_per_particle(sim, sc);
   return st;
 }
 
@@ -382,29 +393,31 @@ StageState hold_stress(Simulation& sim, const Agglomerate& s, double stress, con
   const long chunk = std::max(1L, std::lround(sc.contact_time / sim.config().time_step));  // one t_c
   const double t0 = sim.time();
   double held = 0.0;  // [t_c] the criteria have held
-  StageState st;
-  for (long c = 0;; ++c) {
+  std::vector<WallState> w = sim.walls();
+  for (;;) {
     // each wall's target: the stress times its face's present area
-    const auto w = sim.walls();
-    const std::array<double, 3> L = box_lengths(w, f);
+    std::array<double, 3> L = box_lengths(w, f);
     for (std::size_t k = 0; k < 6; ++k) {
       PlanarWall pl = sim.config().planes[fc + k];
-      const int a = axis_of(k);
       pl.motion = PlanarWall::Motion::servo;
+      const int a = axis_of(k);  // (the product in this order: the targets' bits as before)
       pl.target_force = stress * sc.kp / sc.d0 * L[static_cast<std::size_t>((a + 1) % 3)] * L[static_cast<std::size_t>((a + 2) % 3)];
       sim.set_plane(fc + k, pl);
     }
     sim.step(chunk);
-    st = measure_stage(sim, s, stage);
-    bool ok = st.kinetic_per_particle < s.kinetic_tolerance;
-    for (double x : st.stress) ok = ok && std::fabs(x / stress - 1.0) < s.stress_tolerance;
+    // the criteria only (the stage's whole state, contacts included, once it ends)
+    w = sim.walls();
+    L = box_lengths(w, f);
+    bool ok = kinetic_per_particle(sim, sc) < s.kinetic_tolerance;
+    for (std::size_t k = 0; k < 6; ++k) ok = ok && std::fabs(wall_stress(w, f, L, k, sc) / stress - 1.0) < s.stress_tolerance;
     held = ok ? held + 1.0 : 0.0;
-    st.stage_time = (sim.time() - t0) / sc.contact_time;
-    if (held >= s.hold_time) {
-      st.converged = true;
+    const double stage_time = (sim.time() - t0) / sc.contact_time;
+    if (held >= s.hold_time || stage_time >= s.max_stage_time || (stop && stop->load())) {
+      StageState st = measure_stage(sim, s, stage);
+      st.stage_time = stage_time;
+      st.converged = held >= s.hold_time;
       return st;
     }
-    if (st.stage_time >= s.max_stage_time || (stop && stop->load())) return st;
   }
 }
 

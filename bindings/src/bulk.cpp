@@ -127,6 +127,7 @@ ContactLaw law_from(py::object normal, py::object tangential, py::object rolling
   }
   l.rolling = part_from<contact::RollingPart>(rolling);
   l.torsion = part_from<contact::TorsionPart>(torsion);
+  l.check_parts();
   return l;
 }
 // A number of the tangential part by its table's name (kt, G_star, gamma_t, mu); AttributeError
@@ -190,7 +191,7 @@ torsion part (mc.Contact builds the same from the parts).
 ContactLaw(normal=mc.Luding(k1=..., kp=..., kc=..., phi_f=..., gamma=...),
            tangential=mc.Coulomb(kt=..., gamma_t=..., mu=...) or mc.Mindlin(G_star=..., ...),
            rolling=None or mc.LudingRolling(kr=..., ...) or mc.SdsRolling(...),
-           torsion=None or mc.LudingTorsion(ko=..., ...) or mc.SdsTwisting(...))
+           torsion=None or mc.LudingTorsion(ko=..., ...), mc.SdsTwisting(...) or mc.MarshallTwisting())
 takes the same law object that mc.collide takes (every registered law). Short forms:
 normal="spring_dashpot"|"luding" with k (the spring stiffness or the Luding k1 [N/m]), kp, kc,
 phi_f, gamma_n builds the same law; without tangential, kt [N/m], gamma_t [kg/s] and mu build
@@ -207,7 +208,7 @@ and mass.)doc")
       .def_property_readonly("rolling", [](const ContactLaw& l) { return part_object(l.rolling); },
                              "the rolling part (mesocontact.NoRolling, LudingRolling or SdsRolling)")
       .def_property_readonly("torsion", [](const ContactLaw& l) { return part_object(l.torsion); },
-                             "the torsion part (mesocontact.NoTorsion, LudingTorsion or SdsTwisting)")
+                             "the torsion part (mesocontact.NoTorsion, LudingTorsion, SdsTwisting or MarshallTwisting)")
       .def_property_readonly("normal_name", [](const ContactLaw& l) { return std::string(l.normal.name()); })
       .def_property_readonly("k", [](const ContactLaw& l) { return l.normal.loading_stiffness(); }, "k or k1 [N/m]")
       .def_property_readonly("kp", [](const ContactLaw& l) { return l.normal.number("kp"); }, "the Luding law's kp [N/m]")

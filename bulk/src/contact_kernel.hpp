@@ -47,9 +47,19 @@ struct RollingTorsion {
     return {contact::RollingHistory::from_other_side(s.rolling, back),
             contact::TorsionHistory::from_other_side(s.torsion, back)};
   }
+  // The torsion element of a contact of radii ai, aj (aj = 0: a wall) at overlap d whose
+  // tangential model is `friction` (its own coefficients, or Marshall's from the tangential part).
+  template <class Friction>
+  [[nodiscard]] contact::TorsionResistance torsion_at(const Friction& friction, double ai, double aj, double d) const {
+    if (!torsion.from_tangential) return torsion;
+    const double r = aj > 0.0 ? ai * aj / (ai + aj) : ai;  // R* (a wall: infinite radius)
+    return torsion.at_contact(friction.stiffness_at(r, d), friction.damping, friction.friction, r, d);
+  }
 };
 
 // The rolling and torsion parts' models of a law, and whether either acts.
+// (A torsion part from the tangential part's coefficients acts where that has friction:
+// check_torsion_with refuses it otherwise, when the law is validated.)
 inline RollingTorsion rolling_torsion_of(const ContactLaw& l) {
   RollingTorsion r;
   r.rolling = std::get<contact::RollingResistance>(l.rolling.model());
@@ -150,8 +160,9 @@ MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Fricti
         out.torque_i += r.torque_i, out.torque_j -= r.torque_i;
       }
       if (resist.torsion_on) {
-        const double L = resist.torsion.lever(k.ai, k.aj, d);
-        const contact::TorsionResult r = resist.torsion.update(h.resist.torsion, n, k.wi, k.spin_j, L, load, dt);
+        const contact::TorsionResistance torsion = resist.torsion_at(friction, k.ai, k.aj, d);
+        const double L = torsion.lever(k.ai, k.aj, d);
+        const contact::TorsionResult r = torsion.update(h.resist.torsion, n, k.wi, k.spin_j, L, load, dt);
         h.resist.torsion = r.spring;
         out.torque_i += r.torque_i, out.torque_j -= r.torque_i;
       }

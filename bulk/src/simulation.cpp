@@ -50,6 +50,15 @@ void validate_plane(const std::vector<PlanarWall>& planes, std::size_t k) {
     bad(who + ": response_time must be finite and >= 0 [s] (0: 20 contact times)");
   if (static_cast<unsigned>(w.motion) > 2) bad(who + ": unknown motion");
 }
+// The rule across slots: a torsion part that reads the tangential part's coefficients needs one
+// with friction (contact/rolling_torsion.hpp, check_torsion_with). `who`: the message's prefix.
+void check_across_parts(const ContactLaw& l, const std::string& who) {
+  try {
+    l.check_parts();
+  } catch (const std::invalid_argument& e) {
+    bad(who + "torsion: " + e.what() + " (the tangential part: " + l.tangential.describe() + ")");
+  }
+}
 // A wall's own law: valid, and of the run's kinds (the engine's kernel is compiled for them).
 void validate_wall_law(const ContactLaw& run, const PlanarWall& w, std::size_t k) {
   if (!w.law) return;
@@ -62,6 +71,7 @@ void validate_wall_law(const ContactLaw& run, const PlanarWall& w, std::size_t k
       bad(who + ": " + part.what + ": " + e.what());
     }
   });
+  check_across_parts(*w.law, who + ": ");
   const contact::Pair unit(1.0, 1.0);
   if (w.law->normal.model(unit).index() != run.normal.model(unit).index())
     bad(who + ": its normal law " + w.law->normal.describe() + " is not of the run's kind (" + run.normal.describe() +
@@ -115,6 +125,7 @@ void validate(const Config& c, const Particles& p) {
       bad(std::string("law.") + part.what + ": " + e.what());
     }
   });
+  check_across_parts(l, "law.");
   const Geometry& g = c.geometry;
   if (g.kind == Geometry::Kind::ring && !std::isfinite(g.rotation_rate)) bad("rotation_rate must be finite");
   if (c.planes.size() > 1000) bad("at most 1000 planar walls, got " + std::to_string(c.planes.size()));

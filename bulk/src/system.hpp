@@ -350,7 +350,7 @@ class System final : public Engine {
       const double d = overlap(q, rel);
       e.elastic += pair_model(q.i, q.j).potential(q.h.normal, d);
       e.elastic += 0.5 * friction_.stiffness_at(reduced_radius(p.radius[q.i], p.radius[q.j]), d) * dot(q.h.spring, q.h.spring);
-      e.elastic += resistance_energy(q.h, resist_);
+      e.elastic += resistance_energy(q.h, resist_, friction_, p.radius[q.i], p.radius[q.j], d);
     }
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int w = 0; w < wall_count(); ++w) {
@@ -360,7 +360,7 @@ class System final : public Engine {
         const double d = wall_overlap(i, w, Radial::of(p.position[i]), nrm);
         const WallLaw& wl = wall_laws_[static_cast<std::size_t>(w)];
         e.elastic += wall_model(i, w).potential(h.normal, d) +
-                     0.5 * wl.friction.stiffness_at(p.radius[i], d) * dot(h.spring, h.spring) + resistance_energy(h, wl.resist);
+                     0.5 * wl.friction.stiffness_at(p.radius[i], d) * dot(h.spring, h.spring) + resistance_energy(h, wl.resist, wl.friction, p.radius[i], 0.0, d);
       }
     return e;
   }
@@ -604,13 +604,15 @@ class System final : public Engine {
     pair_normal_.assign(pairs_.size(), 0.0);
   }
 
-  // The rolling and torsion springs' energy, 1/2 k_r |xi_r|^2 + 1/2 k_o s^2 [J].
-  [[nodiscard]] static double resistance_energy(const History& h, const Resist& rs) {
+  // The rolling and torsion springs' energy, 1/2 k_r |xi_r|^2 + 1/2 k_o s^2 [J], of a contact of
+  // radii ai, aj (aj = 0: a wall) at overlap d with the tangential model fr (k_o may be its).
+  [[nodiscard]] static double resistance_energy(const History& h, const Resist& rs, const Friction& fr, double ai,
+                                                double aj, double d) {
     if constexpr (Resist::enabled) {
       return 0.5 * rs.rolling.stiffness * dot(h.resist.rolling, h.resist.rolling) +
-             0.5 * rs.torsion.stiffness * h.resist.torsion * h.resist.torsion;
+             0.5 * rs.torsion_at(fr, ai, aj, d).stiffness * h.resist.torsion * h.resist.torsion;
     } else {
-      (void)h, (void)rs;
+      (void)h, (void)rs, (void)fr, (void)ai, (void)aj, (void)d;
       return 0.0;
     }
   }

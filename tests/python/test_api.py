@@ -407,7 +407,9 @@ def test_every_part_of_every_slot_is_a_value_from_its_table(slot, name, cls):
     assert list(inspect.signature(cls).parameters) == [f["name"] for f in table] == list(part.parameters)
     assert part.fields == table and all(f"{f['name']} :" in cls.__doc__ for f in table)
     assert eval(repr(part), vars(mc)) == part and pickle.loads(pickle.dumps(part)) == part
-    law = mc.Contact(mc.LinearSpringDashpot(k=100.0), **({slot: part} if slot != "tangential" else {"tangential": part}))
+    # (with a tangential part that has friction: a torsion part may read its coefficients)
+    law = mc.Contact(mc.LinearSpringDashpot(k=100.0), **({slot: part} if slot == "tangential" else
+                                                         {"tangential": mc.Coulomb(kt=20.0, mu=0.3), slot: part}))
     assert getattr(law, slot) == part and eval(repr(law), vars(mc)) == law
     for other in mc.part_names:
         if other != slot:
@@ -418,3 +420,15 @@ def test_every_part_of_every_slot_is_a_value_from_its_table(slot, name, cls):
             cls(**{**given, n: -1.0})
     with pytest.raises(ValueError, match="no parameter 'kn'"):
         cls(**given, kn=1.0)
+
+
+def test_marshall_twisting_reads_the_tangential_part_and_refuses_one_without_friction():
+    # LAMMPS's twisting marshall: no coefficients of its own (Marshall 2009, eq. 32-33); a contact
+    # whose tangential part has no friction would have no torsion either, and is refused by name
+    assert mc.MarshallTwisting.field_table == [] and mc.part_names["torsion"]["marshall"] is mc.MarshallTwisting
+    law = mc.Contact(mc.LinearSpringDashpot(k=100.0), tangential=mc.Coulomb(kt=20.0, mu=0.3),
+                     torsion=mc.MarshallTwisting())
+    assert law.torsion == mc.MarshallTwisting()
+    for tangential in (None, mc.Coulomb(kt=20.0, mu=0.0)):
+        with pytest.raises(ValueError, match="twisting marshall.*mu > 0"):
+            mc.Contact(mc.LinearSpringDashpot(k=100.0), tangential=tangential, torsion=mc.MarshallTwisting())

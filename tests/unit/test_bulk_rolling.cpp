@@ -3,6 +3,8 @@
 //   T1: a sphere rolling on the floor decelerates at mu_r F L l /(I + m l^2) (rigid-body
 //       mechanics, l the lever to the contact point), for L = a*' and 2a*', LAMMPS's sds (L = a)
 //       and an adhesive Luding floor (F = f_n + kc d); without mu_r it keeps its speed.
+//   T1 for torsion: a sphere spinning on the floor about the normal decelerates at M/I, M the
+//       limit of Luding's, LAMMPS's sds and Marshall's (a disc of uniform traction) parts.
 //   T4: a cluster with every part acting conserves momentum and angular momentum.
 //   Images: the periodic wedge gives the same run wherever its seam is (the springs turn with
 //   the images), and a checkpoint continues bit-identically with the springs by name.
@@ -143,6 +145,78 @@ BOOST_AUTO_TEST_CASE(t1_on_an_adhesive_floor_the_limit_carries_f_n_plus_kc_d) {
   BOOST_TEST(a == want, boost::test_tools::tolerance(1e-3));  // without kc d it would be 3 times smaller
 }
 
+BOOST_AUTO_TEST_CASE(t1_a_sphere_spinning_on_the_floor_stops_at_the_torsion_limit) {
+  // A sphere at rest on the floor spinning about the normal: the contact point does not slide
+  // (w is along n), so only the torsion part acts, and in slip its torque is the limit M, a
+  // constant: I dw/dt = -M, I = 2/5 m a^2 (rigid-body mechanics). M for each entry: Luding's
+  // L mu_o F with L = a (a wall: the uncorrected radius), LAMMPS's sds mu_twist F, Marshall's
+  // 2/3 mu_t a_c F with the contact radius a_c = sqrt(a d) (Marshall 2009, eq. 33: the torque of
+  // a uniform traction mu_t F/(pi a_c^2) over the disc, integrated here by quadrature rather
+  // than taken from the code). F = mg, d = mg/k.
+  const double k = 1000.0, m = mass(kA), inertia = 0.4 * m * kA * kA, d = m * kG / k, w0 = 40.0;
+  const double mu_t = 0.5, ac = std::sqrt(kA * d);
+  double disc = 0.0;  // int_0^ac (mu_t F/(pi ac^2)) r 2 pi r dr, midpoint rule
+  const int cells = 20000;
+  for (int q = 0; q < cells; ++q) {
+    const double r = (q + 0.5) * ac / cells;
+    disc += mu_t * m * kG / (std::numbers::pi * ac * ac) * r * 2.0 * std::numbers::pi * r * ac / cells;
+  }
+  struct Case {
+    const char* what;
+    contact::TorsionPart part;
+    double limit;      // M [N m]
+    double stiffness;  // the spring's torque per radian [N m/rad]
+  };
+  const double kt = 2.0 / 7.0 * k;
+  const Case cases[] = {{"luding", contact::LudingTorsion{500.0, 0.0, 0.1}, kA * 0.1 * m * kG, 500.0 * kA * kA},
+                        {"sds", contact::SdsTwisting{1e-4, 0.0, 2e-5}, 2e-5 * m * kG, 1e-4},
+                        {"marshall", contact::MarshallTwisting{}, disc, 0.5 * kt * ac * ac}};
+  for (const Case& cs : cases) {
+    bulk::ContactLaw law = floor_law(k);
+    law.tangential = contact::CoulombSpring{kt, 5e-3, mu_t};
+    law.torsion = cs.part;
+    Rolling r(law);
+    Particles p;
+    p.add({0.025, 0.025, kA - d}, kA, kRho, Kind::mobile, {}, {0, 0, w0});
+    Simulation s(r.c, p);
+    std::vector<std::pair<double, double>> w;
+    const double stop = w0 * inertia / cs.limit;  // when it stops [s]
+    while (s.time() < 0.8 * stop) {
+      w.emplace_back(s.time(), s.particles().spin[0].z);
+      s.step(50);
+    }
+    const double rate = slope(w, 0.1 * stop, 0.8 * stop), want = -cs.limit / inertia;
+    BOOST_TEST_MESSAGE(cs.what << ": dw/dt = " << rate << " rad/s^2, expected " << want << " (stops after " << stop
+                               << " s)");
+    BOOST_TEST(rate == want, boost::test_tools::tolerance(1e-4));
+    // past the stop the spring holds it: it rocks about the stuck twist, |w| at most M/sqrt(k I)
+    // (an oscillator let go at the limit), and never spins back
+    const double rock = cs.limit / std::sqrt(cs.stiffness * inertia);
+    double largest = 0.0;
+    while (s.time() < 1.6 * stop) {
+      s.step(50);
+      if (s.time() > 1.1 * stop) largest = std::max(largest, std::fabs(s.particles().spin[0].z));
+    }
+    BOOST_TEST_MESSAGE("  after the stop |w| <= " << largest << " rad/s (the rock's bound " << rock << ")");
+    BOOST_TEST(largest <= 1.01 * rock);
+    BOOST_TEST(largest < 0.05 * w0);
+  }
+  // Marshall's part reads the tangential part: without friction there it is refused, by name
+  bulk::ContactLaw law = floor_law(k);
+  law.tangential = contact::CoulombSpring{2.0 / 7.0 * k, 0.0, 0.0};
+  law.torsion = contact::MarshallTwisting{};
+  Rolling r(law);
+  Particles p;
+  p.add({0.025, 0.025, kA}, kA, kRho);
+  try {
+    Simulation s(r.c, p);
+    BOOST_ERROR("a Marshall torsion part without tangential friction was accepted");
+  } catch (const std::invalid_argument& e) {
+    BOOST_TEST(std::string(e.what()).find("law.torsion") != std::string::npos, e.what());
+    BOOST_TEST(std::string(e.what()).find("mu > 0") != std::string::npos, e.what());
+  }
+}
+
 namespace {
 // A loose random cluster of n spheres with random velocities and spins.
 Particles cluster(int n, double L, Vec3 c, std::uint64_t seed) {
@@ -172,6 +246,35 @@ Config resisting(double k = 100.0) {
 }
 }  // namespace
 
+BOOST_AUTO_TEST_CASE(t4_with_marshall_torsion_a_cluster_conserves_angular_momentum) {
+  Config c = resisting();
+  c.law.torsion = contact::MarshallTwisting{};
+  Simulation s(c, cluster(80, 7 * kA, {0.01, -0.02, 0.005}, 5));
+  const Vec3 l0 = s.angular_momentum();
+  double scale_l = 0;
+  for (std::size_t i = 0; i < s.particles().size(); ++i) {
+    const double m = mass(s.particles().radius[i]);
+    scale_l += m * norm(s.particles().position[i]) * norm(s.particles().velocity[i]) +
+               0.4 * m * s.particles().radius[i] * s.particles().radius[i] * norm(s.particles().spin[i]);
+  }
+  std::size_t seen = 0;
+  for (int k = 0; k < 30; ++k) s.step(100), seen += s.contacts().size();
+  BOOST_TEST(seen > 0u);
+  BOOST_TEST(norm(s.angular_momentum() - l0) < 1e-11 * scale_l);
+  // and the part acted: without it the spins end elsewhere
+  c.law.torsion = {};
+  Simulation f(c, cluster(80, 7 * kA, {0.01, -0.02, 0.005}, 5));
+  f.step(3000);
+  std::vector<Vec3> without(f.particles().size());
+  for (std::size_t i = 0; i < f.particles().size(); ++i) without[f.particles().id[i]] = f.particles().spin[i];
+  double apart = 0.0;
+  for (std::size_t i = 0; i < s.particles().size(); ++i)
+    apart = std::max(apart, norm(s.particles().spin[i] - without[s.particles().id[i]]));
+  BOOST_TEST_MESSAGE("Marshall torsion: " << seen << " contacts over 30 samples, spins up to " << apart
+                                          << " rad/s from the run without it");
+  BOOST_TEST(apart > 1e-3);
+}
+
 BOOST_AUTO_TEST_CASE(t4_a_cluster_with_rolling_and_torsion_conserves_momentum_and_angular_momentum) {
   Simulation s(resisting(), cluster(80, 7 * kA, {0.01, -0.02, 0.005}, 5));
   const Vec3 p0 = s.momentum(), l0 = s.angular_momentum();
@@ -200,36 +303,54 @@ BOOST_AUTO_TEST_CASE(t4_a_cluster_with_rolling_and_torsion_conserves_momentum_an
 BOOST_AUTO_TEST_CASE(the_springs_turn_with_the_periodic_images) {
   // The same cluster straddling the wedge's seam and rotated to mid-wedge: with rolling and
   // torsion springs carried across the images, everything invariant under rotation agrees.
-  Config c = resisting();
-  c.geometry.kind = Geometry::Kind::ring;
-  c.geometry.inner_radius = 0.02, c.geometry.outer_radius = 0.2, c.geometry.split_radius = 0.1;
-  c.geometry.wedge_angle = 30.0 * std::numbers::pi / 180.0;
-  c.geometry.walls = false;
-  const Particles base = cluster(70, 6 * kA, {0.05, 0.0, 0.01}, 9);
-  Particles turned = base;
-  const double angle = 0.5 * c.geometry.wedge_angle, co = std::cos(angle), si = std::sin(angle);
-  auto rot = [&](Vec3 v) { return Vec3{co * v.x - si * v.y, si * v.x + co * v.y, v.z}; };
-  for (std::size_t i = 0; i < turned.size(); ++i)
-    turned.position[i] = rot(turned.position[i]), turned.velocity[i] = rot(turned.velocity[i]),
-    turned.spin[i] = rot(turned.spin[i]);
-  Simulation seam(c, base), middle(c, turned);
-  seam.step(3000);
-  middle.step(3000);
-  BOOST_TEST(seam.contacts().size() == middle.contacts().size());
-  const auto& a = seam.particles();
-  const auto& b = middle.particles();
-  std::vector<std::size_t> at_a(a.size()), at_b(b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) at_a[a.id[i]] = i, at_b[b.id[i]] = i;
-  double worst = 0;
-  for (std::size_t id = 0; id < a.size(); ++id) {
-    const std::size_t i = at_a[id], j = at_b[id];
-    worst = std::max({worst, std::fabs(std::hypot(a.position[i].x, a.position[i].y) - std::hypot(b.position[j].x, b.position[j].y)),
-                      std::fabs(a.position[i].z - b.position[j].z), 1e-5 * std::fabs(norm(a.spin[i]) - norm(b.spin[j])),
-                      1e-3 * std::fabs(a.spin[i].z - b.spin[j].z)});
+  for (const contact::TorsionPart& torsion : {contact::TorsionPart(contact::LudingTorsion{20.0, 0.0002, 0.2}),
+                                               contact::TorsionPart(contact::MarshallTwisting{})}) {
+    Config c = resisting();
+    c.law.torsion = torsion;
+    c.geometry.kind = Geometry::Kind::ring;
+    c.geometry.inner_radius = 0.02, c.geometry.outer_radius = 0.2, c.geometry.split_radius = 0.1;
+    c.geometry.wedge_angle = 30.0 * std::numbers::pi / 180.0;
+    c.geometry.walls = false;
+    const Particles base = cluster(70, 6 * kA, {0.05, 0.0, 0.01}, 9);
+    Particles turned = base;
+    const double angle = 0.5 * c.geometry.wedge_angle, co = std::cos(angle), si = std::sin(angle);
+    auto rot = [&](Vec3 v) { return Vec3{co * v.x - si * v.y, si * v.x + co * v.y, v.z}; };
+    for (std::size_t i = 0; i < turned.size(); ++i)
+      turned.position[i] = rot(turned.position[i]), turned.velocity[i] = rot(turned.velocity[i]),
+      turned.spin[i] = rot(turned.spin[i]);
+    Simulation seam(c, base), middle(c, turned);
+    // the elastic energy follows the overlaps: E ~ d^2 (Marshall's torsion spring ~ d s^2), so the
+    // two agree to about 2 dx/d, dx the positions' difference (below 1e-9 m) and d the mean overlap
+    double worst_energy = 0.0;
+    int touching = 0;
+    for (int chunk = 0; chunk < 30; ++chunk) {
+      seam.step(100), middle.step(100);
+      BOOST_TEST(seam.contacts().size() == middle.contacts().size());
+      if (middle.contacts().empty()) continue;
+      double overlap = 0.0;
+      for (const auto& ct : middle.contacts()) overlap += ct.overlap / static_cast<double>(middle.contacts().size());
+      const double e = middle.energies().elastic;
+      worst_energy = std::max(worst_energy, std::fabs(seam.energies().elastic - e) / e * overlap / 2.0);
+      ++touching;
+    }
+    BOOST_TEST(touching > 0);
+    const auto& a = seam.particles();
+    const auto& b = middle.particles();
+    std::vector<std::size_t> at_a(a.size()), at_b(b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) at_a[a.id[i]] = i, at_b[b.id[i]] = i;
+    double worst = 0;
+    for (std::size_t id = 0; id < a.size(); ++id) {
+      const std::size_t i = at_a[id], j = at_b[id];
+      worst = std::max({worst, std::fabs(std::hypot(a.position[i].x, a.position[i].y) - std::hypot(b.position[j].x, b.position[j].y)),
+                        std::fabs(a.position[i].z - b.position[j].z), 1e-5 * std::fabs(norm(a.spin[i]) - norm(b.spin[j])),
+                        1e-3 * std::fabs(a.spin[i].z - b.spin[j].z)});
+    }
+    BOOST_TEST_MESSAGE(torsion.name() << " torsion: largest difference (m, or scaled spins) " << worst);
+    BOOST_TEST(worst < 1e-9);
+    BOOST_TEST_MESSAGE("  " << touching << " of 30 samples in contact; the elastic energies agree as positions "
+                            << worst_energy << " m apart would");
+    BOOST_TEST(worst_energy < 1e-9);
   }
-  BOOST_TEST_MESSAGE("largest difference (m, or scaled spins) " << worst);
-  BOOST_TEST(worst < 1e-9);
-  BOOST_TEST(std::fabs(seam.energies().elastic - middle.energies().elastic) <= 1e-8 * middle.energies().elastic);
 }
 
 BOOST_AUTO_TEST_CASE(a_checkpoint_names_the_parts_and_continues_bit_identically) {

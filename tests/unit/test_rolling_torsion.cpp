@@ -7,6 +7,7 @@
 #include <boost/test/included/unit_test.hpp>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <utility>
 #include <string>
@@ -171,7 +172,7 @@ BOOST_AUTO_TEST_CASE(the_length_is_a_stated_choice_and_the_parts_refuse_bad_valu
   r.length = contact::LeverLength::twice_reduced_radius;
   BOOST_TEST(r.lever(1e-3, 1e-3, 2e-6) == 1e-3 - 1e-6, boost::test_tools::tolerance(1e-14));
   // the entries: names, tables and validation as for every part
-  const std::vector<std::string_view> rolling{"none", "luding", "sds"}, torsion = rolling;
+  const std::vector<std::string_view> rolling{"none", "luding", "sds"}, torsion{"none", "luding", "sds", "marshall"};
   BOOST_TEST(contact::RollingParts::names() == rolling, boost::test_tools::per_element());
   BOOST_TEST(contact::TorsionParts::names() == torsion, boost::test_tools::per_element());
   BOOST_TEST(contact::RollingPart().is<contact::NoRolling>());  // the default: none
@@ -182,4 +183,47 @@ BOOST_AUTO_TEST_CASE(the_length_is_a_stated_choice_and_the_parts_refuse_bad_valu
   expect_invalid([] { (void)contact::table::build<contact::LudingTorsion>({{"ko", 1.0}, {"length", std::string("3a*")}}); },
                  "length must be \"a*\" or \"2a*\"");
   expect_invalid([] { (void)contact::table::build<contact::LudingTorsion>({{"ko", -1.0}}); }, "ko [N/m] must be");
+}
+
+BOOST_AUTO_TEST_CASE(marshall_twisting_is_the_tangential_spring_and_slider_over_the_contact_disc) {
+  // Marshall (2009, eq. 32-33): the twisting spring, dashpot and limit of a contact disc of
+  // radius a = sqrt(R* d) whose tangential spring kt, dashpot gamma_t and friction mu_t act as
+  // uniform tractions over it: a twist theta moves the disc's points by r theta, so
+  //   k     = int_disc (kt/(pi a^2)) r^2 dA,   gamma = the same with gamma_t,
+  //   mu F  = int_disc (mu_t F/(pi a^2)) r dA (full slip),
+  // integrated here by quadrature over rings, against the part's coefficients at the contact.
+  const double kt = 300.0, gamma_t = 4e-3, mu_t = 0.4, rstar = 0.6e-3, d = 3e-6;
+  const double a = std::sqrt(rstar * d);
+  double polar = 0.0, first = 0.0;  // int r^2 dA / (pi a^2), int r dA / (pi a^2)
+  const int rings = 100000;
+  for (int q = 0; q < rings; ++q) {
+    const double r = (q + 0.5) * a / rings, area = 2.0 * std::numbers::pi * r * a / rings;
+    polar += r * r * area / (std::numbers::pi * a * a), first += r * area / (std::numbers::pi * a * a);
+  }
+  const contact::TorsionResistance part = contact::MarshallTwisting{}.model();
+  BOOST_TEST(part.from_tangential);
+  BOOST_TEST(part.active());
+  const contact::TorsionResistance at = part.at_contact(kt, gamma_t, mu_t, rstar, d);
+  BOOST_TEST(at.stiffness == kt * polar, boost::test_tools::tolerance(1e-8));
+  BOOST_TEST(at.damping == gamma_t * polar, boost::test_tools::tolerance(1e-8));
+  BOOST_TEST(at.friction == mu_t * first, boost::test_tools::tolerance(1e-8));
+  // on the twist angle (a lever of 1 m), the torque opposing the twist rate in slip (LAMMPS's)
+  BOOST_TEST(at.lever(1e-3, 1e-3, d) == 1.0);
+  const Vec3 n{0, 0, 1};
+  const double load = 2.0, dt = 1e-6;
+  const auto stick = at.update(0.0, n, {0.0, 0.0, 0.5}, {}, 1.0, load, dt);
+  BOOST_TEST(!stick.sliding);
+  BOOST_TEST(stick.torque_i.z == -kt * polar * 0.5 * dt - gamma_t * polar * 0.5, boost::test_tools::tolerance(1e-8));
+  const auto slip = at.update(1e3, n, {0.0, 0.0, -0.5}, {}, 1.0, load, dt);  // wound far past the limit, turning back
+  BOOST_TEST(slip.sliding);
+  BOOST_TEST(slip.torque_i.z == mu_t * load * first, boost::test_tools::tolerance(1e-8));  // opposes w = -0.5
+  // a part without its own coefficients: its own are zero, out of contact nothing
+  BOOST_TEST(part.at_contact(kt, gamma_t, mu_t, rstar, 0.0).stiffness == 0.0);
+  const contact::TorsionResistance own = contact::LudingTorsion{5.0, 0.0, 0.1}.model();
+  BOOST_TEST(own.at_contact(kt, gamma_t, mu_t, rstar, d).stiffness == 5.0);
+  // the rule across slots: it needs a tangential part with friction
+  contact::check_torsion_with(part, contact::CoulombFriction{kt, gamma_t, mu_t});
+  expect_invalid([&] { contact::check_torsion_with(part, contact::CoulombFriction{kt, gamma_t, 0.0}); }, "mu > 0");
+  expect_invalid([&] { contact::check_torsion_with(part, contact::CoulombFriction{0.0, 0.0, 0.0}); }, "mu > 0");
+  contact::check_torsion_with(own, contact::CoulombFriction{});  // a part with its own coefficients: no rule
 }

@@ -48,14 +48,14 @@ def law_class(name):
 
 
 from . import analytics  # noqa: F401
-from .contact import (Contact, Coulomb, LudingRolling, LudingTorsion, Mindlin, NoRolling,  # noqa: F401
-                      NoTorsion, SdsRolling, SdsTwisting, part_names)
+from .contact import PART_CLASSES, Contact, part_names  # noqa: F401
+globals().update({cls.__name__: cls for cls in PART_CLASSES})  # mc.Coulomb, ..., mc.MarshallTwisting
 from .calibration import CalibrationResult, calibrate  # noqa: F401
 from .tuning import retune_law  # noqa: F401
 
 __all__ = [
-    "CollisionResult", "Contact", "Coulomb", "LAWS", "Mindlin", "Law", "Pair", "SweepResult", "Trajectory",
-    "NoRolling", "LudingRolling", "SdsRolling", "NoTorsion", "LudingTorsion", "SdsTwisting", "part_names",
+    "CollisionResult", "Contact", "LAWS", "Law", "Pair", "SweepResult", "Trajectory",
+    *(cls.__name__ for cls in PART_CLASSES), "part_names",
     "analytics", "calibrate", "CalibrationResult", "collide", "law_class", "replace", "retune_law", "sweep", *LAWS,
 ]
 

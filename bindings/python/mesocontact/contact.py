@@ -16,11 +16,14 @@ built from their C++ tables, as the normal laws are; `part_names` lists them by 
 registry name (the names config files use: ``[law.rolling] type = "luding"``).
 """
 from ._core import part_names  # noqa: F401  (slot -> {registry name -> class})
-from ._core import Coulomb, Mindlin  # noqa: F401  (the tangential parts)
-from ._core import LudingRolling, NoRolling, SdsRolling  # noqa: F401  (the rolling parts)
-from ._core import LudingTorsion, NoTorsion, SdsTwisting  # noqa: F401  (the torsion parts)
 
 SLOTS = ("tangential", "rolling", "torsion")
+# Every part's class, slot by slot in registry order (Coulomb, Mindlin; NoRolling, LudingRolling,
+# SdsRolling; NoTorsion, LudingTorsion, SdsTwisting, MarshallTwisting), each a name of this module
+# and of mesocontact: a part added to a C++ registry appears here with no edit.
+PART_CLASSES = tuple(cls for slot in SLOTS for cls in part_names[slot].values())
+globals().update({cls.__name__: cls for cls in PART_CLASSES})
+Coulomb = part_names["tangential"]["coulomb"]
 
 
 def Contact(normal, tangential=None, rolling=None, torsion=None):  # noqa: N802  (reads as a type)
@@ -30,11 +33,12 @@ def Contact(normal, tangential=None, rolling=None, torsion=None):  # noqa: N802 
     ----------
     normal : mesocontact law
         LinearSpringDashpot, WaltonBraun, Luding or Hertz (the object mc.collide takes).
-    tangential : Coulomb or Mindlin, optional
+    tangential : a tangential part (``part_names["tangential"]``: Coulomb, Mindlin), optional
         Default: no tangential force (``Coulomb(kt=0)``).
-    rolling : NoRolling, LudingRolling or SdsRolling, optional
+    rolling : a rolling part (``part_names["rolling"]``: NoRolling, LudingRolling, SdsRolling), optional
         Default: none.
-    torsion : NoTorsion, LudingTorsion or SdsTwisting, optional
+    torsion : a torsion part (``part_names["torsion"]``: NoTorsion, LudingTorsion, SdsTwisting,
+        MarshallTwisting), optional
         Default: none.
 
     Returns

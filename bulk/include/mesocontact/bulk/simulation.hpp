@@ -69,6 +69,13 @@ struct ContactLaw {
   void for_each_part(F&& f) {
     f(tangential), f(rolling), f(torsion);
   }
+  // The rules across slots (each part's own are its model's): a torsion part that reads the
+  // tangential part's coefficients needs one with friction (contact::check_torsion_with);
+  // std::invalid_argument naming the rule.
+  void check_parts() const {
+    const auto twist = std::get<contact::TorsionResistance>(torsion.model());
+    std::visit([&](const auto& f) { contact::check_torsion_with(twist, f); }, tangential.model());
+  }
   // The same law and parts with the same values (the normal law by its description).
   friend bool operator==(const ContactLaw& a, const ContactLaw& b) {
     return a.normal.describe() == b.normal.describe() && a.tangential == b.tangential && a.rolling == b.rolling &&

@@ -34,8 +34,9 @@
 // A wall is a body of infinite radius: L = a_i' (rolling) or a_i (torsion), or twice that.
 // Units: k [N/m], gamma [kg/s], mu [-], L [m].
 //
-// The slots (registry.hpp): rolling = none | luding | sds, torsion = none | luding | sds, the
-// sds entries LAMMPS's `rolling sds` and `twisting sds` with LAMMPS's coefficients.
+// The slots (registry.hpp): rolling = none | luding | sds, torsion = none | luding | sds |
+// marshall, the sds entries LAMMPS's `rolling sds` and `twisting sds` with LAMMPS's coefficients,
+// marshall LAMMPS's `twisting marshall` (its coefficients from the tangential part's).
 #include <array>
 #include <cmath>
 
@@ -155,6 +156,9 @@ struct TorsionResistance {
   // s the twist angle [rad m], k_o a torque per radian [N m/rad], mu_o F a torque [N m])
   double fixed_lever = 0.0;
   SlipSign slip_sign = SlipSign::trial_force;
+  // true: the coefficients are the tangential part's at each contact (Marshall 2009, eq. 32-33:
+  // at_contact); the three above are then unused (LAMMPS's twisting marshall)
+  bool from_tangential = false;
   using History = TorsionHistory;
 
   void validate() const {
@@ -162,7 +166,24 @@ struct TorsionResistance {
     check::non_negative("TorsionResistance", "damping gamma_o", damping);
     check::non_negative("TorsionResistance", "friction mu_o", friction);
   }
-  [[nodiscard]] bool active() const { return friction > 0.0 && (stiffness > 0.0 || damping > 0.0); }
+  // Whether the element can exert a torque (from the tangential part: whenever that has friction,
+  // check_torsion_with).
+  [[nodiscard]] bool active() const { return from_tangential || (friction > 0.0 && (stiffness > 0.0 || damping > 0.0)); }
+  // The element at a contact whose tangential spring has stiffness kt [N/m] (this step's: Mindlin's
+  // depends on d), dashpot gamma_t [kg/s] and friction mu_t, for reduced radius R* [m] (a wall: a_i)
+  // and overlap d [m]: itself, or for from_tangential Marshall's (2009) eq. 32-33 with the contact
+  // radius a = sqrt(R* d) (the Hertzian disc, as LAMMPS):
+  //   k = kt a^2/2 [N m/rad],  gamma = gamma_t a^2/2 [N m s/rad],  mu = 2 mu_t a/3 [m]
+  // on the twist angle (a fixed lever of 1 m: s [rad m]); 2 a/3 is the lever of a uniform shear
+  // traction mu_t F/(pi a^2) over the disc, so |M| <= 2 mu_t F a/3 is the disc's full slip.
+  [[nodiscard]] TorsionResistance at_contact(double kt, double gamma_t, double mu_t, double reduced_radius,
+                                             double d) const {
+    if (!from_tangential) return *this;
+    const double a2 = reduced_radius * (d > 0.0 ? d : 0.0);
+    TorsionResistance m = *this;
+    m.stiffness = 0.5 * kt * a2, m.damping = 0.5 * gamma_t * a2, m.friction = 2.0 / 3.0 * mu_t * std::sqrt(a2);
+    return m;
+  }
   // L_o [m]: the uncorrected radii (or the fixed lever).
   [[nodiscard]] double lever(double ai, double aj, double /*d*/) const {
     return fixed_lever > 0.0 ? fixed_lever : lever_length(length, ai, aj);
@@ -329,13 +350,49 @@ struct SdsTwisting {
   }
 };
 
+// LAMMPS's `twisting marshall` (Marshall 2009, eq. 32-33): no coefficients of its own; at each
+// contact k = kt a^2/2, gamma = gamma_t a^2/2 and mu = 2 mu_t a/3 from the tangential part's
+// spring, dashpot and friction and the contact radius a = sqrt(R* d) (TorsionResistance::
+// at_contact), on the twist angle as SdsTwisting. With a Mindlin part kt is its stiffness at the
+// contact, 8 G* a (so k = 4 G* a^3, Marshall's reading; LAMMPS multiplies its Mindlin coefficient
+// 8 G*, not the stiffness, by a^2/2). A tangential part with friction is needed
+// (check_torsion_with).
+struct MarshallTwisting {
+  static constexpr const char* name = "marshall";
+  static constexpr const char* class_name = "MarshallTwisting";
+  static constexpr const char* doc =
+      "LAMMPS's twisting marshall (Marshall 2009, eq. 32-33): the twisting spring-dashpot-slider of\n"
+      "SdsTwisting with its coefficients from the tangential part and the contact radius a = sqrt(R* d):\n"
+      "k_twist = kt a^2/2, gamma_twist = gamma_t a^2/2, mu_twist = 2 mu a/3. Needs a tangential part with mu > 0.";
+
+  static constexpr std::array<Parameter<MarshallTwisting>, 0> parameters() { return {}; }
+  void validate() const { (void)model(); }
+  [[nodiscard]] TorsionResistance model() const {
+    TorsionResistance m{0.0, 0.0, 0.0, LeverLength::reduced_radius, 1.0, SlipSign::twist_rate};
+    m.from_tangential = true;
+    return m;
+  }
+};
+
+// The one rule across slots: a torsion part that reads the tangential part's coefficients
+// (MarshallTwisting) needs one with a spring and friction (std::invalid_argument otherwise);
+// `tangential` is the tangential part's model (CoulombFriction, MindlinFriction).
+template <class Tangential>
+void check_torsion_with(const TorsionResistance& torsion, const Tangential& tangential) {
+  if (torsion.from_tangential && !(tangential.active() && tangential.friction > 0.0))
+    check::fail("MarshallTwisting", "the tangential part's mu", tangential.friction,
+                "twisting marshall takes its coefficients from the tangential part (Marshall 2009, eq. 32-33): it "
+                "needs a tangential spring with mu > 0");
+}
+
 // The registries of the rolling and torsion slots: one line per part.
 using RollingParts = LawRegistry<NoRolling,     // the default
                                  LudingRolling,  // Luding 2008
                                  SdsRolling>;    // LAMMPS's rolling sds
 using TorsionParts = LawRegistry<NoTorsion,      // the default
                                  LudingTorsion,  // Luding 2008
-                                 SdsTwisting>;   // LAMMPS's twisting sds
+                                 SdsTwisting,    // LAMMPS's twisting sds
+                                 MarshallTwisting>;  // LAMMPS's twisting marshall
 
 // The rolling and torsion slots of a contact model (registry.hpp's Part); none given: none.
 struct RollingSlot {

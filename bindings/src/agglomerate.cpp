@@ -45,6 +45,7 @@ void bind_agglomerate(py::module_& root) {
       .def_readwrite("kinetic_tolerance", &Agglomerate::kinetic_tolerance)
       .def_readwrite("hold_time", &Agglomerate::hold_time)
       .def_readwrite("max_stage_time", &Agglomerate::max_stage_time)
+      .def_readwrite("servo_response_time", &Agglomerate::servo_response_time)
       .def_readwrite("samples_per_leg", &Agglomerate::samples_per_leg)
       .def_readwrite("seed", &Agglomerate::seed)
       .def_property_readonly("tests", [](const Agglomerate& s) {

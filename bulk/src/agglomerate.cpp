@@ -207,6 +207,9 @@ const std::vector<AgglomerateField>& agglomerate_fields() {
       {"hold_time", "t_c", "... both for this long", T::number, interval(1.0, 1e5, true, true), [](const S& s) { return s.hold_time; }},
       {"max_stage_time", "t_c", "a stage that has not settled by then ends unconverged (stages.csv says so)", T::number,
        interval(10.0, 1e7, true, true), [](const S& s) { return s.max_stage_time; }},
+      {"servo_response_time", "t_c",
+       "the servo walls' response time tau (gain 1/(k N tau), speed at most a_min/tau); 0: 20 of the engine's "
+       "shortest contact times", T::number, interval(0.0, 1e5, true, true), [](const S& s) { return s.servo_response_time; }},
       {"samples_per_leg", "", "rows of a loop's CSV per leg (a monotonic test: per 0.2 of |D|)", T::integer,
        interval(2.0, 100000.0, true, true), [](const S& s) { return double(s.samples_per_leg); }},
       {"seed", "", "of the sample's random numbers", T::integer, interval(0.0, 18446744073709551615.0, true, true),
@@ -345,6 +348,7 @@ Simulation agglomerate_gas(const Agglomerate& s, int threads) {
     pl.normal = {a == 0 ? sign : 0.0, a == 1 ? sign : 0.0, a == 2 ? sign : 0.0};
     pl.point = -half * pl.normal;
     pl.motion = PlanarWall::Motion::servo;
+    pl.response_time = s.servo_response_time * sc.contact_time;
     pl.target_force = s.sinter_stress * sc.kp / sc.d0 * (2 * half) * (2 * half);
     pl.law = quiet;
     c.planes.push_back(pl);

@@ -124,6 +124,28 @@ BOOST_AUTO_TEST_CASE(a_sintered_sample_holds_its_stress_and_the_walls_balance_th
   BOOST_TEST(std::fabs(pairs - walls) <= 1e-3 * std::fabs(pairs));
 }
 
+BOOST_AUTO_TEST_CASE(the_servo_walls_approach_at_the_smallest_radius_per_response_time) {
+  // The servo's stated law (PlanarWall): touching nothing, a wall approaches at a_min/tau, tau the
+  // set-up's servo_response_time in t_c; the gas starts clear of the walls, so the first steps
+  // show that speed on every wall, towards the sample.
+  Agglomerate s = agglomerate_preset("small");
+  s.per_side = 4;
+  s.servo_response_time = 300.0;
+  Simulation sim = agglomerate_gas(s, 1);
+  double amin = INFINITY;
+  for (double a : sim.particles().radius) amin = std::min(amin, a);
+  sim.step(3);
+  const std::size_t f = sim.walls().size() - 6;
+  const double want = amin / (300.0 * scales(s).contact_time);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const WallState& w = sim.walls()[f + k];
+    BOOST_TEST(w.contacts == 0);
+    BOOST_TEST(norm(w.velocity) == want, boost::test_tools::tolerance(1e-12));
+    BOOST_TEST(dot(w.velocity, w.point) < 0.0);  // inwards: the box is centred on the origin
+  }
+  BOOST_TEST_MESSAGE("servo walls approach at " << want * scales(s).contact_time / scales(s).d0 << " d0/t_c");
+}
+
 BOOST_AUTO_TEST_CASE(a_test_resumed_from_its_checkpoint_continues_bit_identically) {
   Agglomerate s = agglomerate_preset("small");
   s.per_side = 3;

@@ -70,6 +70,10 @@ struct Agglomerate {
   double kinetic_tolerance = 1e-8;
   double hold_time = 100.0;
   double max_stage_time = 40000.0;
+  // The servo walls' response time tau [t_c] in those stages (PlanarWall::response_time: the
+  // gain 1/(k N tau), the speed at most a_min/tau); 0: the engine's default, 20 of its shortest
+  // contact times (about 0.02 d0/t_c at most for the thesis's primaries).
+  double servo_response_time = 0.0;
   int samples_per_leg = 100;      // rows of a loop's CSV per leg 0 -> D0 or D0 -> 0
   std::uint64_t seed = 1;
 };

@@ -267,16 +267,23 @@ class System final : public Engine {
   // Each servo plane's velocity from the force the particles exert now (the control law of
   // PlanarWall, simulation.hpp).
   void servo_planes() {
-    for (std::size_t k = 0; k < config.planes.size(); ++k) {
+    // the particles' normal forces on every servo plane, summed in one pass over the particles
+    // (each plane's sum in particle order, as a pass per plane would add them)
+    servo_sum_.clear();
+    for (std::size_t k = 0; k < config.planes.size(); ++k)
+      if (config.planes[k].motion == PlanarWall::Motion::servo) servo_sum_.push_back({k, 0.0, 0});
+    if (servo_sum_.empty()) return;
+    const std::size_t slots = static_cast<std::size_t>(slots_), first = static_cast<std::size_t>(geometry_walls_);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double* fn = &wall_normal_[i * slots + first];
+      for (ServoSum& s : servo_sum_) s.force += fn[s.plane], s.touching += fn[s.plane] != 0.0;
+    }
+    for (const ServoSum& s : servo_sum_) {
+      const std::size_t k = s.plane;
       PlanarWall& pl = config.planes[k];
-      if (pl.motion != PlanarWall::Motion::servo) continue;
-      const std::size_t w = static_cast<std::size_t>(geometry_walls_) + k;
-      double f = 0.0;
-      int touching = 0;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        const double fn = wall_normal_[i * static_cast<std::size_t>(slots_) + w];
-        f += fn, touching += fn != 0.0;
-      }
+      const std::size_t w = first + k;
+      const double f = s.force;
+      const int touching = s.touching;
       if (!(servo_k_ > 0.0)) servo_k_ = servo_stiffness(), contact_time_ = shortest_contact_time();
       const double tau = pl.response_time > 0.0 ? pl.response_time : 20.0 * contact_time_;
       // at most the smallest radius per response time; touching nothing, it approaches at that speed
@@ -818,6 +825,12 @@ class System final : public Engine {
     return wl;
   }
   std::vector<WallLaw> wall_laws_;
+  struct ServoSum {
+    std::size_t plane;  // index in config.planes
+    double force;       // sum of the particles' normal forces on it [N]
+    int touching;       // particles touching it
+  };
+  std::vector<ServoSum> servo_sum_;  // servo_planes' scratch
   double speed_limit_ = 0.0;  // a run control, not part of the state (checkpoints do not hold it)
   double max_radius_ = 0, cutoff_ = 0;
   std::vector<double> mass_, inv_mass_, inv_inertia_;

@@ -164,11 +164,11 @@ def test_stretched_exponential_mle_recovers_a_sampled_tail():
 def _lattice_network(fn, zc, neighbours=True):
     """A synthetic band: contact i between mobile particle i and a partner at +2 mm along e_r,
     at height zc[i], pushing with fn[i]; the partner is mobile, or glued without ``neighbours``."""
-    from mesocontact.bulk import _CONTACT, _PARTICLE
+    from mesocontact.io import CONTACT_DTYPE, PARTICLE_DTYPE
 
     n = fn.size
-    parts = np.zeros(2 * n, _PARTICLE)
-    cont = np.zeros(n, _CONTACT)
+    parts = np.zeros(2 * n, PARTICLE_DTYPE)
+    cont = np.zeros(n, CONTACT_DTYPE)
     parts["radius"], parts["density"] = 1e-3, 2000.0
     parts["position"][:n] = np.column_stack([np.full(n, 0.014), np.zeros(n), zc])
     parts["position"][n:] = parts["position"][:n] + [2e-3, 0, 0]
@@ -390,13 +390,13 @@ def test_local_bond_numbers_of_a_known_network():
     # 400 contacts along e_r at known forces: low-pressure half (z < 5 mm) and high-pressure half,
     # each with one attractive contact; Bo_l^s = largest pull / <f> per pressure bin, exactly.
     import mesocontact as mc
-    from mesocontact.bulk import _CONTACT, _PARTICLE
+    from mesocontact.io import CONTACT_DTYPE, PARTICLE_DTYPE
 
     ds = _uniform_band(lambda z: np.where(z < 0.005, 100.0, 300.0))
     rng = np.random.default_rng(5)
     n = 400
-    parts = np.zeros(2 * n, _PARTICLE)
-    cont = np.zeros(n, _CONTACT)
+    parts = np.zeros(2 * n, PARTICLE_DTYPE)
+    cont = np.zeros(n, CONTACT_DTYPE)
     zc = np.where(np.arange(n) < n // 2, 0.002, 0.008)
     fn = rng.uniform(0.5, 1.5, n) * np.where(zc < 0.005, 1.0, 3.0)
     fn[0], fn[n - 1] = -0.2, -0.9  # one pull in each half

@@ -139,8 +139,28 @@ def test_long_commands_show_progress_unless_quiet(tmp_path, capsys):
             "--chi", "0.01", "10", "--points", "60"]
     assert main(args + ["-o", str(tmp_path / "a.csv")]) == 0
     err = capsys.readouterr().err
-    assert "sweep [" in err and "ETA" in err
+    assert "sweep: 60/60 after " in err and " s left" in err  # captured: not a terminal, so lines
     assert main(args + ["-o", str(tmp_path / "b.csv"), "--quiet"]) == 0
     out = capsys.readouterr()
     assert out.err == "" and out.out == ""
     assert open(tmp_path / "a.csv").read() == open(tmp_path / "b.csv").read()  # chunks change nothing
+
+
+def test_progress_writes_lines_not_carriage_returns_into_a_log():
+    # a log file (not a terminal): a plain line per tenth of the work, no '\r'; quiet: nothing
+    import io
+
+    from mesocontact.progress import Progress
+
+    log = io.StringIO()
+    p = Progress(40, "coarse-graining", stream=log)
+    for _ in range(40):
+        p.step()
+    lines = log.getvalue().splitlines()
+    assert "\r" not in log.getvalue() and len(lines) == 10
+    assert lines[0].startswith("coarse-graining: 4/40 after ") and lines[-1].startswith("coarse-graining: 40/40 ")
+    quiet = io.StringIO()
+    q = Progress(40, "x", quiet=True, stream=quiet)
+    for _ in range(40):
+        q.step()
+    assert quiet.getvalue() == ""

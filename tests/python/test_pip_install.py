@@ -31,3 +31,5 @@ def test_pip_install_into_a_folder(tmp_path):
     assert path.startswith(str(target))
     assert rest == f"{mesocontact.__version__} 0.5"
     assert (target / "bin" / "mesocontact").exists()
+    # the subpackages too: the command line's own parsers live in mesocontact.cli
+    assert (target / "mesocontact" / "cli" / "ringshear.py").exists()

@@ -15,6 +15,7 @@ import pytest
 import mesocontact as mc
 from mesocontact import _files, bulk, cg, config, study
 from mesocontact.cli import main
+from mesocontact.cli.study import main as study_main
 
 STUDY = """
 [study]
@@ -44,17 +45,17 @@ def _table(tmp_path):
 
 def test_a_changed_study_never_reuses_its_points(tmp_path, capsys):
     path = _study_file(tmp_path)
-    assert study.main([path, "--quiet"]) == 0
+    assert study_main([path, "--quiet"]) == 0
     assert list(_table(tmp_path)["swept:law.mu"]) == [0.01, 0.3]
     # the swept value changed: refused before anything runs, naming the key and both values
     path = _study_file(tmp_path, mu="[0.01, 0.5]")
     with pytest.raises(ValueError, match=r"points/01/config.toml differs from the study's point 1: law.tangential.mu = 0.3 there, "
                                          r"0.5 in the study"):
-        study.main([path, "--quiet"])
+        study_main([path, "--quiet"])
     assert list(_table(tmp_path)["swept:law.mu"]) == [0.01, 0.3]  # nothing was run or rewritten
     assert main(["study", path, "--quiet"]) == 2  # the command line: a usage error
     # --force clears and reruns the changed point only; every record then says 0.5
-    assert study.main([path, "--force"]) == 0
+    assert study_main([path, "--force"]) == 0
     log = capsys.readouterr().out
     assert "[1/2] law.mu = 0.01: done before with this configuration, skipped" in log
     assert "[2/2] law.mu = 0.5: running" in log
@@ -88,15 +89,15 @@ def test_a_longer_run_time_continues_a_point_to_the_bits_of_the_longer_run(tmp_p
     # longer run's second half (from 0.075 s) holds a snapshot of the first run's (0.1 s): its profile adds it again
     short = tmp_path / "short"
     short.mkdir()
-    assert study.main([_study_file(short, mu="[0.3]", run_time=0.1), "--quiet"]) == 0
+    assert study_main([_study_file(short, mu="[0.3]", run_time=0.1), "--quiet"]) == 0
     longer = _study_file(short, mu="[0.3]", run_time=0.15)
     assert main(["study", longer, "--quiet"]) == 2  # refused without --extend, naming it
     assert "--extend continues them" in capsys.readouterr().err
-    assert study.main([longer, "--extend"]) == 0
+    assert study_main([longer, "--extend"]) == 0
     assert "[1/1] law.mu = 0.3: continuing to the longer run_time" in capsys.readouterr().out
     whole = tmp_path / "whole"
     whole.mkdir()
-    assert study.main([_study_file(whole, mu="[0.3]", run_time=0.15), "--quiet"]) == 0
+    assert study_main([_study_file(whole, mu="[0.3]", run_time=0.15), "--quiet"]) == 0
     a, b = (str(x / "out" / "points" / "00") for x in (short, whole))
     names = sorted(os.listdir(os.path.join(b, "snapshots")))
     assert sorted(os.listdir(os.path.join(a, "snapshots"))) == names and len(names) == 3
@@ -408,10 +409,10 @@ def test_the_command_line_help_is_complete(capsys):
         assert len(re.findall(rf"^ +{cmd}\b", text, re.M)) == 1, cmd  # each subcommand listed once
     assert "Command line: python3 -m mesocontact {figures,sweep}" not in text  # the stale usage line
     # every flag of every parser says what it does and, where it has one, its default
-    from mesocontact import bulk as b, cg as c, study as s
+    from mesocontact.cli import agglomerate as a, cg as c, ringshear as b, study as s
 
     missing = []
-    for name, mod in (("ringshear", b), ("cg", c), ("study", s)):
+    for name, mod in (("ringshear", b), ("cg", c), ("study", s), ("agglomerate", a)):
         captured = {}
 
         def grab(self, *a, **k):

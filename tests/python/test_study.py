@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from mesocontact import study, study_analysis
+from mesocontact.cli.study import main as study_main
 
 TINY = """
 [study]
@@ -147,13 +148,13 @@ def test_a_failed_point_is_recorded_and_the_study_goes_on(tmp_path, monkeypatch)
 
     monkeypatch.setattr(bulk, "run", blow_up_the_first)
     path = _write(tmp_path, "fail")
-    assert study.main([path, "--quiet"]) == 1
+    assert study_main([path, "--quiet"]) == 1
     folder = str(tmp_path / "fail")
     assert open(os.path.join(folder, "points", "00", "failed.txt")).read().startswith("bulk: the run blew up")
     t = study.read_table(os.path.join(folder, "table.csv"))
     assert list(t["point"]) == [1.0]
     assert "blew up" in open(os.path.join(folder, "failures.csv")).read()
-    assert study.main([path, "--quiet"]) == 1  # skipped, still reported
+    assert study_main([path, "--quiet"]) == 1  # skipped, still reported
     monkeypatch.setattr(bulk, "run", real)
-    assert study.main([path, "--quiet", "--retry-failed"]) == 0
+    assert study_main([path, "--quiet", "--retry-failed"]) == 0
     assert list(study.read_table(os.path.join(folder, "table.csv"))["point"]) == [0.0, 1.0]

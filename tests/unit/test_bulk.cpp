@@ -11,6 +11,7 @@
 #include "mesocontact/bulk/ring_shear.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 #include "mesocontact/analytics/hertz.hpp"
+#include "bulk_support.hpp"
 #include "support.hpp"
 
 using namespace mesocontact;
@@ -245,18 +246,7 @@ BOOST_AUTO_TEST_CASE(the_periodic_wedge_is_invariant_under_moving_the_seam) {
   seam.step(3000);
   middle.step(3000);
   BOOST_TEST(seam.contacts().size() == middle.contacts().size());
-  const auto& a = seam.particles();
-  const auto& b = middle.particles();
-  std::vector<std::size_t> at_a(a.size()), at_b(b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) at_a[a.id[i]] = i, at_b[b.id[i]] = i;
-  double worst = 0;
-  for (std::size_t id = 0; id < a.size(); ++id) {
-    const std::size_t i = at_a[id], j = at_b[id];
-    worst = std::max({worst, std::fabs(std::hypot(a.position[i].x, a.position[i].y) - std::hypot(b.position[j].x, b.position[j].y)),
-                      std::fabs(a.position[i].z - b.position[j].z)});
-    worst = std::max({worst, 1e-3 * std::fabs(norm(a.velocity[i]) - norm(b.velocity[j])),
-                      1e-5 * std::fabs(norm(a.spin[i]) - norm(b.spin[j])), 1e-3 * std::fabs(a.spin[i].z - b.spin[j].z)});
-  }
+  const double worst = test_support::largest_axisymmetric_difference(seam.particles(), middle.particles(), true);
   BOOST_TEST_MESSAGE("largest difference (m, or scaled velocities) " << worst);
   BOOST_TEST(worst < 1e-9);
   BOOST_TEST(std::fabs(seam.energies().elastic - middle.energies().elastic) <= 1e-8 * middle.energies().elastic);
@@ -369,7 +359,7 @@ BOOST_AUTO_TEST_CASE(restart_continues_bit_identically) {
   std::filesystem::remove(path);
 }
 
-BOOST_AUTO_TEST_CASE(results_do_not_depend_on_the_thread_count_for_a_given_count) {
+BOOST_AUTO_TEST_CASE(a_run_repeats_bit_for_bit_at_a_given_thread_count) {
   auto s = bulk::preset("ci");
   const Config c = bulk::simulation_config(s, 2);
   const Particles p = bulk::fill(s);

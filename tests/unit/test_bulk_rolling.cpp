@@ -18,6 +18,8 @@
 #include "mesocontact/bulk/ring_shear.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 
+#include "bulk_support.hpp"
+
 using namespace mesocontact;
 using bulk::Config;
 using bulk::Geometry;
@@ -334,17 +336,7 @@ BOOST_AUTO_TEST_CASE(the_springs_turn_with_the_periodic_images) {
       ++touching;
     }
     BOOST_TEST(touching > 0);
-    const auto& a = seam.particles();
-    const auto& b = middle.particles();
-    std::vector<std::size_t> at_a(a.size()), at_b(b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) at_a[a.id[i]] = i, at_b[b.id[i]] = i;
-    double worst = 0;
-    for (std::size_t id = 0; id < a.size(); ++id) {
-      const std::size_t i = at_a[id], j = at_b[id];
-      worst = std::max({worst, std::fabs(std::hypot(a.position[i].x, a.position[i].y) - std::hypot(b.position[j].x, b.position[j].y)),
-                        std::fabs(a.position[i].z - b.position[j].z), 1e-5 * std::fabs(norm(a.spin[i]) - norm(b.spin[j])),
-                        1e-3 * std::fabs(a.spin[i].z - b.spin[j].z)});
-    }
+    const double worst = test_support::largest_axisymmetric_difference(seam.particles(), middle.particles(), false);
     BOOST_TEST_MESSAGE(torsion.name() << " torsion: largest difference (m, or scaled spins) " << worst);
     BOOST_TEST(worst < 1e-9);
     BOOST_TEST_MESSAGE("  " << touching << " of 30 samples in contact; the elastic energies agree as positions "

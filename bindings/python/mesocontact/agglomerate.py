@@ -28,14 +28,15 @@ The run folder's layout and the set-up's reasons: bulk/README.md, "Agglomerate".
     [law.rolling]                   # the primaries' law: the [law] tables of a ring-shear config
     mu_r = 0.1
 """
-import argparse
 import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import _files
+from . import config as _config
 from ._core import agglomerate as _core
+from .io import read_vtu
 
 Agglomerate = _core.Agglomerate
 preset = _core.preset
@@ -335,21 +336,20 @@ def resolve(config=None, sets=(), preset_name=None):
     """The Agglomerate a config describes: a preset (config key ``preset``, default 'thesis')
     with the fields given changed; the primaries' law from ``[law]`` tables as in a ring-shear
     config (mesocontact.config). Unknown keys and bad values raise ValueError naming the key."""
-    from . import config as cfgmod
     import mesocontact as mc
 
     if config is None:
         cfg = {}
     elif isinstance(config, (str, os.PathLike)):
-        cfg = cfgmod.load(config)
+        cfg = _config.load(config)
     elif isinstance(config, dict):
         cfg = config
     else:
         raise ValueError(f"config must be a dict or a file name, got {type(config).__name__}")
-    cfg = cfgmod.apply_sets(cfg, sets)
+    cfg = _config.apply_sets(cfg, sets)
     table = {f["name"]: f for f in fields()}
-    cfgmod._unknown(cfg, ["preset", "law"] + list(table), "")
-    name = cfgmod._value(cfg.get("preset", preset_name or "thesis"), str, "preset")
+    _config._unknown(cfg, ["preset", "law"] + list(table), "")
+    name = _config._value(cfg.get("preset", preset_name or "thesis"), str, "preset")
     if name not in preset_names():
         raise ValueError(f"config key preset must be one of {', '.join(preset_names())}, got {name!r}")
     s = preset(name)
@@ -362,16 +362,16 @@ def resolve(config=None, sets=(), preset_name=None):
             v = cfg[key]
             if not isinstance(v, (list, tuple)):
                 raise ValueError(f"config key {key} must be a list of numbers, got {v!r}")
-            v = [cfgmod._value(x, float, f"{key}[{i}]") for i, x in enumerate(v)]
+            v = [_config._value(x, float, f"{key}[{i}]") for i, x in enumerate(v)]
         else:
-            v = cfgmod._value(cfg[key], kinds[f["type"]], key)
+            v = _config._value(cfg[key], kinds[f["type"]], key)
         if key not in ("name", "why") and v != getattr(s, key):
             changed.append(f"{key} = {v}")
         setattr(s, key, v)
     if "law" in cfg:
         if not isinstance(cfg["law"], dict):
             raise ValueError(f"config key law must be a table, got {cfg['law']!r}")
-        s.law = cfgmod._law(cfg["law"], s.law, changed, mc)
+        s.law = _config._law(cfg["law"], s.law, changed, mc)
     if changed and "name" not in cfg:
         s.name = name + "+"
     if changed and "why" not in cfg:
@@ -459,7 +459,6 @@ def plot_sample(vtu, ax=None, d0=None, axis=1):
     d0 [m] scales the axes (default: twice the mean radius). Returns ax."""
     from matplotlib.collections import EllipseCollection
 
-    from .bulk import read_vtu
 
     v = read_vtu(vtu)
     x, a = v["position"], v["radius"]
@@ -496,47 +495,3 @@ def write_measures(result, path=None):
     with _files.written(path) as f:
         f.write("\n".join(lines) + "\n")
     return path
-
-
-def main(argv=None):
-    """``mesocontact agglomerate``: run (or resume) a preset or a config, then draw its loops."""
-    ap = argparse.ArgumentParser(prog="mesocontact agglomerate", description=(
-        "The agglomerate test of appendix 3.D: sinter, release, tension and compression cycles; writes the run folder "
-        "(setup.json, stages.csv, loops/*.csv, vtk/) and loops_tension.png, loops_compression.png, monotonic.png. "
-        "Run again to resume what is left."))
-    ap.add_argument("--preset", choices=preset_names(), help="the set-up to start from (default thesis, or the config's)")
-    ap.add_argument("--config", help="a TOML/JSON file: preset and changed fields (module docstring)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="change a field (dotted for [law])")
-    ap.add_argument("--out", help="the run folder (default agglomerate-<name>)")
-    ap.add_argument("--threads", type=int, default=1, help=">= 0 (0: all cores; default 1)")
-    ap.add_argument("--only", action="append", default=[], metavar="TEST", help="run just this test (see --tests)")
-    ap.add_argument("--overwrite", action="store_true", help="clear a folder of another set-up")
-    ap.add_argument("--no-vtk", action="store_true")
-    ap.add_argument("--quiet", action="store_true")
-    ap.add_argument("--tests", action="store_true", help="list the set-up's tests and stop")
-    ap.add_argument("--keys", action="store_true", help="list the set-up's fields (config keys) and stop")
-    ap.add_argument("--plot-only", action="store_true", help="draw the figures of an existing run folder and stop")
-    a = ap.parse_args(argv)
-    if a.keys:
-        for f in fields():
-            unit = f" [{f['unit']}]" if f["unit"] else ""
-            print(f"{f['name']}{unit}: {f['meaning']} ({f['range']})")
-        return 0
-    if a.threads < 0:
-        raise ValueError(f"--threads must be >= 0 (0: all cores), got {a.threads}")
-    s = resolve(a.config, a.set, a.preset)
-    if a.tests:
-        print("\n".join(s.tests))
-        return 0
-    out = a.out or f"agglomerate-{s.name}"
-    if not a.plot_only:
-        run(s, out, threads=a.threads, vtk=not a.no_vtk, quiet=a.quiet, overwrite=a.overwrite, only=a.only)
-    result = read(out)
-    for st in result.stages.values():
-        print(f"{st.stage}: nu = {st.solid_fraction:.4f}, C = {st.coordination:.3f}, box "
-              f"{' x '.join(f'{x:.3f}' for x in st.length)} d0" + ("" if st.converged else " (NOT converged)"))
-    for p in write_figures(result) + ([write_measures(result)] if result.loops else []):
-        print(f"wrote {p}")
-    if result.pending:
-        print(f"{len(result.pending)} test(s) pending: {', '.join(result.pending)}")
-    return 0

@@ -24,22 +24,21 @@ import glob
 import json
 import math
 import os
-import sys
 import time as _time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import _files
-
 from ._core import cg as _cg
+from .io import read_snapshot
 
 __all__ = ["Options", "options", "coarse_grain", "sums", "derive", "snapshots_of", "BandFit", "fit_band", "fit_profile", "erf_profile",
            "SteadyWindow", "steady_start", "drift_threshold", "StretchedExponentialFit", "stretched_exponential_mle", "band_is_resolved",
            "surface_height", "snapshot_time", "snapshots_in", "PLATEAU_RANGE", "color_limits",
-           "steady_window", "fit_surface_position", "fit_width_profile", "PowerLawFit", "WidthProfileFit",
+           "steady_window", "fit_surface_position", "fit_width_profile", "centre_profile", "fit_centre_profile", "PowerLawFit", "WidthProfileFit",
            "ContactNetwork", "contact_network", "stretched_exponential_fit", "plot_field", "write_csv", "write_vtk",
-           "sphere_volume_in_ring_cell", "sphere_volume_in_slab", "UNITS", "main"]
+           "sphere_volume_in_ring_cell", "sphere_volume_in_slab", "UNITS"]
 
 sphere_volume_in_ring_cell = np.vectorize(_cg.sphere_volume_in_ring_cell, otypes=[float])
 sphere_volume_in_ring_cell.__doc__ = """Exact volume [m^3] of a sphere (centre r_c, z_c; radius a) inside the ring cell
@@ -844,6 +843,41 @@ def fit_surface_position(H, centre, split_radius, exponent=None, centre_err=None
     return PowerLawFit(c=p[0], exponent=exponent, c_err=err, exponent_err=0.0)
 
 
+def centre_profile(z, H, split_radius, beta):
+    """The band centre r_c(z) [m] of Unger et al.'s narrow-band argument with the surface law
+    R_s - R_c = R_s (H/R_s)^beta (eq. 2.2): the band above height z is the band of a layer H - z
+    over a split at r_c(z), so r_c [1 - ((H - z)/r_c)^beta] = R_s [1 - (H/R_s)^beta] (our reading of
+    eq. 5.5, whose form the OCR lost; beta = 2.5 without cohesion). Solved by bisection."""
+    z = np.atleast_1d(np.asarray(z, float))
+    target = split_radius * (1 - (H / split_radius) ** beta)
+    out = np.empty_like(z)
+    for k, zz in enumerate(z):
+        lo, hi = target, split_radius  # f(r) = r [1 - ((H - z)/r)^beta] - target is increasing in r
+        f = lambda r: r * (1 - (max(H - zz, 0.0) / r) ** beta) - target  # noqa: E731
+        if f(hi) < 0:
+            out[k] = np.nan
+            continue
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if f(mid) < 0 else (lo, mid)
+        out[k] = 0.5 * (lo + hi)
+    return out
+
+
+def fit_centre_profile(z, centre, H, split_radius, centre_err=None):
+    """beta and its error from a least-squares fit of `centre_profile` to measured centres R_c(z)."""
+    from scipy.optimize import curve_fit
+
+    z, c = np.asarray(z, float), np.asarray(centre, float)
+    ok = np.isfinite(c) & (z < H)
+    if ok.sum() < 3:
+        raise ValueError(f"the centre profile fit needs 3 heights below H, got {ok.sum()}")
+    sg = None if centre_err is None else np.asarray(centre_err, float)[ok]
+    p, cov = curve_fit(lambda x, b: centre_profile(x, H, split_radius, b), z[ok], c[ok], p0=(2.5,), sigma=sg,
+                       bounds=(0.5, 10.0))
+    return float(p[0]), float(math.sqrt(cov[0, 0]))
+
+
 @dataclass
 class WidthProfileFit:
     """W(h) = W_top [1 - (1 - h/H)^2]^gamma (eq. 2.3: gamma = 1/2; eq. 5.6)."""
@@ -1088,8 +1122,6 @@ def contact_network(snapshots, ds, shear_rate_threshold=None, f_max=None, bins=4
     -------
     ContactNetwork
     """
-    from .bulk import read_snapshot
-
     om = float(ds.attrs.get("rotation_rate", 0.0))
     thr = shear_rate_threshold if shear_rate_threshold is not None else 0.08 / (2 * math.pi * 0.01) * abs(om)
     r, z = ds["r"].values, ds["z"].values
@@ -1400,90 +1432,3 @@ def write_vtk(ds, path):
                 f.write(f"SCALARS {k} double {extra[0]}\nLOOKUP_TABLE default\n")
                 np.savetxt(f, flat, fmt="%.9g")
     return path
-
-
-def main(argv=None):
-    """mesocontact cg RUN_DIR [--kernel gauss] [--width 1d] ...: fields, band fit, CSV, VTK, plots."""
-    import argparse
-
-    ap = argparse.ArgumentParser(prog="mesocontact cg", description="Coarse-grain a ring-shear run into continuum "
-                                 "fields, (r, z) or z: CSV, VTK structured grid, netCDF, plots, the band's fit.")
-    ap.add_argument("run", help="a run folder (snapshots/*.bin, setup.json) or snapshot files", nargs="+")
-    ap.add_argument("--kernel", default="gauss", choices=("gauss", "lucy", "heaviside"),
-                    help="coarse-graining function (default gauss)")
-    ap.add_argument("--width", default="1d", help="kernel width [m] or a multiple of <d> like 2d (default 1d)")
-    ap.add_argument("--spacing", default=None, help="grid spacing [m] or like 0.5d (default width/2; heaviside: the "
-                                                    "width)")
-    ap.add_argument("--coordinates", default="rz", choices=("rz", "z"),
-                    help="rz: averaged over the azimuth; z: over the wedge's floor too (default rz)")
-    ap.add_argument("--window", default="steady", help="'steady' (chosen from the data), 'all', or T0,T1 [s] "
-                                                       "(default steady)")
-    ap.add_argument("--setup", default=None, help="setup.json (default: the run folder's)")
-    ap.add_argument("--out", default=None, help="output folder (default RUN/cg)")
-    ap.add_argument("--netcdf", action="store_true", help="also write fields.nc")
-    ap.add_argument("--method", default="automatic", choices=("automatic", "direct", "mesh"),
-                    help="Gaussian sums: mesh (lattice and convolution, the automatic choice in rz) or direct "
-                         "(default automatic)")
-    ap.add_argument("--quiet", action="store_true", help="no progress bar or summary")
-    a = ap.parse_args(argv)
-    src = a.run if len(a.run) > 1 else a.run[0]
-    for p in a.run:
-        if not os.path.exists(p):
-            raise FileNotFoundError(f"{p}: no such run folder or snapshot file (a run folder holds snapshots/*.bin and "
-                                    "setup.json, as mesocontact ringshear writes it)")
-    snapshots_of(src)  # FileNotFoundError (exit 2) before anything else
-    setup = a.setup or _setup_of(src)
-    if setup is None:
-        ap.error("no setup.json found next to the snapshots: pass --setup")
-    window = None
-    if a.window not in ("steady", "all"):
-        try:
-            window = tuple(float(v) for v in a.window.split(","))
-        except ValueError:
-            window = ()
-        if len(window) != 2 or not window[0] <= window[1]:
-            ap.error(f"--window must be 'steady', 'all' or T0,T1 with T0 <= T1 [s], got {a.window!r}")
-        snapshots_in(snapshots_of(src), window)  # refused from the headers, before anything is written
-    opts = options(setup, coordinates=a.coordinates, kernel=a.kernel, width=a.width, spacing=a.spacing, method=a.method)
-    out = a.out or os.path.join(a.run[0] if os.path.isdir(a.run[0]) else os.path.dirname(a.run[0]), "cg")
-    os.makedirs(out, exist_ok=True)
-    if a.window == "steady":
-        if a.coordinates != "rz":  # the band is found in (r, z)
-            sw = steady_window(src, options(setup, coordinates="rz", width=a.width))
-        else:
-            sw = steady_window(src, opts)
-        window = sw.window
-        if not a.quiet:
-            print(f"steady window {window[0]:.4g}-{window[1]:.4g} s ({'band stopped moving' if sw.steady else 'NOT steady: the band still moves'})")
-    ds = coarse_grain(src, opts, window=window, quiet=a.quiet)
-    write_csv(ds, os.path.join(out, "fields.csv"))
-    write_vtk(ds, os.path.join(out, "fields.vtk"))
-    if a.netcdf:
-        with _files.written_path(os.path.join(out, "fields.nc")) as tmp:
-            ds.to_netcdf(tmp)
-    if a.coordinates == "rz":
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        band = fit_band(ds)
-        with _files.written(os.path.join(out, "band.csv"), "w") as f:
-            f.write("z,R_c,R_c_err,W,W_err,A1,A2,ok\n")
-            for k in range(band.z.size):
-                f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
-                        f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(band.ok[k])}\n")
-        fig, axs = plt.subplots(2, 3, figsize=(15, 7))
-        panels = [("omega", "scaled angular velocity"), ("volume_fraction", "volume fraction"),
-                  ("pressure", "pressure"), ("friction", "friction tau/p"), ("shear_rate", "shear rate"),
-                  ("fabric_deviatoric", "structural anisotropy F_dev")]
-        for ax, (nm, what) in zip(axs.ravel(), panels):
-            plot_field(ds, nm, ax=ax, band=band)
-            ax.set_title(what, fontsize=9)
-        fig.tight_layout()
-        _files.save_figure(fig, os.path.join(out, "fields.png"), dpi=100)
-        plt.close(fig)
-        if not a.quiet:
-            print(band)
-    if not a.quiet:
-        print(f"{len(ds.attrs['times'])} snapshots; {out}/fields.csv, fields.vtk" + (", band.csv, fields.png" if a.coordinates == "rz" else ""))
-    return 0

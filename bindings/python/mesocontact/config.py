@@ -46,11 +46,12 @@ import math
 import os
 from dataclasses import dataclass
 
+from . import bulk
+from ._core.bulk import setup_fields
+
 # The set-up's fields (bulk.RingShear, bulk/include/mesocontact/bulk/ring_shear.hpp), as config keys,
 # from the C++ field table that also validates them: key -> (type, unit, meaning, valid range).
 def _setup_keys():
-    from ._core.bulk import setup_fields
-
     kinds = {"number": float, "integer": int, "text": str}
     top, geometry = {}, {}
     for f in setup_fields():
@@ -279,7 +280,6 @@ def resolve(config=None, sets=(), preset=None):
         engine refuses (bulk.check: the field and the rule).
     """
     import mesocontact as mc
-    from . import bulk
 
     if config is None:
         cfg = {}
@@ -371,10 +371,9 @@ def _law(t, base, changed, mc):
         if (not same and k in required) or (k in t and reference.parameters.get(k) != v):
             changed.append(f"law.{k} = {v}")
     parts = {slot: _part(slot, t.get(slot, {}), getattr(base, slot), changed, mc) for slot in PART_SLOTS}
-    from .bulk import ContactLaw
 
     try:
-        return ContactLaw(normal, **parts)
+        return bulk.ContactLaw(normal, **parts)
     except ValueError as e:
         raise ValueError(f"config [law]: {e}") from None
 

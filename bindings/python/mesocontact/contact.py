@@ -16,6 +16,7 @@ built from their C++ tables, as the normal laws are; `part_names` lists them by 
 registry name (the names config files use: ``[law.rolling] type = "luding"``).
 """
 from ._core import part_names  # noqa: F401  (slot -> {registry name -> class})
+from ._core.bulk import ContactLaw
 
 SLOTS = ("tangential", "rolling", "torsion")
 # Every part's class, slot by slot in registry order (Coulomb, Mindlin; NoRolling, LudingRolling,
@@ -50,6 +51,4 @@ def Contact(normal, tangential=None, rolling=None, torsion=None):  # noqa: N802 
     ValueError
         A part of another slot's class (naming the classes the slot takes).
     """
-    from .bulk import ContactLaw
-
     return ContactLaw(normal, tangential if tangential is not None else Coulomb(kt=0.0), rolling, torsion)

@@ -31,7 +31,6 @@ Bond number (5.3); the cells inside the band go to ``points/NN/local.csv`` for t
 The average runs over the steady window (`mesocontact.cg.steady_window`: the band no longer
 drifts), and never over the first half of the shearing.
 """
-import argparse
 import csv
 import itertools
 import json
@@ -44,7 +43,10 @@ import numpy as np
 
 from . import _files
 
+from . import bulk, cg
 from . import config as _config
+from .cg import centre_profile, fit_centre_profile  # noqa: F401  (the band centre's closed form, here too)
+from .study_analysis import analyse, attribution_causes, read_table  # noqa: F401  (read_table: here too)
 from .verdicts import standard_error
 
 ANALYSES = ("filling_height", "friction", "cohesion", "rheology", "attribution")
@@ -198,7 +200,6 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
     refused like a stale one (``force`` reruns it from the start)."""
     import shutil
 
-    from . import bulk
 
     states = [study.state(i) for i in range(len(study.points))]
     stale = [(i, diffs) for i, (st, diffs) in enumerate(states) if st == "stale"]
@@ -296,9 +297,7 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
         for i, label, why in failed:
             w.writerow([i, label, why])
     if rows:
-        from . import study_analysis
-
-        study_analysis.analyse(study, quiet=quiet)
+        analyse(study, quiet=quiet)
     study.failed = failed
     return rows
 
@@ -367,22 +366,6 @@ def table(study):
     return rows
 
 
-def read_table(path):
-    """A study's table.csv as a dict of numpy arrays (numbers; True/False as 1/0) and lists (text), by column."""
-    with open(path) as f:
-        lines = [ln for ln in f if not ln.startswith("#")]
-    rd = list(csv.DictReader(lines))
-    out = {}
-    flags = {"True": 1.0, "False": 0.0}  # the steady flag
-    for k in rd[0] if rd else []:
-        vals = [r[k] for r in rd]
-        try:
-            out[k] = np.array([flags[v] if v in flags else float(v) if v not in ("", "None") else np.nan for v in vals])
-        except ValueError:
-            out[k] = vals
-    return out
-
-
 # ---- the measurements of one point ----
 
 # the quantities measured again in each block of the window (their errors: the blocks' spread)
@@ -423,7 +406,6 @@ def block_errors(values):
 
 def _band_of(ds, H, split_radius):
     """The band of one averaged Dataset at the surface and in the bulk (eq. 2.1-2.3, 5.5)."""
-    from . import cg
 
     nan = float("nan")
     out = {k: nan for k in ("centre_top", "centre_top_err", "width_top", "width_top_err", "shift_top", "height_top",
@@ -492,7 +474,6 @@ def measure(run, setup):
     autocorrelation (`block_errors`); the band cells of each block go to ``local_blocks.csv``.
     """
     import mesocontact as mc
-    from . import bulk, cg
 
     notes = []
     nan = float("nan")
@@ -636,13 +617,10 @@ def _settled(run):
 
 
 def _plot_point(ds, band, path, title):
-    import matplotlib
+    from matplotlib.figure import Figure  # a figure of its own: pyplot's state and backend untouched
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from . import cg
-
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.4))
+    fig = Figure(figsize=(13, 3.4))
+    axes = fig.subplots(1, 3)
     # robust colour scales (cg.color_limits), the cells above the surface masked
     titles = ("scaled angular velocity", "shear rate", "friction tau/p")
     for ax, name, what in zip(axes, ("omega", "shear_rate", "friction"), titles):
@@ -651,7 +629,6 @@ def _plot_point(ds, band, path, title):
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     _files.save_figure(fig, path, dpi=70)
-    plt.close(fig)
 
 
 def _layer_mean_force(snaps, d, z0=3.0, z1=5.0):
@@ -670,100 +647,11 @@ def _layer_mean_force(snaps, d, z0=3.0, z1=5.0):
     return float(np.abs(f).mean()) if f.size else float("nan")
 
 
-def centre_profile(z, H, split_radius, beta):
-    """The band centre r_c(z) [m] of Unger et al.'s narrow-band argument with the surface law
-    R_s - R_c = R_s (H/R_s)^beta (eq. 2.2): the band above height z is the band of a layer H - z
-    over a split at r_c(z), so r_c [1 - ((H - z)/r_c)^beta] = R_s [1 - (H/R_s)^beta] (our reading of
-    eq. 5.5, whose form the OCR lost; beta = 2.5 without cohesion). Solved by bisection."""
-    z = np.atleast_1d(np.asarray(z, float))
-    target = split_radius * (1 - (H / split_radius) ** beta)
-    out = np.empty_like(z)
-    for k, zz in enumerate(z):
-        lo, hi = target, split_radius  # f(r) = r [1 - ((H - z)/r)^beta] - target is increasing in r
-        f = lambda r: r * (1 - (max(H - zz, 0.0) / r) ** beta) - target  # noqa: E731
-        if f(hi) < 0:
-            out[k] = np.nan
-            continue
-        for _ in range(80):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if f(mid) < 0 else (lo, mid)
-        out[k] = 0.5 * (lo + hi)
-    return out
-
-
-def fit_centre_profile(z, centre, H, split_radius, centre_err=None):
-    """beta and its error from a least-squares fit of `centre_profile` to measured centres R_c(z)."""
-    from scipy.optimize import curve_fit
-
-    z, c = np.asarray(z, float), np.asarray(centre, float)
-    ok = np.isfinite(c) & (z < H)
-    if ok.sum() < 3:
-        raise ValueError(f"the centre profile fit needs 3 heights below H, got {ok.sum()}")
-    sg = None if centre_err is None else np.asarray(centre_err, float)[ok]
-    p, cov = curve_fit(lambda x, b: centre_profile(x, H, split_radius, b), z[ok], c[ok], p0=(2.5,), sigma=sg,
-                       bounds=(0.5, 10.0))
-    return float(p[0]), float(math.sqrt(cov[0, 0]))
-
-
 def results_sources(study_files):
     """What the project README's results table is made of (`mesocontact.verdicts.results_table`):
     the output folders of the studies that are not of analysis "attribution", and the causes
     (`study_analysis.attribution_causes`) from those that are."""
-    from .study_analysis import attribution_causes
 
     studies = [Study(f) for f in study_files]
     return ([s.output for s in studies if s.analysis != "attribution"],
             attribution_causes([s.output for s in studies if s.analysis == "attribution"]))
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="mesocontact study", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("study", nargs="+", help="the study file (TOML or JSON); with --results-table, several")
-    ap.add_argument("--output", help="the output folder (default: the study's)")
-    ap.add_argument("--analyse-only", action="store_true", help="skip the points not done; table and plots of the rest")
-    ap.add_argument("--remeasure", action="store_true", help="measure the points done again from their stored runs")
-    ap.add_argument("--retry-failed", action="store_true", help="run the points whose run failed before again")
-    ap.add_argument("--force", action="store_true",
-                    help="clear and rerun the point folders whose recorded configuration is not the study's (default: "
-                         "such a study is refused, naming each changed key)")
-    ap.add_argument("--extend", action="store_true",
-                    help="continue the points whose only change is a longer run_time from the checkpoints their runs "
-                         "left, and measure them again (default: refused as changed)")
-    ap.add_argument("--list", action="store_true", help="print the points and their states (new, started, failed, done, "
-                                                         "shorter, stale) and stop")
-    ap.add_argument("--quiet", action="store_true", help="no progress lines")
-    ap.add_argument("--results-table", metavar="README",
-                    help="rewrite README's results table (between its marker lines) from the headline rows of the "
-                         "studies' fits.csv (mesocontact.verdicts), with what the attribution-type studies among them "
-                         "measured of each row; run nothing")
-    a = ap.parse_args(argv)
-    if a.results_table:
-        from . import verdicts
-
-        folders, causes = results_sources(a.study)
-        changed = verdicts.update_readme(a.results_table, folders, causes)
-        print(f"{a.results_table}: the results table of {len(folders)} studies " + ("rewritten" if changed else "unchanged"))
-        return 0
-    if len(a.study) != 1:
-        ap.error(f"one study file at a time (got {len(a.study)}); several only with --results-table")
-    st = Study(a.study[0], output=a.output)
-    import shlex
-
-    st.command = "mesocontact study " + " ".join(shlex.quote(x) for x in (sys.argv[2:] if argv is None else argv))
-    if a.list:
-        print(st)
-        for i, v in enumerate(st.swept):
-            state, diffs = st.state(i)
-            extra = ("  (" + "; ".join(f"{k}: {_shown(x)} there, {_shown(y)} here" for k, x, y in diffs) + ")") if diffs else ""
-            print(f"  {i:2d} {state:7s} {v}{extra}")
-        return 0
-    rows = run_study(st, quiet=a.quiet, analyse_only=a.analyse_only, remeasure=a.remeasure,
-                     retry_failed=a.retry_failed, force=a.force, extend=a.extend)
-    if rows is None:
-        return 130
-    if getattr(st, "failed", None):
-        print(f"study {st.name}: {len(st.failed)} point(s) failed: "
-              + "; ".join(f"{i} ({label})" for i, label, _ in st.failed), file=sys.stderr)
-        return 1
-    return 0

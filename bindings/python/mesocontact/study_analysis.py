@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _files
+from . import _files, cg
 from ._labels import typeset
 from . import verdicts
 from .verdicts import Constant, combine, verdict  # noqa: F401  (the one rule; re-exported)
@@ -116,9 +116,24 @@ class StudyResults:
         return rs.pop()
 
 
+def read_table(path):
+    """A study's table.csv as a dict of numpy arrays (numbers; True/False as 1/0) and lists (text), by column."""
+    with open(path) as f:
+        lines = [ln for ln in f if not ln.startswith("#")]
+    rd = list(csv.DictReader(lines))
+    out = {}
+    flags = {"True": 1.0, "False": 0.0}  # the steady flag
+    for k in rd[0] if rd else []:
+        vals = [r[k] for r in rd]
+        try:
+            out[k] = np.array([flags[v] if v in flags else float(v) if v not in ("", "None") else np.nan for v in vals])
+        except ValueError:
+            out[k] = vals
+    return out
+
+
 def load(folder):
     """The stored results of a study folder (its study.json, table.csv and points/)."""
-    from .study import read_table
 
     with open(os.path.join(folder, "study.json")) as f:
         meta = json.load(f)
@@ -156,7 +171,6 @@ def fit_filling_height(r, former_range=0.040):
     errors, over all of them and over H <= ``former_range`` [m] (the studies' former reach) side by
     side; the same with alpha held at 5/2 (a constrained fit); W_top against H (linear), and the
     points' own W(h) (eq. 2.3) and centre (eq. 5.5) exponents."""
-    from .cg import fit_surface_position
 
     t = _steady_points(r.table)
     H, rc, wt = t["surface_height"], t["centre_top"], t["width_top"]
@@ -166,18 +180,18 @@ def fit_filling_height(r, former_range=0.040):
     ok = np.isfinite(rc) & (rs - rc > 0) & np.isfinite(rc_e)
     span = f"H = {np.nanmin(H[ok]) * 1e3:.0f}-{np.nanmax(H[ok]) * 1e3:.0f} mm" if ok.any() else ""
     if ok.sum() >= 3:
-        f = fit_surface_position(H[ok], rc[ok], rs, centre_err=rc_e[ok])
+        f = cg.fit_surface_position(H[ok], rc[ok], rs, centre_err=rc_e[ok])
         out.append(constant(r.name, "surface_exponent", f.exponent, f.exponent_err,
                             f"R_s - R_c = c H^alpha over {ok.sum()} points, {span}, c = {f.c:.3g}; {H_MEANING}",
                             headline=True, error_source=src, quantity=f"surface_exponent ({span})"))
         low = ok & (H <= former_range)
         if 3 <= low.sum() < ok.sum():
-            fl = fit_surface_position(H[low], rc[low], rs, centre_err=rc_e[low])
+            fl = cg.fit_surface_position(H[low], rc[low], rs, centre_err=rc_e[low])
             span_l = f"H = {np.nanmin(H[low]) * 1e3:.0f}-{np.nanmax(H[low]) * 1e3:.0f} mm"
             out.append(constant(r.name, "surface_exponent", fl.exponent, fl.exponent_err,
                                 f"the same over the {low.sum()} points up to {former_range * 1e3:.0f} mm, {span_l}",
                                 headline=True, error_source=src, quantity=f"surface_exponent ({span_l})"))
-        f5 = fit_surface_position(H[ok], rc[ok], rs, exponent=2.5, centre_err=rc_e[ok])
+        f5 = cg.fit_surface_position(H[ok], rc[ok], rs, exponent=2.5, centre_err=rc_e[ok])
         out.append(Constant(r.name, "surface law amplitude c at alpha = 5/2 [m^-1.5]",
                             "eq. 2.2: R_s - R_c = R_s (H/R_s)^(5/2), c = R_s^(-3/2)", f5.c, f5.c_err, rs ** -1.5,
                             "constrained", f"the exponent held at 5/2; {span}", True, src))
@@ -220,7 +234,6 @@ def fit_filling_height(r, former_range=0.040):
 
 def plot_surface_shift(r, ax=None):
     """R_s - R_c at the surface against H (log-log) with the fitted power law and H^(5/2) (eq. 2.2)."""
-    from .cg import fit_surface_position
 
     ax = _ax(ax)
     t = r.table
@@ -230,9 +243,9 @@ def plot_surface_shift(r, ax=None):
     ax.errorbar(H[ok] * 1e3, (rs - rc[ok]) * 1e3, yerr=e[ok] * 1e3, fmt="ko", label="DEM")
     if ok.sum() >= 3:
         hh = np.linspace(H[ok].min() * 0.9, H[ok].max() * 1.1, 50)
-        f = fit_surface_position(H[ok], rc[ok], rs)
+        f = cg.fit_surface_position(H[ok], rc[ok], rs)
         ax.plot(hh * 1e3, f(hh) * 1e3, "b-", label=f"fit: alpha = {f.exponent:.2f} +- {f.exponent_err:.2f}")
-        f5 = fit_surface_position(H[ok], rc[ok], rs, exponent=2.5)
+        f5 = cg.fit_surface_position(H[ok], rc[ok], rs, exponent=2.5)
         ax.plot(hh * 1e3, f5(hh) * 1e3, "r--", label="H^(5/2) (eq. 2.2)")
     ax.set_xscale("log"), ax.set_yscale("log")
     ax.set_xlabel("H [mm]"), ax.set_ylabel("R_s - R_c at the surface [mm]")
@@ -275,7 +288,6 @@ def plot_width_profiles(r, ax=None, key="surface_height"):
 
 def plot_centre_profiles(r, ax=None):
     """R_c(h) for each point with our reading of eq. 5.5 at the point's fitted beta."""
-    from .study import centre_profile
 
     ax = _ax(ax)
     rs = r.split_radius
@@ -290,7 +302,7 @@ def plot_centre_profiles(r, ax=None):
         line = ax.plot(b["centre"][ok] * 1e3, b["z"][ok] * 1e3, "o", ms=3, label=_label(r, k))[0]
         if np.isfinite(beta):
             zz = np.linspace(0, b["z"][ok].max(), 40)
-            ax.plot(centre_profile(zz, H, rs, beta) * 1e3, zz * 1e3, "-", color=line.get_color(), lw=0.8)
+            ax.plot(cg.centre_profile(zz, H, rs, beta) * 1e3, zz * 1e3, "-", color=line.get_color(), lw=0.8)
     ax.axvline(rs * 1e3, color="r", lw=0.6, label="the split R_s")
     ax.set_xlabel("R_c [mm]"), ax.set_ylabel("h [mm]")
     ax.legend(fontsize=6, title="lines: eq. 5.5 (our reading)", title_fontsize=6)
@@ -1181,10 +1193,7 @@ PANELS = {
 
 def analyse(study, quiet=False):
     """The fits (fits.csv) and the summary plot (summary.png) of a study folder or Study."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # a figure of its own: pyplot's state and backend untouched
 
     folder = study if isinstance(study, str) else study.output
     r = load(folder)
@@ -1195,7 +1204,8 @@ def analyse(study, quiet=False):
             f.write(f"# {r.name}: constant x choice\n\n" + attribution_matrix(r, consts) + "\n")
     panels = PANELS[r.analysis]
     cols = max(2, math.ceil(len(panels) / 2))
-    fig, axes = plt.subplots(2, cols, figsize=(5.5 * cols, 8))
+    fig = Figure(figsize=(5.5 * cols, 8))
+    axes = fig.subplots(2, cols)
     for ax, fn in zip(axes.flat, panels):
         try:
             fn(r, ax=ax)
@@ -1207,7 +1217,6 @@ def analyse(study, quiet=False):
     typeset(fig)  # the thesis's symbols in every label and legend
     fig.tight_layout()
     _files.save_figure(fig, os.path.join(folder, "summary.png"), dpi=80)
-    plt.close(fig)
     study_file = None if isinstance(study, str) else getattr(study, "source", None)
     with _files.written(os.path.join(folder, "README.md"), "w") as f:
         f.write(report(r, consts, study_file))

@@ -23,9 +23,9 @@
 // velocities, spins and the tangential spring). Particles are wrapped back at
 // rebuilds and the history follows them.
 //
-// Parallelism: OpenMP over pairs (forces into per-pair slots) and over particles
-// (each gathers its pairs in list order): results are identical for any thread
-// count, not only for a given one.
+// Parallelism: OpenMP over pairs and particles; a run repeats bit for bit at a given
+// thread count, not across thread counts (the per-thread force sums are added in another
+// order; bulk/README.md, "Parallelism").
 //
 // Units: SI (m, kg, s, N).
 #include <array>

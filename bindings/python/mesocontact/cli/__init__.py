@@ -26,19 +26,19 @@ A sweep's config file (``mesocontact sweep my.toml``; TOML shown, JSON with the 
 """
 import argparse
 import csv
+import importlib
 import os
 import sys
 import time
 
 import numpy as np
 
-from . import _files
-
-from . import law_names  # noqa: E402  (the C++ registry: name -> law class, contact/normal_law.hpp)
+from .. import __version__, _files
+from .. import law_names  # the C++ registry: name -> law class, contact/normal_law.hpp
 
 
 def _load_config(path):
-    from .config import load  # the one loader of TOML/JSON configs (ring shear, studies, sweeps)
+    from ..config import load  # the one loader of TOML/JSON configs (ring shear, studies, sweeps)
 
     return load(path)
 
@@ -54,7 +54,7 @@ def _table(cfg, name):
 def _number(table, key, section, default=None, kind=float):
     """table[key] as a finite number (kind float, or int: a non-negative integer), naming the
     key when it is not one (the config loader's one value check)."""
-    from .config import _value
+    from ..config import _value
 
     if key not in table:
         if default is None:
@@ -167,7 +167,7 @@ def run_sweep(cfg, out=None, plot=None, quiet=False):
     if quiet or len(v) < 40:
         r = mc.sweep(law, pair, v, method=method, threads=threads, **kwargs)
     else:  # in 20 chunks, for a progress bar with ETA
-        from .progress import Progress
+        from ..progress import Progress
 
         bar = Progress(len(v), "sweep", quiet)
         parts = []
@@ -211,7 +211,7 @@ def run_sweep(cfg, out=None, plot=None, quiet=False):
 
 
 def _figures(args):
-    from .figures import make_all
+    from ..figures import make_all
 
     t0 = time.perf_counter()
     only = args.only.split(",") if args.only else None
@@ -258,10 +258,8 @@ def _sweep(args):
     return 0
 
 
-def _ringshear(args):
-    from . import bulk
-
-    return bulk.main(args.rest)
+# The commands with parsers of their own: command -> module of this package.
+_OWN_PARSERS = {"ringshear": "ringshear", "cg": "cg", "study": "study", "agglomerate": "agglomerate"}
 
 
 def main(argv=None):
@@ -271,16 +269,10 @@ def main(argv=None):
         matplotlib.use("Agg")
     except ImportError:
         pass
-    if argv[:1] in (["ringshear"], ["cg"], ["study"], ["agglomerate"]):  # their own parsers (.main), flags passed through
+    if argv[:1] and argv[0] in _OWN_PARSERS:  # their own parsers (cli/<command>.py's main), flags passed through
         try:
-            if argv[0] == "ringshear":
-                from . import bulk as mod
-            elif argv[0] == "agglomerate":
-                from . import agglomerate as mod
-            elif argv[0] == "study":
-                from . import study as mod
-            else:
-                from . import cg as mod
+            # each command's module on demand (python3 -m mesocontact sweep need not load the bulk engine's)
+            mod = importlib.import_module(f".{_OWN_PARSERS[argv[0]]}", __name__)
             return mod.main(argv[1:])
         except SystemExit as e:  # argparse: --help or a usage error
             return e.code if isinstance(e.code, int) else 2
@@ -290,8 +282,6 @@ def main(argv=None):
                                  "split-bottom ring shear cell of A. Singh's thesis: each command's --help says more.",
                                  epilog=__doc__[__doc__.index("Exit status"):],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    from . import __version__
-
     ap.add_argument("--version", action="version", version=f"mesocontact {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     f = sub.add_parser("figures", help="the chapter-3 figures with closed forms overlaid (PNG + CSV)")
@@ -322,7 +312,6 @@ def main(argv=None):
     s.set_defaults(run=_sweep)
     r = sub.add_parser("ringshear", help="split-bottom ring shear (bulk DEM); see ringshear --help", add_help=False)
     r.add_argument("rest", nargs=argparse.REMAINDER)
-    r.set_defaults(run=_ringshear)
     c = sub.add_parser("cg", help="coarse-grained continuum fields of a ring-shear run; see cg --help", add_help=False)
     c.add_argument("rest", nargs=argparse.REMAINDER)
     st = sub.add_parser("study", help="ring-shear runs over swept parameters, coarse-grained: study FILE.toml; see "

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _files
+from .progress import Progress
 from ._labels import tex
 
 from ._core import Luding, Pair, collide, sweep
@@ -386,8 +387,6 @@ FIGURES = {"3.5": fig3_5, "3.6": fig3_6, "3.7": fig3_7, "3.8": fig3_8, "3.9": fi
 def make_all(out="figures", only=None, quiet=True):
     """Writes fig<N>.png and fig<N>.csv into `out` and differences.csv; returns the Differences
     (quiet=False: a progress bar with ETA on stderr)."""
-    from .progress import Progress
-
     os.makedirs(out, exist_ok=True)
     names = list(FIGURES) if not only else list(only)
     for n in names:

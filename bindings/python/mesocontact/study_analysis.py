@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _files, cg
+from . import _files, cg, config
 from ._labels import typeset
 from . import verdicts
 from .verdicts import Constant, combine, verdict  # noqa: F401  (the one rule; re-exported)
@@ -327,8 +327,6 @@ def describe_value(key, value):
     if key in _LEGEND:
         sym, factor, unit = _LEGEND[key]
         return f"{sym} = {value * factor:.3g}" + (f" {unit}" if unit else "")
-    from . import config
-
     entry = config.SETUP_KEYS.get(key) or config.GEOMETRY_KEYS.get(key.removeprefix("geometry."))
     unit = entry[1] if entry else ""
     return f"{key} = {value:.4g}" + (f" {unit}" if unit else "")
@@ -1245,9 +1243,7 @@ def report(r, consts, study_file=None):
     presets = []
     for d in r.points:
         try:
-            from .config import load
-
-            presets.append(str(load(os.path.join(d, "config.toml")).get("preset", "none")))
+            presets.append(str(config.load(os.path.join(d, "config.toml")).get("preset", "none")))
         except (OSError, ValueError):
             presets.append("not recorded")
     if presets:

@@ -39,6 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _files
+
 KINDS = ("fit", "constrained", "mean", "point", "ratio", "upper", "lower", "trend", "rank")
 SIGMAS = 2.0  # the one tolerance: two standard errors
 RANK = 0.5    # a rank correlation counts as a trend from |rho| = 0.5
@@ -130,8 +132,6 @@ def write_csv(path, consts):
     """fits.csv: one row per Constant (`COLUMNS`)."""
     import csv
 
-    from . import _files
-
     with _files.written(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(COLUMNS)
@@ -217,8 +217,6 @@ def update_readme(path, folders, causes=None):
     new = text[:a] + "\n" + results_table(folders, causes) + "\n" + text[b:]
     if new == text:
         return False
-    from . import _files
-
     with _files.written(path, "w") as f:
         f.write(new)
     return True

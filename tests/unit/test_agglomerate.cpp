@@ -135,10 +135,11 @@ BOOST_AUTO_TEST_CASE(the_servo_walls_approach_at_the_smallest_radius_per_respons
   double amin = INFINITY;
   for (double a : sim.particles().radius) amin = std::min(amin, a);
   sim.step(3);
-  const std::size_t f = sim.walls().size() - 6;
+  const std::vector<WallState> walls = sim.walls();  // a copy: walls() returns by value
+  const std::size_t f = walls.size() - 6;
   const double want = amin / (300.0 * scales(s).contact_time);
   for (std::size_t k = 0; k < 6; ++k) {
-    const WallState& w = sim.walls()[f + k];
+    const WallState& w = walls[f + k];
     BOOST_TEST(w.contacts == 0);
     BOOST_TEST(norm(w.velocity) == want, boost::test_tools::tolerance(1e-12));
     BOOST_TEST(dot(w.velocity, w.point) < 0.0);  // inwards: the box is centred on the origin

@@ -12,6 +12,9 @@
 
 namespace mesocontact::bulk::detail {
 
+// R* = a_i a_j/(a_i + a_j) [m]; a_j = 0 stands for a wall (infinite radius): R* = a_i.
+MESOCONTACT_HOT_INLINE double reduced_radius(double ai, double aj) { return aj > 0.0 ? ai * aj / (ai + aj) : ai; }
+
 // The rolling and torsion slots of a run (contact/rolling_torsion.hpp), as the engine's third
 // template argument. NoResistance: neither part acts (the thesis's runs), no state, no torque,
 // and the contacts compute exactly what they computed before the slots existed.
@@ -52,7 +55,7 @@ struct RollingTorsion {
   template <class Friction>
   [[nodiscard]] contact::TorsionResistance torsion_at(const Friction& friction, double ai, double aj, double d) const {
     if (!torsion.from_tangential) return torsion;
-    const double r = aj > 0.0 ? ai * aj / (ai + aj) : ai;  // R* (a wall: infinite radius)
+    const double r = reduced_radius(ai, aj);
     return torsion.at_contact(friction.stiffness_at(r, d), friction.damping, friction.friction, r, d);
   }
 };
@@ -108,8 +111,6 @@ struct Kinematics {
   double ai, aj;
   Vec3 vi, wi, vj, wj, spin_j;
 };
-// R* = a_i a_j/(a_i + a_j) [m]; a_j = 0 stands for a wall (infinite radius): R* = a_i.
-MESOCONTACT_HOT_INLINE double reduced_radius(double ai, double aj) { return aj > 0.0 ? ai * aj / (ai + aj) : ai; }
 
 struct ContactForces {
   Vec3 on_i;                 // force on i [N] (on j: minus it)

@@ -24,7 +24,6 @@ import glob
 import json
 import math
 import os
-import time as _time
 from dataclasses import dataclass, field
 
 import numpy as np

@@ -27,7 +27,6 @@ A sweep's config file (``mesocontact sweep my.toml``; TOML shown, JSON with the 
 import argparse
 import csv
 import importlib
-import os
 import sys
 import time
 
@@ -258,8 +257,8 @@ def _sweep(args):
     return 0
 
 
-# The commands with parsers of their own: command -> module of this package.
-_OWN_PARSERS = {"ringshear": "ringshear", "cg": "cg", "study": "study", "agglomerate": "agglomerate"}
+# The commands with parsers of their own, each the name of its module in this package.
+_OWN_PARSERS = ("ringshear", "cg", "study", "agglomerate")
 
 
 def main(argv=None):
@@ -272,7 +271,7 @@ def main(argv=None):
     if argv[:1] and argv[0] in _OWN_PARSERS:  # their own parsers (cli/<command>.py's main), flags passed through
         try:
             # each command's module on demand (python3 -m mesocontact sweep need not load the bulk engine's)
-            mod = importlib.import_module(f".{_OWN_PARSERS[argv[0]]}", __name__)
+            mod = importlib.import_module(f".{argv[0]}", __name__)
             return mod.main(argv[1:])
         except SystemExit as e:  # argparse: --help or a usage error
             return e.code if isinstance(e.code, int) else 2

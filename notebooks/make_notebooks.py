@@ -368,7 +368,7 @@ and split by the strain rate's eigen-directions; eq. 5.8's tail is fitted (maxim
 f/<f>(p), each force over the mean of its pressure bin, the PDF at given pressure of figs. 5.12-5.14;
 the mean force against pressure is compared with Shaebani's relation (eq. 5.7, fig. 5.8), whose C is
 the number of contacts per particle."""),
-    ("code", """inside = ds.shear_rate.values > 0.08 / (2 * np.pi * 0.01) * setup.geometry.rotation_rate
+    ("code", """inside = ds.shear_rate.values > cg.band_threshold(setup.geometry.rotation_rate)  # eq. 6.4
 print(f"{inside.sum()} of {inside.size} points inside the band; "
       f"mu = {np.nanmedian(ds.friction.values[inside]):.3f}, I = {np.nanmedian(ds.inertial_number.values[inside]):.2e}, "
       f"p* = {np.nanmedian(ds.p_star.values[inside]):.2e}")

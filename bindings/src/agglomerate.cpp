@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mesocontact/bulk/agglomerate.hpp"
+#include "setup_fields.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -15,39 +16,12 @@ using namespace mesocontact::bulk;
 
 void bind_agglomerate(py::module_& root) {
   auto m = root.def_submodule("agglomerate", "The agglomerate test of appendix 3.D (compiled part).");
-  py::class_<Agglomerate>(m, "Agglomerate",
-                          "An agglomerate test's set-up (see preset()); every field can be changed before run(). "
-                          "The fields, units and rules: fields().")
-      .def(py::init<>())
-      .def_readwrite("name", &Agglomerate::name)
-      .def_readwrite("why", &Agglomerate::why)
+  py::class_<Agglomerate> agglomerate(m, "Agglomerate",
+                                      "An agglomerate test's set-up (see preset()); every field can be changed before "
+                                      "run(). The fields, units and rules: fields().");
+  mesocontact::bindings::def_fields(agglomerate, agglomerate_fields());  // name, why, per_side, ... (the table)
+  agglomerate.def(py::init<>())
       .def_readwrite("law", &Agglomerate::law)
-      .def_readwrite("per_side", &Agglomerate::per_side)
-      .def_readwrite("mean_radius", &Agglomerate::mean_radius)
-      .def_readwrite("radius_spread", &Agglomerate::radius_spread)
-      .def_readwrite("density", &Agglomerate::density)
-      .def_readwrite("gas_fraction", &Agglomerate::gas_fraction)
-      .def_readwrite("sinter_stress", &Agglomerate::sinter_stress)
-      .def_readwrite("release_ratio", &Agglomerate::release_ratio)
-      .def_readwrite("time_step", &Agglomerate::time_step)
-      .def_readwrite("rate", &Agglomerate::rate)
-      .def_readwrite("slow_factor", &Agglomerate::slow_factor)
-      .def_readwrite("tension", &Agglomerate::tension)
-      .def_readwrite("compression", &Agglomerate::compression)
-      .def_readwrite("cycles", &Agglomerate::cycles)
-      .def_readwrite("monotonic", &Agglomerate::monotonic)
-      .def_readwrite("snapshot_displacements", &Agglomerate::snapshot_displacements)
-      .def_readwrite("loading_wall_adhesion", &Agglomerate::loading_wall_adhesion)
-      .def_readwrite("loading_wall_friction", &Agglomerate::loading_wall_friction)
-      .def_readwrite("background_damping", &Agglomerate::background_damping)
-      .def_readwrite("background_rotational_damping", &Agglomerate::background_rotational_damping)
-      .def_readwrite("stress_tolerance", &Agglomerate::stress_tolerance)
-      .def_readwrite("kinetic_tolerance", &Agglomerate::kinetic_tolerance)
-      .def_readwrite("hold_time", &Agglomerate::hold_time)
-      .def_readwrite("max_stage_time", &Agglomerate::max_stage_time)
-      .def_readwrite("servo_response_time", &Agglomerate::servo_response_time)
-      .def_readwrite("samples_per_leg", &Agglomerate::samples_per_leg)
-      .def_readwrite("seed", &Agglomerate::seed)
       .def_property_readonly("tests", [](const Agglomerate& s) {
         py::list out;
         for (const LoopTest& t : agglomerate_tests(s)) out.append(t.file_name());
@@ -58,6 +32,16 @@ void bind_agglomerate(py::module_& root) {
         return py::dict("d0"_a = c.d0, "kp"_a = c.kp, "contact_time"_a = c.contact_time, "time_step"_a = c.time_step);
       }, "d0 [m], k_p [N/m], t_c [s] and the time step [s]")
       .def("to_json", [](const Agglomerate& s) { return to_json(s); })
+      .def(py::pickle([](const Agglomerate& s) {
+             return py::make_tuple(py::cast(s.law), mesocontact::bindings::fields_state(agglomerate_fields(), s));
+           },
+           [](py::tuple t) {
+             if (t.size() != 2) throw std::invalid_argument("Agglomerate: a pickle of 2 items expected");
+             Agglomerate s;
+             s.law = t[0].cast<ContactLaw>();
+             mesocontact::bindings::set_fields_state(agglomerate_fields(), s, t[1].cast<py::dict>());
+             return s;
+           }))
       .def("__repr__", [](const Agglomerate& s) {
         std::ostringstream o;
         o << "Agglomerate('" << s.name << "': " << s.per_side * s.per_side * s.per_side << " primaries, "
@@ -66,18 +50,8 @@ void bind_agglomerate(py::module_& root) {
       });
   m.def("preset", &agglomerate_preset, "name"_a, "The set-ups 'thesis', 'luding2008', 'small', each with its reasons in .why.");
   m.def("preset_names", &agglomerate_preset_names);
-  m.def("fields", [] {
-    py::list out;
-    for (const AgglomerateField& f : agglomerate_fields()) {
-      const char* type = f.type == FieldType::text      ? "text"
-                         : f.type == FieldType::integer ? "integer"
-                         : f.type == FieldType::numbers ? "numbers"
-                                                        : "number";
-      out.append(py::dict("name"_a = f.name, "unit"_a = f.unit, "meaning"_a = f.meaning, "type"_a = type,
-                          "range"_a = f.type == FieldType::text ? std::string("text") : f.range.text()));
-    }
-    return out;
-  }, "The agglomerate set-up's field table (name, unit, meaning, type, valid range): bulk/agglomerate.hpp.");
+  m.def("fields", [] { return mesocontact::bindings::field_table(agglomerate_fields()); },
+        "The agglomerate set-up's field table (name, unit, meaning, type, valid range): bulk/agglomerate.hpp.");
   m.def("check", py::overload_cast<const Agglomerate&>(&check), "setup"_a,
         "Refuse (ValueError naming the field and the rule) a set-up that run() would refuse.");
   m.def("run", [](const Agglomerate& s, const std::string& out, int threads, bool vtk, bool quiet, bool overwrite,

@@ -14,6 +14,7 @@
 
 #include "interrupt.hpp"
 #include "law.hpp"
+#include "setup_fields.hpp"
 #include "mesocontact/contact/rolling_torsion.hpp"
 #include "mesocontact/contact/tangential.hpp"
 #include "mesocontact/bulk/ring_shear.hpp"
@@ -284,60 +285,30 @@ and mass.)doc")
              return g;
            }));
 
-  py::class_<RingShear>(m, "RingShear", "A ring-shear set-up (see preset()); every field can be changed before run().")
-      .def_readwrite("name", &RingShear::name)
-      .def_readwrite("why", &RingShear::why, "the reasons for the set-up's numbers")
-      .def_readwrite("geometry", &RingShear::geometry)
+  py::class_<RingShear> ring_shear(m, "RingShear", "A ring-shear set-up (see preset()); every field can be changed "
+                                   "before run(). The fields, units and rules: setup_fields().");
+  mesocontact::bindings::def_fields(ring_shear, setup_fields());  // name, why, mean_radius, ... (the table)
+  ring_shear.def_readwrite("geometry", &RingShear::geometry)
       .def_readwrite("law", &RingShear::law)
-      .def_readwrite("mean_radius", &RingShear::mean_radius, "a [m]; radii uniform in [a/sqrt 2, sqrt 2 a]")
-      .def_readwrite("density", &RingShear::density)
-      .def_readwrite("fill_height", &RingShear::fill_height)
-      .def_readwrite("solid_fraction", &RingShear::solid_fraction)
-      .def_readwrite("glued_coverage", &RingShear::glued_coverage)
-      .def_readwrite("time_step", &RingShear::time_step)
-      .def_readwrite("settle_time", &RingShear::settle_time)
-      .def_readwrite("settle_overlap", &RingShear::settle_overlap)
-      .def_readwrite("run_time", &RingShear::run_time)
-      .def_readwrite("output_interval", &RingShear::output_interval)
-      .def_readwrite("checkpoint_interval", &RingShear::checkpoint_interval)
-      .def_readwrite("gravity", &RingShear::gravity)
-      .def_readwrite("seed", &RingShear::seed)
-      .def_readwrite("max_impact_speed", &RingShear::max_impact_speed,
-                     "the fastest impact expected [m/s], for a Hertz law's time-step check")
       .def("__repr__", [](const RingShear& s) {
         return "RingShear('" + s.name + "': H = " + num(s.fill_height) + " m, a = " + num(s.mean_radius) + " m, " +
                "Omega = " + num(s.geometry.rotation_rate) + " rad/s, " + num(s.run_time) + " s, dt = " + num(s.time_step) + " s)";
       })
+      .def("to_json", [](const RingShear& s) { return to_json(s); }, "setup.json's text of this set-up")
       .def(py::pickle([](const RingShear& s) {
-             return py::make_tuple(s.name, s.why, py::cast(s.geometry), py::cast(s.law), s.mean_radius, s.density, s.fill_height,
-                                   s.solid_fraction, s.glued_coverage, s.time_step, s.settle_time, s.run_time,
-                                   s.output_interval, s.checkpoint_interval, s.gravity, s.seed, s.max_impact_speed, s.settle_overlap);
+             return py::make_tuple(py::cast(s.geometry), py::cast(s.law), mesocontact::bindings::fields_state(setup_fields(), s));
            },
            [](py::tuple t) {
-             if (t.size() != 18) throw std::invalid_argument("RingShear: a pickle of 18 items expected");
+             if (t.size() != 3) throw std::invalid_argument("RingShear: a pickle of 3 items expected");
              RingShear s;
-             s.name = t[0].cast<std::string>(), s.why = t[1].cast<std::string>();
-             s.geometry = t[2].cast<Geometry>(), s.law = t[3].cast<ContactLaw>();
-             s.mean_radius = t[4].cast<double>(), s.density = t[5].cast<double>(), s.fill_height = t[6].cast<double>();
-             s.solid_fraction = t[7].cast<double>(), s.glued_coverage = t[8].cast<double>(), s.time_step = t[9].cast<double>();
-             s.settle_time = t[10].cast<double>(), s.run_time = t[11].cast<double>(), s.output_interval = t[12].cast<double>();
-             s.checkpoint_interval = t[13].cast<double>(), s.gravity = t[14].cast<double>(), s.seed = t[15].cast<std::uint64_t>();
-             s.max_impact_speed = t[16].cast<double>(), s.settle_overlap = t[17].cast<double>();
+             s.geometry = t[0].cast<Geometry>(), s.law = t[1].cast<ContactLaw>();
+             mesocontact::bindings::set_fields_state(setup_fields(), s, t[2].cast<py::dict>());
              return s;
            }));
   m.def("preset", &preset, "name"_a, "The set-ups 'ci', 'demo', 'thesis', 'quarter', each with its reasons in .why.");
   m.def("preset_names", &preset_names);
-  m.def("setup_fields", [] {
-    py::list out;
-    for (const SetupField& f : setup_fields()) {
-      const char* type = f.type == SetupField::Type::text ? "text" : f.type == SetupField::Type::integer ? "integer" : "number";
-      out.append(py::dict("name"_a = f.name, "unit"_a = f.unit, "meaning"_a = f.meaning, "type"_a = type,
-                          "range"_a = f.type == SetupField::Type::text      ? std::string("text")
-                                      : f.type == SetupField::Type::integer ? std::string("a non-negative integer")
-                                                                            : f.range.text()));
-    }
-    return out;
-  }, "The ring-shear set-up's field table (name, unit, meaning, type, valid range): bulk/ring_shear.hpp.");
+  m.def("setup_fields", [] { return mesocontact::bindings::field_table(setup_fields()); },
+        "The ring-shear set-up's field table (name, unit, meaning, type, valid range): bulk/ring_shear.hpp.");
   m.def("settle_speed_limit", &settle_speed_limit, "setup"_a,
         "The speed limit [m/s] of the mobile particles while a set-up settles (0: none): the heaviest particle "
         "hitting a wall head-on at it is compressed by settle_overlap of its radius (bulk/README.md, \"Filling\").");

@@ -159,61 +159,52 @@ Agglomerate agglomerate_preset(const std::string& name) {
 }
 
 const std::vector<AgglomerateField>& agglomerate_fields() {
-  using T = FieldType;
   using S = Agglomerate;
   using contact::interval, contact::positive, contact::non_negative;
   static const std::vector<AgglomerateField> fields{
-      {"name", "", "the set-up's name (the preset's by default)", T::text},
-      {"why", "", "the reasons for the set-up's numbers, printed with the run", T::text},
-      {"per_side", "", "n: N = n^3 primaries", T::integer, interval(2.0, 60.0, true, true), [](const S& s) { return double(s.per_side); }},
-      {"mean_radius", "m", "a0, the primaries' mean radius (d0 = 2 a0)", T::number, positive,
-       [](const S& s) { return s.mean_radius; }},
-      {"radius_spread", "", "sigma_a/a0 of the Gaussian radii, truncated at 2 sigma", T::number, interval(0.0, 0.2, true, true),
-       [](const S& s) { return s.radius_spread; }},
-      {"density", "kg/m^3", "of the primaries", T::number, positive, [](const S& s) { return s.density; }},
-      {"gas_fraction", "", "the solid fraction of the initial gas (random sequential insertion)", T::number,
-       interval(0.0, 0.35, false, true), [](const S& s) { return s.gas_fraction; }},
-      {"sinter_stress", "k_p/d0", "p_s d0/k_p, every wall's stress while sintering", T::number, interval(1e-6, 0.2, false, true),
-       [](const S& s) { return s.sinter_stress; }},
-      {"release_ratio", "", "p_r/p_s, every wall's stress after the release", T::number, interval(0.0, 1.0, false, true),
-       [](const S& s) { return s.release_ratio; }},
-      {"time_step", "s", "dt (0: t_c/50)", T::number, non_negative, [](const S& s) { return s.time_step; }},
-      {"rate", "d0/t_c", "the loading walls' largest relative speed dL/dt", T::number, interval(1e-7, 0.05, false, true),
-       [](const S& s) { return s.rate; }},
-      {"slow_factor", "", "every cyclic test again at rate/slow_factor (1: no rate check)", T::number, interval(1.0, 100.0, true, true),
-       [](const S& s) { return s.slow_factor; }},
-      {"tension", "", "|D0| of the tension tests", T::numbers, interval(0.0, 20.0, false, true), nullptr,
-       [](const S& s) { return s.tension; }},
-      {"compression", "", "D0 of the compression tests", T::numbers, interval(0.0, 2.0, false, true), nullptr,
-       [](const S& s) { return s.compression; }},
-      {"cycles", "", "0 -> D0 -> 0 this many times per amplitude", T::integer, interval(1.0, 100.0, true, true),
-       [](const S& s) { return double(s.cycles); }},
-      {"monotonic", "", "|D| of the monotonic tension test (0: none)", T::number, interval(0.0, 50.0, true, true),
-       [](const S& s) { return s.monotonic; }},
-      {"snapshot_displacements", "", "|D| of the monotonic test's VTK files (fig. 3.19)", T::numbers,
-       interval(0.0, 50.0, false, true), nullptr, [](const S& s) { return s.snapshot_displacements; }},
-      {"loading_wall_adhesion", "k_p", "kc of the loading walls' contacts in the tests / k_p", T::number, non_negative,
-       [](const S& s) { return s.loading_wall_adhesion; }},
-      {"loading_wall_friction", "", "mu of the loading walls' contacts in the tests", T::number, non_negative,
-       [](const S& s) { return s.loading_wall_friction; }},
-      {"background_damping", "gamma", "gamma_b/gamma (Luding 2008, eq. 22)", T::number, non_negative,
-       [](const S& s) { return s.background_damping; }},
-      {"background_rotational_damping", "gamma", "gamma_br/gamma (Luding 2008, eq. 23)", T::number, non_negative,
-       [](const S& s) { return s.background_rotational_damping; }},
+      {"name", "", "the set-up's name (the preset's by default)", &S::name},
+      {"why", "", "the reasons for the set-up's numbers, printed with the run", &S::why},
+      {"per_side", "", "n: N = n^3 primaries", &S::per_side, interval(2.0, 60.0, true, true)},
+      {"mean_radius", "m", "a0, the primaries' mean radius (d0 = 2 a0)", &S::mean_radius, positive},
+      {"radius_spread", "", "sigma_a/a0 of the Gaussian radii, truncated at 2 sigma", &S::radius_spread,
+       interval(0.0, 0.2, true, true)},
+      {"density", "kg/m^3", "of the primaries", &S::density, positive},
+      {"gas_fraction", "", "the solid fraction of the initial gas (random sequential insertion)", &S::gas_fraction,
+       interval(0.0, 0.35, false, true)},
+      {"sinter_stress", "k_p/d0", "p_s d0/k_p, every wall's stress while sintering", &S::sinter_stress,
+       interval(1e-6, 0.2, false, true)},
+      {"release_ratio", "", "p_r/p_s, every wall's stress after the release", &S::release_ratio,
+       interval(0.0, 1.0, false, true)},
+      {"time_step", "s", "dt (0: t_c/50)", &S::time_step, non_negative},
+      {"rate", "d0/t_c", "the loading walls' largest relative speed dL/dt", &S::rate, interval(1e-7, 0.05, false, true)},
+      {"slow_factor", "", "every cyclic test again at rate/slow_factor (1: no rate check)", &S::slow_factor,
+       interval(1.0, 100.0, true, true)},
+      {"tension", "", "|D0| of the tension tests", &S::tension, interval(0.0, 20.0, false, true)},
+      {"compression", "", "D0 of the compression tests", &S::compression, interval(0.0, 2.0, false, true)},
+      {"cycles", "", "0 -> D0 -> 0 this many times per amplitude", &S::cycles, interval(1.0, 100.0, true, true)},
+      {"monotonic", "", "|D| of the monotonic tension test (0: none)", &S::monotonic, interval(0.0, 50.0, true, true)},
+      {"snapshot_displacements", "", "|D| of the monotonic test's VTK files (fig. 3.19)", &S::snapshot_displacements,
+       interval(0.0, 50.0, false, true)},
+      {"loading_wall_adhesion", "k_p", "kc of the loading walls' contacts in the tests / k_p", &S::loading_wall_adhesion,
+       non_negative},
+      {"loading_wall_friction", "", "mu of the loading walls' contacts in the tests", &S::loading_wall_friction,
+       non_negative},
+      {"background_damping", "gamma", "gamma_b/gamma (Luding 2008, eq. 22)", &S::background_damping, non_negative},
+      {"background_rotational_damping", "gamma", "gamma_br/gamma (Luding 2008, eq. 23)",
+       &S::background_rotational_damping, non_negative},
       {"stress_tolerance", "", "a stress-controlled stage ends with every wall's stress this close to its target",
-       T::number, interval(1e-6, 0.5, false, true), [](const S& s) { return s.stress_tolerance; }},
-      {"kinetic_tolerance", "k_p d0^2", "... and the kinetic energy per primary below this", T::number, positive,
-       [](const S& s) { return s.kinetic_tolerance; }},
-      {"hold_time", "t_c", "... both for this long", T::number, interval(1.0, 1e5, true, true), [](const S& s) { return s.hold_time; }},
-      {"max_stage_time", "t_c", "a stage that has not settled by then ends unconverged (stages.csv says so)", T::number,
-       interval(10.0, 1e7, true, true), [](const S& s) { return s.max_stage_time; }},
+       &S::stress_tolerance, interval(1e-6, 0.5, false, true)},
+      {"kinetic_tolerance", "k_p d0^2", "... and the kinetic energy per primary below this", &S::kinetic_tolerance,
+       positive},
+      {"hold_time", "t_c", "... both for this long", &S::hold_time, interval(1.0, 1e5, true, true)},
+      {"max_stage_time", "t_c", "a stage that has not settled by then ends unconverged (stages.csv says so)",
+       &S::max_stage_time, interval(10.0, 1e7, true, true)},
       {"servo_response_time", "t_c",
        "the servo walls' response time tau (gain 1/(k N tau), speed at most a_min/tau); 0: 20 of the engine's "
-       "shortest contact times", T::number, interval(0.0, 1e5, true, true), [](const S& s) { return s.servo_response_time; }},
-      {"samples_per_leg", "", "rows of a loop's CSV per leg (a monotonic test: per 0.2 of |D|)", T::integer,
-       interval(2.0, 100000.0, true, true), [](const S& s) { return double(s.samples_per_leg); }},
-      {"seed", "", "of the sample's random numbers", T::integer, interval(0.0, 18446744073709551615.0, true, true),
-       [](const S& s) { return static_cast<double>(s.seed); }},
+       "shortest contact times", &S::servo_response_time, interval(0.0, 1e5, true, true)},
+      {"samples_per_leg", "", "rows of a loop's CSV per leg (a monotonic test: per 0.2 of |D|)", &S::samples_per_leg,
+       interval(2.0, 100000.0, true, true)},
+      {"seed", "", "of the sample's random numbers", &S::seed, interval(0.0, 18446744073709551615.0, true, true)},
   };
   return fields;
 }
@@ -246,27 +237,12 @@ void check(const Agglomerate& s) {
 }
 
 std::string to_json(const Agglomerate& s) {
-  using detail::json_number, detail::json_escaped;
-  std::ostringstream o;
-  o << "{\n  \"name\": \"" << json_escaped(s.name) << "\",\n  \"why\": \"" << json_escaped(s.why) << "\",\n"
-    << "  \"law\": " << detail::law_json(s.law) << ",\n";
-  for (const AgglomerateField& f : agglomerate_fields()) {
-    if (f.type == FieldType::text) continue;
-    o << "  \"" << f.name << "\": ";
-    if (f.get_list) {
-      o << "[";
-      const auto xs = f.get_list(s);
-      for (std::size_t k = 0; k < xs.size(); ++k) o << (k ? ", " : "") << json_number(xs[k]);
-      o << "]";
-    } else if (f.type == FieldType::integer && std::string(f.name) == "seed") {
-      o << s.seed;  // all 64 bits
-    } else {
-      o << json_number(f.get(s));
-    }
-    o << (&f == &agglomerate_fields().back() ? "\n" : ",\n");
-  }
-  o << "}\n";
-  return o.str();
+  using detail::field_json;
+  std::string text, rest;
+  for (const AgglomerateField& f : agglomerate_fields())
+    (f.type() == FieldType::text ? text : rest) += std::string("  \"") + f.name + "\": " + field_json(f, s) + ",\n";
+  rest.erase(rest.size() - 2, 1);  // no comma after the last field
+  return "{\n" + text + "  \"law\": " + detail::law_json(s.law) + ",\n" + rest + "}\n";
 }
 
 Simulation agglomerate_gas(const Agglomerate& s, int threads) {

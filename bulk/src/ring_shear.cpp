@@ -18,6 +18,7 @@
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
+#include <unistd.h>  // isatty: a progress bar on a terminal, lines into files
 
 namespace mesocontact::bulk {
 
@@ -37,46 +38,39 @@ ContactLaw thesis_law(double kn) {
 std::vector<std::string> preset_names() { return {"ci", "demo", "thesis", "quarter"}; }
 
 const std::vector<SetupField>& setup_fields() {
-  using T = SetupField::Type;
   using contact::interval, contact::positive, contact::non_negative, contact::finite;
+  using S = RingShear;
+  const auto geometry = [](double Geometry::*m) { return std::pair{&S::geometry, m}; };
   static const std::vector<SetupField> fields{
-      {"name", "", "the set-up's name (the preset's by default)", T::text},
-      {"why", "", "the reasons for the set-up's numbers, printed with the run", T::text},
-      {"mean_radius", "m", "a; radii uniform in [a/sqrt 2, sqrt 2 a]", T::number, positive,
-       [](const RingShear& s) { return s.mean_radius; }},
-      {"density", "kg/m^3", "particle density", T::number, positive, [](const RingShear& s) { return s.density; }},
-      {"fill_height", "m", "H, the settled height aimed at", T::number, positive,
-       [](const RingShear& s) { return s.fill_height; }},
-      {"solid_fraction", "", "of the settled packing; sets the particle count for H", T::number, interval(0.1, 0.74),
-       [](const RingShear& s) { return s.solid_fraction; }},
-      {"glued_coverage", "", "area fraction of the walls covered by glued particles", T::number,
-       interval(0.0, 0.9, true, false), [](const RingShear& s) { return s.glued_coverage; }},
-      {"time_step", "s", "dt (the engine refuses one above t_c/10 of the shortest contact)", T::number, positive,
-       [](const RingShear& s) { return s.time_step; }},
-      {"settle_time", "s", "settling under gravity before the rotation starts", T::number, non_negative,
-       [](const RingShear& s) { return s.settle_time; }},
+      {"name", "", "the set-up's name (the preset's by default)", &S::name},
+      {"why", "", "the reasons for the set-up's numbers, printed with the run", &S::why},
+      {"mean_radius", "m", "a; radii uniform in [a/sqrt 2, sqrt 2 a]", &S::mean_radius, positive},
+      {"density", "kg/m^3", "particle density", &S::density, positive},
+      {"fill_height", "m", "H, the settled height aimed at", &S::fill_height, positive},
+      {"solid_fraction", "", "of the settled packing; sets the particle count for H", &S::solid_fraction,
+       interval(0.1, 0.74)},
+      {"glued_coverage", "", "area fraction of the walls covered by glued particles", &S::glued_coverage,
+       interval(0.0, 0.9, true, false)},
+      {"time_step", "s", "dt (the engine refuses one above t_c/10 of the shortest contact)", &S::time_step, positive},
+      {"settle_time", "s", "settling under gravity before the rotation starts", &S::settle_time, non_negative},
       {"settle_overlap", "", "while settling, no mobile particle moves faster than the speed whose head-on impact on a "
-       "wall compresses the largest one by this fraction of its radius (0: no limit)", T::number, interval(0.0, 1.0, true, false),
-       [](const RingShear& s) { return s.settle_overlap; }},
-      {"run_time", "s", "shearing", T::number, non_negative, [](const RingShear& s) { return s.run_time; }},
-      {"output_interval", "s", "between snapshots (and VTK files, time-series rows)", T::number, positive,
-       [](const RingShear& s) { return s.output_interval; }},
-      {"checkpoint_interval", "s", "of wall-clock time between checkpoints", T::number, positive,
-       [](const RingShear& s) { return s.checkpoint_interval; }},
-      {"gravity", "m/s^2", "g, downwards", T::number, non_negative, [](const RingShear& s) { return s.gravity; }},
-      {"seed", "", "of the filling's random numbers", T::integer, interval(0.0, 18446744073709551615.0, true, true),
-       [](const RingShear& s) { return static_cast<double>(s.seed); }},
-      {"max_impact_speed", "m/s", "the fastest impact expected, for a Hertz law's time-step check (0: none)", T::number,
-       non_negative, [](const RingShear& s) { return s.max_impact_speed; }},
-      {"geometry.inner_radius", "m", "R_i", T::number, positive, [](const RingShear& s) { return s.geometry.inner_radius; }},
-      {"geometry.outer_radius", "m", "R_o, > R_i", T::number, positive,
-       [](const RingShear& s) { return s.geometry.outer_radius; }},
-      {"geometry.split_radius", "m", "R_s, where the bottom is split, R_i < R_s < R_o", T::number, positive,
-       [](const RingShear& s) { return s.geometry.split_radius; }},
-      {"geometry.wedge_angle", "rad", "of the periodic wedge simulated", T::number,
-       interval(0.0, 2 * kPi, false, true), [](const RingShear& s) { return s.geometry.wedge_angle; }},
-      {"geometry.rotation_rate", "rad/s", "Omega of the outer cylinder and bottom ring while shearing", T::number, finite,
-       [](const RingShear& s) { return s.geometry.rotation_rate; }},
+       "wall compresses the largest one by this fraction of its radius (0: no limit)", &S::settle_overlap,
+       interval(0.0, 1.0, true, false)},
+      {"run_time", "s", "shearing", &S::run_time, non_negative},
+      {"output_interval", "s", "between snapshots (and VTK files, time-series rows)", &S::output_interval, positive},
+      {"checkpoint_interval", "s", "of wall-clock time between checkpoints", &S::checkpoint_interval, positive},
+      {"gravity", "m/s^2", "g, downwards", &S::gravity, non_negative},
+      {"seed", "", "of the filling's random numbers", &S::seed, interval(0.0, 18446744073709551615.0, true, true)},
+      {"max_impact_speed", "m/s", "the fastest impact expected, for a Hertz law's time-step check (0: none)",
+       &S::max_impact_speed, non_negative},
+      {"geometry.inner_radius", "m", "R_i", geometry(&Geometry::inner_radius), positive},
+      {"geometry.outer_radius", "m", "R_o, > R_i", geometry(&Geometry::outer_radius), positive},
+      {"geometry.split_radius", "m", "R_s, where the bottom is split, R_i < R_s < R_o", geometry(&Geometry::split_radius),
+       positive},
+      {"geometry.wedge_angle", "rad", "of the periodic wedge simulated", geometry(&Geometry::wedge_angle),
+       interval(0.0, 2 * kPi, false, true)},
+      {"geometry.rotation_rate", "rad/s", "Omega of the outer cylinder and bottom ring while shearing",
+       geometry(&Geometry::rotation_rate), finite},
   };
   return fields;
 }
@@ -412,23 +406,22 @@ std::string law_line_of_earlier_build(const std::string& line) {
 }
 }  // namespace detail
 
+// setup.json: the name and why, the geometry, the law, then every other field of the table but
+// the wall-clock checkpoint_interval (not a property of the run), in the table's order.
 std::string to_json(const RingShear& s) {
-  std::ostringstream o;
-  o.precision(17);
-  const Geometry& g = s.geometry;
-  const ContactLaw& l = s.law;
-  o << "{\n  \"name\": \"" << json_escaped(s.name) << "\",\n  \"why\": \"" << json_escaped(s.why) << "\",\n"
-    << "  \"geometry\": {\"inner_radius\": " << g.inner_radius << ", \"outer_radius\": " << g.outer_radius
-    << ", \"split_radius\": " << g.split_radius << ", \"wedge_angle\": " << g.wedge_angle
-    << ", \"rotation_rate\": " << g.rotation_rate << "},\n"
-    << "  \"law\": " << detail::law_json(l) << ",\n"
-    << "  \"mean_radius\": " << s.mean_radius << ",\n  \"density\": " << s.density << ",\n  \"fill_height\": "
-    << s.fill_height << ",\n  \"solid_fraction\": " << s.solid_fraction << ",\n  \"glued_coverage\": "
-    << s.glued_coverage << ",\n  \"time_step\": " << s.time_step << ",\n  \"settle_time\": " << s.settle_time
-    << ",\n  \"settle_overlap\": " << s.settle_overlap
-    << ",\n  \"run_time\": " << s.run_time << ",\n  \"output_interval\": " << s.output_interval
-    << ",\n  \"gravity\": " << s.gravity << ",\n  \"seed\": " << s.seed << ",\n  \"max_impact_speed\": " << s.max_impact_speed << "\n}\n";
-  return o.str();
+  using detail::field_json;
+  std::string text, geometry, rest;
+  for (const SetupField& f : setup_fields()) {
+    const std::string name = f.name;
+    if (f.type() == FieldType::text) {
+      text += "  \"" + name + "\": " + field_json(f, s) + ",\n";
+    } else if (name.rfind("geometry.", 0) == 0) {
+      geometry += (geometry.empty() ? "" : ", ") + ("\"" + name.substr(9) + "\": ") + field_json(f, s);
+    } else if (name != "checkpoint_interval") {
+      rest += (rest.empty() ? "" : ",\n") + ("  \"" + name + "\": ") + field_json(f, s);
+    }
+  }
+  return "{\n" + text + "  \"geometry\": {" + geometry + "},\n  \"law\": " + detail::law_json(s.law) + ",\n" + rest + "\n}\n";
 }
 
 RunSummary run(const RingShear& s, const RunOptions& o) {
@@ -489,6 +482,10 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   out.checkpoint = checkpoint;
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0, last_checkpoint = wall0, last_logged = wall0;
+  // progress on stderr: a bar rewritten every 2 s on a terminal; into a file or pipe a plain line
+  // a minute, no carriage returns
+  const bool terminal = isatty(fileno(stderr)) != 0;
+  const double progress_every = terminal ? 2.0 : 60.0;
   const long steps0 = sim.steps();
   const double t0 = sim.time();
   const double dt = s.time_step;
@@ -599,10 +596,11 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
       const double wall = std::chrono::duration<double>(now - wall0).count();
       const double rate = static_cast<double>(sim.steps() - steps0) * static_cast<double>(sim.particles().size()) / wall;
       const double eta = (t_end - sim.time()) / (sim.time() - t0) * wall;
-      if (!o.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
+      if (!o.quiet && std::chrono::duration<double>(now - last_progress).count() > progress_every) {
         last_progress = now;
-        std::fprintf(stderr, "\r  t = %.4f / %.4f s (%s)  ETA %s  %.3g particle-steps/s   ", sim.time(), t_end,
-                     sim.time() < t_shear ? "settling" : "shearing", duration(eta).c_str(), rate);
+        std::fprintf(stderr, terminal ? "\r  t = %.4f / %.4f s (%s)  ETA %s  %.3g particle-steps/s   "
+                                      : "  t = %.4f / %.4f s (%s)  ETA %s  %.3g particle-steps/s\n",
+                     sim.time(), t_end, sim.time() < t_shear ? "settling" : "shearing", duration(eta).c_str(), rate);
         std::fflush(stderr);
       }
       if (std::chrono::duration<double>(now - last_logged).count() > 60.0) {  // the log: a line a minute
@@ -619,7 +617,7 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
     }
   } catch (const std::exception& e) {
     if (o.handle_signals) std::signal(SIGINT, old_int), std::signal(SIGTERM, old_term);
-    if (!o.quiet) std::fprintf(stderr, "\n");
+    if (!o.quiet && terminal) std::fprintf(stderr, "\n");
     log.line("failed at t = " + shortest(sim.time()) + " s: " + e.what());
     const bool blew_up = dynamic_cast<const std::runtime_error*>(&e) && std::string(e.what()).find("blew up") != std::string::npos;
     if (blew_up && sim.time() < t_shear && s.settle_overlap == 0.0 && s.gravity > 0.0) {
@@ -655,7 +653,7 @@ RunSummary run(const RingShear& s, const RunOptions& o) {
   std::snprintf(done, sizeof done, "%s at t = %.4f s: %ld steps, %zu mobile particles, %.3g particle-steps/s, checkpoint %s",
                 out.interrupted ? "stopped" : "done", sim.time(), sim.steps(), mobile, out.particle_steps_per_second,
                 checkpoint.c_str());
-  if (!o.quiet) std::fprintf(stderr, "\n");
+  if (!o.quiet && terminal) std::fprintf(stderr, "\n");
   log.line(done);
   return out;
 }

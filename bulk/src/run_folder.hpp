@@ -3,8 +3,11 @@
 // written whole (to a temporary name, then renamed), so an interruption never leaves half a
 // file; beside the snapshots it records what a DEM user reads of a run: timeseries.csv,
 // vtk/snapshots.pvd and run.log.
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "binary_io.hpp"
@@ -25,6 +28,25 @@ std::string law_line_of_earlier_build(const std::string& line);
 std::string json_escaped(const std::string& text);
 std::string json_number(double x);  // 17 digits; null for a non-finite x
 std::string law_json(const ContactLaw& law);
+// A set-up field's value as setup.json writes it (setup_field.hpp): a number by json_number, an
+// integer whole, a text quoted and escaped, a list of numbers in brackets.
+template <class Setup>
+std::string field_json(const SetupFieldOf<Setup>& f, const Setup& s) {
+  return std::visit([&](auto m) -> std::string {
+    using M = decltype(m);
+    if constexpr (std::is_same_v<M, std::string Setup::*>) {
+      return "\"" + json_escaped(s.*m) + "\"";
+    } else if constexpr (std::is_same_v<M, std::vector<double> Setup::*>) {
+      std::string out = "[";
+      for (std::size_t k = 0; k < (s.*m).size(); ++k) out += (k ? ", " : "") + json_number((s.*m)[k]);
+      return out + "]";
+    } else if constexpr (std::is_same_v<M, int Setup::*> || std::is_same_v<M, std::uint64_t Setup::*>) {
+      return std::to_string(s.*m);
+    } else {
+      return json_number(f.get(s));
+    }
+  }, f.member);
+}
 // Removes the snapshots and VTK files numbered `first` and later (an interrupted attempt's files
 // from after its last checkpoint: the continuation writes them again, bit for bit).
 void remove_snapshots_from(const std::string& dir, long first);

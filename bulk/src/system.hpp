@@ -1,9 +1,10 @@
 #pragma once
-// The DEM engine behind bulk::Simulation, templated on the normal contact model
-// (contact::SpringDashpotModel, LudingModel, HertzModel), the tangential part's model
-// (contact::CoulombFriction, MindlinFriction) and the rolling and torsion parts (NoResistance,
-// RollingTorsion: contact_kernel.hpp) so that the per-contact update inlines. See simulation.hpp
-// for the scheme.
+// The DEM engine behind bulk::Simulation, templated on the normal contact model (each type of
+// the registry's contact::NormalLaw::Model variant: today SpringDashpotModel, LudingModel for the
+// Luding and Walton-Braun laws, and HertzModel; a law added to contact::NormalLaws is
+// instantiated here without an edit), the tangential part's model (contact::CoulombFriction,
+// MindlinFriction) and the rolling and torsion parts (NoResistance, RollingTorsion:
+// contact_kernel.hpp), so that the per-contact update inlines. See simulation.hpp for the scheme.
 #include <algorithm>
 #include <atomic>
 #include <cmath>

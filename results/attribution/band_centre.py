@@ -6,20 +6,18 @@ This script reads the committed per-block band cells of the thesis preset and of
 points and prints, for cells above 1 and 3 times the threshold, the mean over the blocks of each
 block's median mu (+- the standard error over the blocks) and eq. 6.12 at the blocks' median p*.
 
-    /usr/bin/python3 results/attribution/band_centre.py       (from the repository root)
+    PYTHONPATH=build/python /usr/bin/python3 results/attribution/band_centre.py       (from the repository root)
 """
 import os
 
 import numpy as np
 
+from mesocontact.study_analysis import eq_6_12  # the thesis's constants
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 POINTS = {"thesis preset": os.path.join(HERE, "..", "thesis-base", "points", "00"),
           "base (attribution 0)": os.path.join(HERE, "points", "00"),
           "Omega/2pi = 0.01 1/s (attribution 6)": os.path.join(HERE, "points", "06")}
-
-
-def eq_6_12(p_star):
-    return 0.172 - (p_star / 10.08) ** 0.54
 
 
 for name, d in POINTS.items():

@@ -7,7 +7,6 @@ prints each measured quantity of the table. The surface height H_s is where the 
 averaged over r, falls below half its value in the lower half of the packing; the band's width
 profile (eq. 2.3) is fitted below it, and R_s - R_c is read at the highest fitted height below it.
 """
-import math
 import os
 import sys
 
@@ -28,11 +27,7 @@ def main(run):
     print(f"steady window {sw.window[0]:.3g}-{sw.window[1]:.3g} s ({'steady' if sw.steady else 'NOT steady'})")
     ds = cg.coarse_grain(run, opts, window=sw.window, quiet=True)
     band = cg.fit_band(ds)
-    with open(os.path.join(here, "band.csv"), "w") as f:
-        f.write("z,R_c,R_c_err,W,W_err,A1,A2,ok\n")
-        for k in range(band.z.size):
-            f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
-                    f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(band.ok[k])}\n")
+    band.to_csv(os.path.join(here, "band.csv"))
     H_s = cg.surface_height(ds)  # the band is fitted below it (cg.fit_band)
     ok = band.ok & (band.z < H_s)
     top = np.flatnonzero(ok).max()
@@ -55,7 +50,7 @@ def main(run):
     print(f"<f_n> = {net.mean_normal_force * 1e3:.2f} mN, eq. 5.7 {net.mean_force_eq_5_7 * 1e3:.2f} mN")
     print(f"strong share of the deviatoric stress {net.strong_share_deviatoric:.2f}")
     om = float(ds.attrs["rotation_rate"])
-    inside = np.nan_to_num(ds["shear_rate"].values) > 0.08 / (2 * math.pi * 0.01) * om
+    inside = np.nan_to_num(ds["shear_rate"].values) > cg.band_threshold(om)  # eq. 6.4
     for k in ("friction", "inertial_number", "p_star"):
         print(f"median {k} inside the band: {np.nanmedian(ds[k].values[inside]):.3g}")
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))

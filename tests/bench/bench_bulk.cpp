@@ -1,8 +1,8 @@
-// Bulk DEM benchmark on LAMMPS's settled packing (../shared/bench/lammps, not a test).
+// Bulk DEM benchmark on LAMMPS's settled packing (tests/bench/lammps, not a test).
 //
 //   bench_bulk DATA MU STEPS THREADS [TILE] [CROP]
 //
-// The problem of ../shared/bench/lammps: polydisperse spheres periodic in x and y on a
+// The problem of tests/bench/lammps/problem.lmp: polydisperse spheres periodic in x and y on a
 // granular floor at z = 0, gravity 9.81, linear spring-dashpot kn = 100 N/m with exactly
 // 0.002 kg/s normal viscosity (pair granular's "damping velocity"), kt = 2/7 kn, no
 // tangential damping, Coulomb mu, dt = t_c/50 = 5.28332e-6 s, skin 0.11 mm.

@@ -2,7 +2,7 @@
 # Bulk DEM against LAMMPS on the same problem, same session (not a test).
 #   tests/bench/bench_bulk_vs_lammps.sh [STEPS=20000] [REPS=3] [WORKDIR=/tmp/mesocontact-lammps]
 # Needs Debian's lammps (and openmpi-bin for 2 ranks) and a build (build/tests/bench_bulk).
-# Settles the two packings with ../shared/bench/lammps/in.settle once (about 3 min each),
+# Settles the two packings with tests/bench/lammps/in.settle once (about 3 min each),
 # then alternates LAMMPS (gran/hooke/history and pair granular, 1 and 2 MPI ranks) and
 # mesocontact (1 and 2 threads) on the same settled_mu*.data, REPS times, and prints
 # medians and ratios. Also the cost per particle-step from 1e3 (a 7.6 mm column of the same
@@ -10,9 +10,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 steps=${1:-20000}; reps=${2:-3}; work=${3:-/tmp/mesocontact-lammps}
-src="$root/../shared/bench/lammps"
+src="$root/tests/bench/lammps"
 bench="$root/build/tests/bench_bulk"
-mkdir -p "$work" && cp -n "$src"/* "$work"/ 2>/dev/null || true
+mkdir -p "$work" && cp -f "$src"/* "$work"/
 chmod u+w "$work"/*
 cd "$work"
 for mu in 0.01 0.5; do
@@ -22,8 +22,8 @@ export OMP_NUM_THREADS=1
 out=results.txt; : > $out
 lammps_rate() {  # model mu ranks -> particle-steps/s of the timed run
   local log=run_$1_$2_$3.log
-  if [ "$3" = 1 ]; then lmp -in in.bench -var model $1 -var mu $2 -var nsteps $steps -log $log -screen none
-  else mpirun --allow-run-as-root -np $3 lmp -in in.bench -var model $1 -var mu $2 -var nsteps $steps -log $log -screen none; fi
+  if [ "$3" = 1 ]; then lmp -in in.bench -var model $1 -var mu $2 -var steps $steps -log $log -screen none
+  else mpirun --allow-run-as-root -np $3 lmp -in in.bench -var model $1 -var mu $2 -var steps $steps -log $log -screen none; fi
   grep "^Loop time of" $log | tail -1 | awk '{print $(NF-1)*$9/$4}'
 }
 for rep in $(seq 1 $reps); do

@@ -11,6 +11,7 @@ from scipy import integrate
 
 from mesocontact import bulk, cg
 from mesocontact.cli import main
+from mesocontact.io import CONTACT_DTYPE, PARTICLE_DTYPE, between_mobile
 
 
 @pytest.fixture(scope="module")
@@ -452,3 +453,37 @@ def test_mesh_and_direct_methods_agree_on_a_run(ci_run):
         assert np.nanmax(np.abs(x - y)) < 1e-3 * scale, k
     with pytest.raises(ValueError, match="mesh"):
         cg.options(bulk.preset("ci"), kernel="lucy", method="mesh")
+
+
+def test_a_band_fit_round_trips_through_its_csv(tmp_path):
+    rng = np.random.default_rng(3)
+    n = 7
+    band = cg.BandFit(z=np.linspace(1e-3, 2e-2, n), centre=0.08 + 1e-3 * rng.normal(size=n),
+                      width=0.005 + 1e-4 * rng.random(n), a1=np.full(n, 0.5), a2=np.full(n, 0.49),
+                      centre_err=np.full(n, 2e-5), width_err=np.full(n, 3e-5), a1_err=np.full(n, 1e-3),
+                      a2_err=np.full(n, 1e-3), ok=np.arange(n) % 3 != 0)
+    band.centre[2] = np.nan  # a height without a fit stays NaN
+    path = tmp_path / "band.csv"
+    band.to_csv(path)
+    assert open(path).readline().strip() == ",".join(cg.BandFit.CSV_COLUMNS)
+    back = cg.BandFit.read_csv(path, surface=0.02)
+    for k in ("z", "centre", "width", "centre_err", "width_err", "a1", "a2"):
+        np.testing.assert_allclose(getattr(back, k), getattr(band, k), rtol=5e-4, equal_nan=True, err_msg=k)
+    assert np.array_equal(back.ok, band.ok) and back.surface == 0.02
+    (tmp_path / "other.csv").write_text("z,R_c\n0.1,0.08\n")
+    with pytest.raises(ValueError, match="not a band fit.*centre"):
+        cg.BandFit.read_csv(tmp_path / "other.csv")
+
+
+def test_the_band_threshold_is_eq_6_4_scaled_with_the_rate():
+    omega = 2 * math.pi * 0.01  # the thesis's rate: 0.08 1/s
+    assert cg.band_threshold(omega) == pytest.approx(0.08, rel=1e-15)
+    np.testing.assert_allclose(cg.band_threshold(np.array([-5 * omega, 0.0, 50 * omega])), [0.4, 0.0, 4.0], rtol=1e-14)
+
+
+def test_between_mobile_leaves_out_walls_and_glued_particles():
+    p = np.zeros(4, PARTICLE_DTYPE)
+    p["kind"] = [0, 1, 2, 0]  # the last particle is mobile: a wall's second = -1 must not index it
+    c = np.zeros(5, CONTACT_DTYPE)
+    c["first"], c["second"] = [0, 0, 0, 3, 3], [3, 1, -1, 2, -3]
+    assert between_mobile(p, c).tolist() == [True, False, False, False, False]

@@ -164,3 +164,17 @@ def test_progress_writes_lines_not_carriage_returns_into_a_log():
     for _ in range(40):
         q.step()
     assert quiet.getvalue() == ""
+
+
+def test_a_ring_shear_run_writes_no_carriage_returns_into_a_log(tmp_path):
+    # the engine's progress: a bar on a terminal (every 2 s), a plain line a minute into a pipe or file;
+    # a ci run of 2 s of shearing takes more than the bar's 2 s here
+    import subprocess
+
+    import mesocontact
+
+    build = os.path.dirname(os.path.dirname(os.path.dirname(mesocontact.__file__)))
+    run = subprocess.run([os.path.join(build, "mesocontact-ringshear"), "--preset", "ci", "--time", "2", "--no-vtk",
+                          "--threads", "1", "--out", str(tmp_path / "run")], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert "\r" not in run.stderr and "done at t = " in run.stderr

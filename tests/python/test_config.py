@@ -2,12 +2,15 @@
 import json
 import math
 import os
+import pickle
 import tomllib
 
 import pytest
 
 import mesocontact as mc
 from mesocontact import bulk, config
+from mesocontact._core import agglomerate as agg
+from mesocontact._core.bulk import setup_fields
 from mesocontact.cli import main
 
 # a value for every key, each different from the ci preset's
@@ -41,7 +44,8 @@ def test_every_key_round_trips_through_the_set_up_toml_and_json(tmp_path):
 
 
 def test_the_key_table_is_the_binding_s_field_list():
-    fields = {k for k in dir(bulk.RingShear) if not k.startswith("_")} - {"geometry", "law"}
+    fields = {k for k in dir(bulk.RingShear)
+              if not k.startswith("_") and isinstance(getattr(bulk.RingShear, k), property)} - {"geometry", "law"}
     assert set(config.SETUP_KEYS) == fields
     geometry = {"inner_radius", "outer_radius", "split_radius", "wedge_angle", "rotation_rate"}
     assert set(config.GEOMETRY_KEYS) == geometry
@@ -144,3 +148,42 @@ def test_the_command_line_takes_sets_and_records_the_resolved_config(tmp_path, c
     assert config.resolve(recorded).as_dict() == recorded  # the run folder reproduces the run
     assert main(["ringshear", "--set", "law.tangential.mux=1"]) == 2
     assert "did you mean law.tangential.mu" in capsys.readouterr().err
+
+
+def _changed(value, kind):
+    if kind == "text":
+        return value + " (changed)"
+    if kind == "integer":
+        return value + 3
+    if kind == "numbers":
+        return [v * 0.5 for v in value]
+    return value * 0.75
+
+
+@pytest.mark.parametrize("which", ["ring shear", "agglomerate"])
+def test_the_set_up_field_table_drives_every_layer(which):
+    # each row of the table is an attribute, a setup.json key (the ring shear's wall-clock
+    # checkpoint_interval aside), a config key and survives pickling, each field changed alone
+    if which == "ring shear":
+        table, make, keys = setup_fields(), lambda: bulk.preset("demo"), dict(config.SETUP_KEYS)
+        keys.update({"geometry." + k: v for k, v in config.GEOMETRY_KEYS.items()})
+    else:
+        table, make, keys = agg.fields(), lambda: agg.preset("small"), None
+    assert len({f["name"] for f in table}) == len(table)
+    for f in table:
+        s = make()
+        owner, attr = (s.geometry, f["name"][9:]) if f["name"].startswith("geometry.") else (s, f["name"])
+        new = _changed(getattr(owner, attr), f["type"])
+        setattr(owner, attr, new)
+        if owner is not s:
+            s.geometry = owner  # the geometry is a value
+        recorded = json.loads(s.to_json())
+        where = recorded["geometry"] if f["name"].startswith("geometry.") else recorded
+        if f["name"] != "checkpoint_interval":
+            assert where[attr] == pytest.approx(new) if f["type"] != "text" else where[attr] == new, f["name"]
+        back = pickle.loads(pickle.dumps(s))
+        assert back.to_json() == s.to_json(), f["name"]
+        got = getattr(back.geometry if owner is not s else back, attr)
+        assert got == pytest.approx(new) if f["type"] != "text" else got == new, f["name"]
+        if keys is not None:
+            assert f["name"] in keys, f["name"]

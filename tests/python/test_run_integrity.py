@@ -384,7 +384,8 @@ def test_the_cg_command_line_checks_before_it_works(demo_first_second, tmp_path,
     assert "no such run folder or snapshot file" in capsys.readouterr().err
     calls = []
     real = cg.sums
-    monkeypatch.setattr(cg, "sums", lambda *a, **k: calls.append(1) or real(*a, **k))
+    for layer in (cg.window, cg.steady):  # the modules that sum snapshots
+        monkeypatch.setattr(layer, "sums", lambda *a, **k: calls.append(1) or real(*a, **k))
     assert main(["cg", demo_first_second, "--window", "5,6", "--out", str(tmp_path / "cg")]) == 2
     assert calls == [] and "no snapshot lies in it; the snapshots span 0.5-2.4 s" in capsys.readouterr().err
     assert main(["cg", demo_first_second, "--window", "6,5"]) == 2

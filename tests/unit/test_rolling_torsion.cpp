@@ -1,5 +1,5 @@
 // contact/rolling_torsion.hpp at the contact level (Luding 2008, eq. 15-20): objectivity under a
-// rigid rotation (rolling-torsion spec test T2), energy never created by the springs, sliders
+// rigid rotation (T2), energy never created by the springs, sliders
 // and dashpots over random stick-slip histories with a shrinking load (T3), label symmetry and
 // the cancelling torques (T4), and the length L as a documented choice. The run-level tests
 // (T1, a sphere rolling to rest on a wall) need the bulk engine's rolling slot.

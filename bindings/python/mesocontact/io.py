@@ -7,7 +7,8 @@ import zlib
 
 import numpy as np
 
-__all__ = ["read_snapshot", "read_vtu", "read_checkpoint", "MAX_WALLS", "PARTICLE_DTYPE", "CONTACT_DTYPE"]
+__all__ = ["read_snapshot", "read_vtu", "read_checkpoint", "between_mobile", "MAX_WALLS", "PARTICLE_DTYPE",
+           "CONTACT_DTYPE", "MOBILE"]
 
 # A snapshot's records (read_snapshot's "particles" and "contacts" arrays; bulk/README.md).
 PARTICLE_DTYPE = np.dtype([("position", "<f8", 3), ("velocity", "<f8", 3), ("spin", "<f8", 3), ("radius", "<f8"),
@@ -17,6 +18,16 @@ CONTACT_DTYPE = np.dtype([("first", "<i8"), ("second", "<i8"), ("force", "<f8", 
 
 
 MAX_WALLS = 1003  # the geometry's three and at most 1000 planes (bulk::Config::planes)
+MOBILE = 0  # a particle's kind: 0 mobile, 1 glued, 2 glued rotating (bulk/README.md, "Output formats")
+
+
+def between_mobile(particles, contacts):
+    """Which contacts (a boolean mask) join two mobile particles: not a wall (second = -1 - w) and
+    neither end glued. ``particles``, ``contacts``: a snapshot's arrays (`read_snapshot`)."""
+    first, second = np.asarray(contacts["first"]), np.asarray(contacts["second"])
+    kind = np.asarray(particles["kind"])
+    to_particle = second >= 0
+    return to_particle & (kind[first] == MOBILE) & (kind[np.where(to_particle, second, 0)] == MOBILE)
 
 
 def read_snapshot(path):

@@ -42,14 +42,15 @@ import time
 import numpy as np
 
 from . import _files
+from .io import between_mobile
 
 from . import bulk, cg
 from . import config as _config
 from .cg import centre_profile, fit_centre_profile  # noqa: F401  (the band centre's closed form, here too)
-from .study_analysis import analyse, attribution_causes, read_table  # noqa: F401  (read_table: here too)
+from .study_analysis import FITS, analyse, attribution_causes, read_table  # noqa: F401  (read_table: here too)
 from .verdicts import standard_error
 
-ANALYSES = ("filling_height", "friction", "cohesion", "rheology", "attribution")
+ANALYSES = tuple(FITS)  # the analyses study_analysis defines, by name
 
 
 class Study:
@@ -438,10 +439,10 @@ LOCAL_FIELDS = {"mu": "friction", "p_star": "p_star", "inertial_number": "inerti
 
 
 def _rheology_of(ds, H, d, rotation_rate):
-    """The band's cells (gamma_dot above 0.08 1/s scaled with Omega, eq. 6.4, inside the packing),
-    their medians and the global friction (eq. 6.7)."""
+    """The band's cells (gamma_dot above eq. 6.4's threshold, `cg.band_threshold`, inside the
+    packing), their medians and the global friction (eq. 6.7)."""
     nan = float("nan")
-    thr = 0.08 / (2 * math.pi * 0.01) * abs(rotation_rate)
+    thr = cg.band_threshold(rotation_rate)
     gd = np.nan_to_num(ds["shear_rate"].values)
     zz = np.broadcast_to(ds["z"].values[None, :], gd.shape)
     inside = (gd > thr) & np.isfinite(ds["pressure"].values) & (ds["pressure"].values > 0) & (zz < H - d) & (zz > d)
@@ -503,11 +504,7 @@ def measure(run, setup):
     band, b, bnotes = _band_of(ds, H, rs)
     m.update(b)
     notes += bnotes
-    with _files.written(os.path.join(run, "band.csv"), "w") as f:  # eq. 2.1 at each height
-        f.write("z,centre,centre_err,width,width_err,a1,a2,ok\n")
-        for k in range(band.z.size):
-            f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
-                    f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(band.ok[k])}\n")
+    band.to_csv(os.path.join(run, "band.csv"))  # eq. 2.1 at each height
     inside, rh = _rheology_of(ds, H, d, om)
     m.update(rh)
     with _files.written(os.path.join(run, "local.csv"), "w") as f:
@@ -638,8 +635,7 @@ def _layer_mean_force(snaps, d, z0=3.0, z1=5.0):
     fs = []
     for s in snaps:
         p, c = s["particles"], s["contacts"]
-        c = c[c["second"] >= 0]
-        c = c[(p["kind"][c["first"]] == 0) & (p["kind"][c["second"]] == 0)]
+        c = c[between_mobile(p, c)]
         z = p["position"][c["first"], 2] + 0.5 * c["branch"][:, 2]
         sel = (z > z0 * d) & (z < z1 * d)
         fs.append(c["normal_force"][sel])

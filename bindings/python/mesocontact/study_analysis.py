@@ -23,13 +23,16 @@ from ._labels import typeset
 from . import verdicts
 from .verdicts import Constant, combine, verdict  # noqa: F401  (the one rule; re-exported)
 
+# Table 5.1: the band at the surface for H = 36.5 mm, at Bo = 0 and at Bo = 2.85.
+TABLE_5_1 = {"H": 0.0365, "Bo": (0.0, 2.85), "beta_centre": (2.52, 2.26), "w_top": (0.0117, 0.016),
+             "gamma": (0.507, 0.713)}
 # The thesis's constants (thesis eq. and Table 5.1): value, equation and, where the thesis quotes
 # one, its uncertainty (verdicts: combined with the measured error).
 THESIS = {
     "surface_exponent": (2.5, "eq. 2.2 (Table 5.1: 2.52 at Bo = 0)"),
     "width_exponent_gamma": (0.5, "eq. 2.3 (Table 5.1: 0.507 at Bo = 0)"),
     "centre_exponent_beta": (2.5, "eq. 5.5 (Table 5.1: 2.52 at Bo = 0, 2.26 at Bo = 2.85)"),
-    "w_top_at_H_0.0365": (0.0117, "Table 5.1, Bo = 0, H = 0.0365 m [m]"),
+    "w_top_at_H_0.0365": (TABLE_5_1["w_top"][0], "Table 5.1, Bo = 0, H = 0.0365 m [m]"),
     "tail_f0": (1.44, "eq. 5.8, Bo < 1", 0.1),
     "tail_alpha": (1.6, "eq. 5.8, Bo < 1", 0.1),
     "mu0": (0.172, "eq. 6.12"),
@@ -47,6 +50,37 @@ THESIS = {
     "kappa_alpha": (0.4, "eq. 6.9", 0.01),
     "kappa0": (3.55, "eq. 6.9 (as read)"),
 }
+
+
+def _th(key):
+    return THESIS[key][0]
+
+
+# The thesis's laws with its constants (`THESIS`), element-wise: what the plots draw and the
+# per-point comparisons evaluate at each point's own p*, F_dev or H.
+def eq_2_2(H, split_radius):
+    """Eq. 2.2: R_s - R_c = R_s (H / R_s)^(5/2) [m] at the filling height H [m]."""
+    return split_radius * (np.asarray(H, float) / split_radius) ** 2.5
+
+
+def eq_5_8(f):
+    """Eq. 5.8's tail shape exp(-(f/f0)^alpha) at f = f_n/<f> (f0 = 1.44, alpha = 1.6)."""
+    return np.exp(-(np.asarray(f, float) / _th("tail_f0")) ** _th("tail_alpha"))
+
+
+def eq_6_12(p_star):
+    """Eq. 6.12: mu = mu0 - (p*/p0*)^beta1 at the local compressibility p*."""
+    return _th("mu0") - (np.asarray(p_star, float) / _th("p0_star")) ** _th("beta1")
+
+
+def eq_6_15(p_star):
+    """Eq. 6.15 as we read it: nu = nu_c + p*/a*."""
+    return _th("nu_c") + np.asarray(p_star, float) / _th("a_star")
+
+
+def eq_6_17(F_dev):
+    """Eq. 6.17: mu = mu_iso + b F_dev."""
+    return _th("mu_iso") + _th("b_mu_Fdev") * np.asarray(F_dev, float)
 
 
 def constant(study, key, m, e, note="", kind="fit", headline=False, error_source="fit", quantity=None):
@@ -260,7 +294,7 @@ def plot_width_top(r, ax=None):
     ax.errorbar(t["surface_height"] * 1e3, t["width_top"] * 1e3, yerr=t["width_top_err"] * 1e3, fmt="ko", label="W at the top")
     ax.errorbar(t["surface_height"] * 1e3, t["w_top"] * 1e3, yerr=t["w_top_err"] * 1e3, fmt="bs", mfc="none",
                 label="W_top of the eq. 2.3 fit")
-    ax.plot([36.5], [11.7], "r*", ms=10, label="thesis (Table 5.1)")
+    ax.plot([TABLE_5_1["H"] * 1e3], [TABLE_5_1["w_top"][0] * 1e3], "r*", ms=10, label="thesis (Table 5.1)")
     ax.set_xlabel("H [mm]"), ax.set_ylabel("W [mm]")
     ax.legend(fontsize=7)
     return ax
@@ -480,9 +514,9 @@ def fit_cohesion(r):
     # is not the thesis's: at Bo = 3.7 the band's width jumps between neighbouring kc, 4.8 to 18 mm)
     if np.isfinite(bo).sum() >= 2 and np.any(bo == 0) and np.any(bo > 1):
         k0 = int(np.flatnonzero(bo == 0)[0])
-        k1 = int(np.nanargmin(np.where(bo > 1, np.abs(bo - 2.85), np.nan)))
-        for name, col, thesis in (("centre exponent beta", "beta_centre", 2.26 / 2.52), ("W_top", "w_top", 0.016 / 0.0117),
-                                  ("width exponent gamma", "gamma", 0.713 / 0.507)):
+        k1 = int(np.nanargmin(np.where(bo > 1, np.abs(bo - TABLE_5_1["Bo"][1]), np.nan)))
+        for name, col in (("centre exponent beta", "beta_centre"), ("W_top", "w_top"), ("width exponent gamma", "gamma")):
+            thesis = TABLE_5_1[col][1] / TABLE_5_1[col][0]
             e, src = point_errors(t, col)
             ratio, err = _ratio(t[col][k1], e[k1], t[col][k0], e[k0])
             out.append(Constant(r.name, f"{name}: Bo = {bo[k1]:.2f} over Bo = 0", "Table 5.1: Bo = 2.85 over Bo = 0",
@@ -529,7 +563,8 @@ def plot_force_pdfs(r, ax=None, column="pdf_normal"):
             ok = p[column] > 0
             ax.semilogy(p["f_over_mean"][ok], p[column][ok], ".-", ms=3, label=_label(r, k))
     f = np.linspace(1, 6, 50)
-    ax.semilogy(f, 1.2 * np.exp(-(f / 1.44) ** 1.6), "k--", label="eq. 5.8, f0 = 1.44, alpha = 1.6 (shape)")
+    ax.semilogy(f, 1.2 * eq_5_8(f), "k--",
+                label=f"eq. 5.8, f0 = {_th('tail_f0'):g}, alpha = {_th('tail_alpha'):g} (shape)")
     what = column[4:].replace("_local", "").replace("_", ", ")
     x = "f / <f>(p)" if column.endswith("_local") else "f / <f>"
     ax.set_xlabel(x), ax.set_ylabel(f"P({x}), {what} forces in the band")
@@ -936,9 +971,9 @@ def plot_mu_pstar(r, ax=None, field="mu"):
     _scatter_by_point(ax, r, c, "p_star", field)
     x = np.geomspace(np.nanmin(c["p_star"][c["p_star"] > 0]), np.nanmax(c["p_star"]), 50)
     if field == "mu":
-        ax.semilogx(x, 0.172 - (x / 10.08) ** 0.54, "k--", label="eq. 6.12 (thesis constants)")
+        ax.semilogx(x, eq_6_12(x), "k--", label="eq. 6.12 (thesis constants)")
     elif field == "nu":
-        ax.semilogx(x, 0.642 + x / 0.48, "k--", label="eq. 6.15 (our reading)")
+        ax.semilogx(x, eq_6_15(x), "k--", label="eq. 6.15 (our reading)")
     ax.set_xlabel("p*"), ax.set_ylabel(field)
     ax.legend(fontsize=6)
     return ax
@@ -952,7 +987,7 @@ def plot_mu_fdev(r, ax=None):
         return ax
     ax.plot(c["F_dev"], c["mu"], "k.", ms=3, label="band cells")
     x = np.linspace(np.nanmin(c["F_dev"]), np.nanmax(c["F_dev"]), 20)
-    ax.plot(x, 0.014 + 1.38 * x, "r--", label="eq. 6.17 (thesis)")
+    ax.plot(x, eq_6_17(x), "r--", label="eq. 6.17 (thesis)")
     ax.set_xlabel("F_dev"), ax.set_ylabel("mu")
     ax.legend(fontsize=7)
     return ax
@@ -1006,27 +1041,22 @@ def _point_comparisons(t, k, rs):
         e, src = point_errors(t, col)
         return float(t[col][k]), float(e[k]), src
 
-    def th(key):  # the thesis's value (THESIS)
-        return THESIS[key][0]
-
     H = float(t["surface_height"][k])
     ps = float(t["p_star_band"][k])
     rows = []
     for q, eq, col, th, kind in (
-            ("W_top [m]", "Table 5.1 at H = 36.5 mm", "w_top", 0.0117, "point"),
-            ("width exponent gamma", "eq. 2.3", "gamma", 0.5, "point"),
-            ("centre exponent beta", "eq. 5.5, our reading", "beta_centre", 2.5, "point"),
+            ("W_top [m]", f"Table 5.1 at H = {TABLE_5_1['H'] * 1e3:g} mm", "w_top", TABLE_5_1["w_top"][0], "point"),
+            ("width exponent gamma", "eq. 2.3", "gamma", _th("width_exponent_gamma"), "point"),
+            ("centre exponent beta", "eq. 5.5, our reading", "beta_centre", _th("centre_exponent_beta"), "point"),
             ("R_s - R_c at the surface [m]", "eq. 2.2 at the point's H: R_s (H/R_s)^(5/2)", "shift_top",
-             rs * (H / rs) ** 2.5, "point"),
-            ("force PDF tail f0", "eq. 5.8", "tail_f0", th("tail_f0"), "point"),
-            ("force PDF tail alpha", "eq. 5.8", "tail_alpha", th("tail_alpha"), "point"),
+             float(eq_2_2(H, rs)), "point"),
+            ("force PDF tail f0", "eq. 5.8", "tail_f0", _th("tail_f0"), "point"),
+            ("force PDF tail alpha", "eq. 5.8", "tail_alpha", _th("tail_alpha"), "point"),
             ("strong share of the deviatoric stress", "ch. 4: almost all", "strong_share_deviatoric", 0.9, "lower"),
-            ("mu in the band", "eq. 6.12 at the band's p*", "mu_band", th("mu0") - (ps / th("p0_star")) ** th("beta1"),
-             "point"),
-            ("nu in the band", "eq. 6.15 (our reading) at the band's p*", "nu_band", th("nu_c") + ps / th("a_star"),
-             "point"),
+            ("mu in the band", "eq. 6.12 at the band's p*", "mu_band", float(eq_6_12(ps)), "point"),
+            ("nu in the band", "eq. 6.15 (our reading) at the band's p*", "nu_band", float(eq_6_15(ps)), "point"),
             ("mu in the band, against F_dev", "eq. 6.17 at the band's F_dev", "mu_band",
-             th("mu_iso") + th("b_mu_Fdev") * float(t["F_dev_band"][k]), "point")):
+             float(eq_6_17(t["F_dev_band"][k])), "point")):
         if col in t:
             m, e, src = v(col)
             rows.append((q, eq, m, e, src, th, kind, THESIS[col][2] if col in ("tail_f0", "tail_alpha") else 0.0))

@@ -34,7 +34,7 @@ def main(argv=None):
             raise FileNotFoundError(f"{p}: no such run folder or snapshot file (a run folder holds snapshots/*.bin and "
                                     "setup.json, as mesocontact ringshear writes it)")
     cg.snapshots_of(src)  # FileNotFoundError (exit 2) before anything else
-    setup = a.setup or cg._setup_of(src)
+    setup = a.setup or cg.setup_of(src)
     if setup is None:
         ap.error("no setup.json found next to the snapshots: pass --setup")
     window = None
@@ -67,11 +67,7 @@ def main(argv=None):
         import matplotlib.pyplot as plt  # (the backend: cli.main chose a non-interactive one)
 
         band = cg.fit_band(ds)
-        with _files.written(os.path.join(out, "band.csv"), "w") as f:
-            f.write("z,R_c,R_c_err,W,W_err,A1,A2,ok\n")
-            for k in range(band.z.size):
-                f.write(f"{band.z[k]:.6g},{band.centre[k]:.6g},{band.centre_err[k]:.3g},{band.width[k]:.6g},"
-                        f"{band.width_err[k]:.3g},{band.a1[k]:.4g},{band.a2[k]:.4g},{int(band.ok[k])}\n")
+        band.to_csv(os.path.join(out, "band.csv"))
         fig, axs = plt.subplots(2, 3, figsize=(15, 7))
         panels = [("omega", "scaled angular velocity"), ("volume_fraction", "volume fraction"),
                   ("pressure", "pressure"), ("friction", "friction tau/p"), ("shear_rate", "shear rate"),

@@ -1,6 +1,6 @@
 #pragma once
-// A 3-D DEM for polydisperse spheres on the contact laws of contact/ (spec
-// ring-shear.md §1-2, contact-model.md §8-9).
+// A 3-D DEM for polydisperse spheres on the contact laws of contact/ (bulk/README.md, "The
+// engine"; the conventions and the thesis's readings: docs/thesis-readings.md).
 //
 // Forces come only from contact/: the normal force from NormalModel::update
 // (history + new overlap -> new history) and NormalModel::line(...).force(d, v),

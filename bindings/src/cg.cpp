@@ -115,21 +115,28 @@ void bind_cg(py::module_& root) {
       .def_property_readonly("resolved_method", [](const cg::Options& o) { return cg::name(o.resolved_method()); })
       .def_readonly("mesh_resolution", &cg::Options::mesh_resolution);
 
-  py::class_<cg::Sums>(m, "Sums", "The additive kernel sums of one or more snapshots (numpy views).")
-      .def(py::init<std::size_t>(), "points"_a = 0)
+  py::class_<cg::Sums> sums_class(m, "Sums", "The additive kernel sums of one or more snapshots (numpy views).");
+  sums_class.def(py::init<std::size_t>(), "points"_a = 0)
       .def_readonly("points", &cg::Sums::points)
       .def_readwrite("weight", &cg::Sums::weight)
       .def("add", &cg::Sums::add, "other"_a, "w"_a = 1.0, "self += w * other")
       .def("scale", &cg::Sums::scale, "s"_a)
-      .def("copy", [](const cg::Sums& s) { return cg::Sums(s); })
-#define MESOCONTACT_SUM(name) .def_property_readonly(#name, [](py::object self) { \
-        const auto& s = self.cast<const cg::Sums&>(); return view(s.name, s.points, self); })
-      MESOCONTACT_SUM(samples) MESOCONTACT_SUM(density) MESOCONTACT_SUM(number_density) MESOCONTACT_SUM(volume_fraction)
-      MESOCONTACT_SUM(momentum) MESOCONTACT_SUM(momentum_flux) MESOCONTACT_SUM(contact_stress) MESOCONTACT_SUM(fabric)
-      MESOCONTACT_SUM(contact_count) MESOCONTACT_SUM(wall_force) MESOCONTACT_SUM(density_gradient)
-      MESOCONTACT_SUM(momentum_gradient) MESOCONTACT_SUM(angular_momentum) MESOCONTACT_SUM(angular_momentum_gradient)
-#undef MESOCONTACT_SUM
-      ;
+      .def("copy", [](const cg::Sums& s) { return cg::Sums(s); });
+  for (const cg::SumField& f : cg::sum_fields())  // one numpy view per row of the table
+    sums_class.def_property_readonly(f.name, [member = f.member](py::object self) {
+      const auto& s = self.cast<const cg::Sums&>();
+      return view(s.*member, s.points, self);
+    }, (std::string(f.meaning) + " [" + f.unit + "]").c_str());
+  auto table = [](const auto& rows) {
+    py::list out;
+    for (const auto& f : rows)
+      out.append(py::dict("name"_a = f.name, "components"_a = f.components, "unit"_a = f.unit, "meaning"_a = f.meaning));
+    return out;
+  };
+  m.def("sum_fields", [table] { return table(cg::sum_fields()); },
+        "The kernel sums' table: name, components per point, unit, meaning (bulk/coarse_graining.hpp).");
+  m.def("derived_fields", [table] { return table(cg::derived_fields()); },
+        "The derived fields' table: name, components per point, unit, meaning (bulk/coarse_graining.hpp).");
 
   m.def("coarse_grain_arrays",
         [](double time, const Doubles& x, const Doubles& v, const Doubles& radius, const Doubles& density, const Ints& kind,
@@ -170,21 +177,8 @@ void bind_cg(py::module_& root) {
             f = cg::derive(s, o);
           }
           py::dict d;
-          auto put = [&](const char* k, const std::vector<double>& v) {
-            d[k] = view(v, f.points, py::none()).attr("copy")();
-          };
-          put("density", f.density), put("volume_fraction", f.volume_fraction), put("number_density", f.number_density);
-          put("velocity", f.velocity), put("omega", f.omega), put("kinetic_stress", f.kinetic_stress);
-          put("contact_stress", f.contact_stress), put("stress", f.stress), put("fabric", f.fabric);
-          put("coordination", f.coordination), put("velocity_gradient", f.velocity_gradient);
-          put("strain_rate", f.strain_rate), put("wall_force", f.wall_force);
-          put("stress_eigenvalues", f.stress_eigenvalues), put("stress_eigenvectors", f.stress_eigenvectors);
-          put("fabric_eigenvalues", f.fabric_eigenvalues), put("fabric_eigenvectors", f.fabric_eigenvectors);
-          put("strain_rate_eigenvalues", f.strain_rate_eigenvalues);
-          put("strain_rate_eigenvectors", f.strain_rate_eigenvectors);
-          put("pressure", f.pressure), put("shear_stress", f.shear_stress), put("friction", f.friction);
-          put("fabric_volumetric", f.fabric_volumetric), put("fabric_deviatoric", f.fabric_deviatoric);
-          put("shear_rate", f.shear_rate), put("inertial_number", f.inertial_number), put("p_star", f.p_star);
+          for (const cg::DerivedField& t : cg::derived_fields())
+            d[t.name] = view(f.*t.member, f.points, py::none()).attr("copy")();
           return d;
         },
         "sums"_a, "options"_a, "Derived fields of (time-averaged) sums: a dict of arrays, NaN where masked.");

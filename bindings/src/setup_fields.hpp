@@ -5,7 +5,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <deque>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -27,13 +26,12 @@ bool is_nested(const bulk::SetupFieldOf<Setup>& f) {
 // One read-write attribute per field of the table.
 template <class Setup, class Class>
 void def_fields(Class& cls, const std::vector<bulk::SetupFieldOf<Setup>>& fields) {
-  static std::deque<std::string> docs;  // the docstrings outlive the module's definition
   for (const auto& f : fields) {
     if (is_nested(f)) continue;
-    docs.push_back(std::string(f.meaning) + (*f.unit ? std::string(" [") + f.unit + "]" : std::string()));
-    std::visit([&](auto m) {
+    const std::string doc = std::string(f.meaning) + (*f.unit ? std::string(" [") + f.unit + "]" : std::string());
+    std::visit([&](auto m) {  // (pybind11 copies a property's docstring)
       if constexpr (!std::is_same_v<decltype(m), std::pair<bulk::Geometry Setup::*, double bulk::Geometry::*>>)
-        cls.def_readwrite(f.name, m, docs.back().c_str());
+        cls.def_readwrite(f.name, m, doc.c_str());
     }, f.member);
   }
 }

@@ -340,38 +340,78 @@ std::size_t Options::points() const {
   return n;
 }
 
-namespace {
-// Every sum with its components per point: the one list that sizes, adds and scales them.
-struct SumField {
-  std::vector<double> Sums::*field;
-  std::size_t components;
-};
-constexpr SumField kSumFields[] = {
-    {&Sums::samples, 1},          {&Sums::density, 1},          {&Sums::number_density, 1},
-    {&Sums::volume_fraction, 1},  {&Sums::momentum, 3},         {&Sums::momentum_flux, 9},
-    {&Sums::contact_stress, 9},   {&Sums::fabric, 9},           {&Sums::contact_count, 1},
-    {&Sums::wall_force, 3},       {&Sums::density_gradient, 3}, {&Sums::momentum_gradient, 9},
-    {&Sums::angular_momentum, 1}, {&Sums::angular_momentum_gradient, 3}};
-}  // namespace
+const std::vector<SumField>& sum_fields() {
+  static const std::vector<SumField> table{
+      {&Sums::samples, 1, "samples", "1", "mobile particle centres within the kernel's support"},
+      {&Sums::density, 1, "density", "kg/m^3", "rho = sum m phi"},
+      {&Sums::number_density, 1, "number_density", "1/m^3", "sum phi"},
+      {&Sums::volume_fraction, 1, "volume_fraction", "1", "nu = sum V_p phi"},
+      {&Sums::momentum, 3, "momentum", "kg/(m^2 s)", "P = sum m v phi"},
+      {&Sums::momentum_flux, 9, "momentum_flux", "Pa", "sum m v v phi"},
+      {&Sums::contact_stress, 9, "contact_stress", "Pa", "sum f (x) l along the branch (eq. 2.7)"},
+      {&Sums::fabric, 9, "fabric", "1", "sum V_p phi sum_c n n (eq. 2.8)"},
+      {&Sums::contact_count, 1, "contact_count", "1/m^3", "sum phi C_i over the mobile particles"},
+      {&Sums::wall_force, 3, "wall_force", "N/m^3", "force density of walls and glued particles on the material"},
+      {&Sums::density_gradient, 3, "density_gradient", "kg/m^4", "grad rho"},
+      {&Sums::momentum_gradient, 9, "momentum_gradient", "kg/(m^3 s)", "grad P"},
+      {&Sums::angular_momentum, 1, "angular_momentum", "kg/(m^3 s)", "sum m omega_i phi, omega_i = v_phi,i / r_i (rz)"},
+      {&Sums::angular_momentum_gradient, 3, "angular_momentum_gradient", "kg/(m^4 s)", "its gradient (rz)"},
+  };
+  return table;
+}
+
+const std::vector<DerivedField>& derived_fields() {
+  using F = Fields;
+  static const std::vector<DerivedField> table{
+      {&F::density, 1, "density", "kg/m^3", "rho = sum m phi"},
+      {&F::volume_fraction, 1, "volume_fraction", "1", "nu = sum V_p phi"},
+      {&F::number_density, 1, "number_density", "1/m^3", "sum phi"},
+      {&F::velocity, 3, "velocity", "m/s", "V = momentum / rho"},
+      {&F::omega, 1, "omega", "1", "V_phi / (r Omega), scaled angular velocity"},
+      {&F::kinetic_stress, 9, "kinetic_stress", "Pa", "sum m v v phi - rho V V"},
+      {&F::contact_stress, 9, "contact_stress", "Pa", "sum f (x) l along the branch (eq. 2.7)"},
+      {&F::stress, 9, "stress", "Pa", "kinetic + contact stress, compression positive"},
+      {&F::fabric, 9, "fabric", "1", "sum V_p phi sum_c n n (eq. 2.8)"},
+      {&F::coordination, 1, "coordination", "1", "C = tr(F) / nu"},
+      {&F::velocity_gradient, 9, "velocity_gradient", "1/s", "L_ij = dV_i/dx_j"},
+      {&F::strain_rate, 9, "strain_rate", "1/s", "D = (L + L^T)/2"},
+      {&F::wall_force, 3, "wall_force", "N/m^3", "force density of walls and glued particles on the material"},
+      {&F::stress_eigenvalues, 3, "stress_eigenvalues", "Pa", "of sigma, ascending"},
+      {&F::stress_eigenvectors, 9, "stress_eigenvectors", "1", "of sigma, the columns (the last: the major, compressive)"},
+      {&F::fabric_eigenvalues, 3, "fabric_eigenvalues", "1", "of F, ascending"},
+      {&F::fabric_eigenvectors, 9, "fabric_eigenvectors", "1", "of F, the columns"},
+      {&F::strain_rate_eigenvalues, 3, "strain_rate_eigenvalues", "1/s", "of D, ascending"},
+      {&F::strain_rate_eigenvectors, 9, "strain_rate_eigenvectors", "1", "of D, the columns (the first: compressive)"},
+      {&F::pressure, 1, "pressure", "Pa", "p = tr(sigma)/3"},
+      {&F::shear_stress, 1, "shear_stress", "Pa", "tau = sigma_dev"},
+      {&F::friction, 1, "friction", "1", "mu = tau / p"},
+      {&F::fabric_volumetric, 1, "fabric_volumetric", "1", "F_v = tr(F)/3"},
+      {&F::fabric_deviatoric, 1, "fabric_deviatoric", "1", "F_dev"},
+      {&F::shear_rate, 1, "shear_rate", "1/s", "gamma_dot = sqrt(2 D':D')"},
+      {&F::inertial_number, 1, "inertial_number", "1", "I = gamma_dot <d> sqrt(rho_p / p) (eq. 2.4)"},
+      {&F::p_star, 1, "p_star", "1", "p* = p <d> / kn (eq. 6.11)"},
+  };
+  return table;
+}
 
 Sums::Sums(std::size_t n) : points(n) {
-  for (const auto& f : kSumFields) (this->*f.field).assign(f.components * n, 0.0);
+  for (const auto& f : sum_fields()) (this->*f.member).assign(f.components * n, 0.0);
 }
 
 void Sums::add(const Sums& o, double w) {
   if (o.points != points)
     throw std::invalid_argument("cg: cannot add sums of " + std::to_string(o.points) + " points to " +
                                 std::to_string(points));
-  for (const auto& f : kSumFields) {
-    auto& v = this->*f.field;
-    const auto& u = o.*f.field;
+  for (const auto& f : sum_fields()) {
+    auto& v = this->*f.member;
+    const auto& u = o.*f.member;
     for (std::size_t i = 0; i < v.size(); ++i) v[i] += w * u[i];
   }
   weight += w * o.weight;
 }
 void Sums::scale(double s) {
-  for (const auto& f : kSumFields)
-    for (double& x : this->*f.field) x *= s;
+  for (const auto& f : sum_fields())
+    for (double& x : this->*f.member) x *= s;
   weight *= s;
 }
 
@@ -713,15 +753,7 @@ Fields derive(const Sums& sums, const Options& o) {
   const double iw = 1.0 / sums.weight;
   Fields f;
   f.points = n;
-  for (auto* v : {&f.density, &f.volume_fraction, &f.number_density, &f.omega, &f.coordination, &f.pressure,
-                  &f.shear_stress, &f.friction, &f.fabric_volumetric, &f.fabric_deviatoric, &f.shear_rate,
-                  &f.inertial_number, &f.p_star})
-    v->assign(n, kNaN);
-  for (auto* v : {&f.velocity, &f.wall_force, &f.stress_eigenvalues, &f.fabric_eigenvalues, &f.strain_rate_eigenvalues})
-    v->assign(3 * n, kNaN);
-  for (auto* v : {&f.kinetic_stress, &f.contact_stress, &f.stress, &f.fabric, &f.velocity_gradient, &f.strain_rate,
-                  &f.stress_eigenvectors, &f.fabric_eigenvectors, &f.strain_rate_eigenvectors})
-    v->assign(9 * n, kNaN);
+  for (const auto& t : derived_fields()) (f.*t.member).assign(t.components * n, kNaN);
   const Grid grid(o);
   const bool smooth = o.kernel != Kernel::heaviside;
   using M3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;

@@ -11,6 +11,7 @@ from scipy import integrate
 
 from mesocontact import bulk, cg
 from mesocontact.cli import main
+from mesocontact._core import cg as core
 from mesocontact.io import CONTACT_DTYPE, PARTICLE_DTYPE, between_mobile
 
 
@@ -487,3 +488,21 @@ def test_between_mobile_leaves_out_walls_and_glued_particles():
     c = np.zeros(5, CONTACT_DTYPE)
     c["first"], c["second"] = [0, 0, 0, 3, 3], [3, 1, -1, 2, -3]
     assert between_mobile(p, c).tolist() == [True, False, False, False, False]
+
+
+def test_the_field_tables_drive_the_sums_the_fields_and_the_dataset(ci_run):
+    # every row of the C++ tables is a Sums view of its components, a key of derive() and a
+    # Dataset variable with the row's unit and meaning; nothing else is
+    opts = cg.options(os.path.join(ci_run, "setup.json"), width="1d")
+    t, s = cg.sums(cg.snapshots_of(ci_run)[-1], opts)
+    n = s.points
+    for row in core.sum_fields():
+        assert np.asarray(getattr(s, row["name"])).size == row["components"] * n, row["name"]
+    derived = core.derived_fields()
+    f = core.derive(s, opts.core())
+    assert set(f) == {row["name"] for row in derived}
+    ds = cg.coarse_grain(ci_run, opts, window=(t, t), quiet=True)
+    for row in derived:
+        assert f[row["name"]].size == row["components"] * n, row["name"]
+        assert ds[row["name"]].attrs["units"] == row["unit"] and ds[row["name"]].attrs["long_name"] == row["meaning"]
+    assert set(ds.data_vars) == {row["name"] for row in derived} | {"samples"}

@@ -18,25 +18,11 @@ r1 <= r <= r2, z1 <= z <= z2 over all azimuths (element-wise)."""
 sphere_volume_in_slab = np.vectorize(_cg.sphere_volume_in_slab, otypes=[float])
 sphere_volume_in_slab.__doc__ = "Exact volume [m^3] of a sphere (centre z_c, radius a) inside the slab z1 <= z <= z2."
 
-UNITS = {
-    "density": "kg/m^3", "volume_fraction": "1", "number_density": "1/m^3", "velocity": "m/s", "omega": "1",
-    "kinetic_stress": "Pa", "contact_stress": "Pa", "stress": "Pa", "fabric": "1", "coordination": "1",
-    "velocity_gradient": "1/s", "strain_rate": "1/s", "wall_force": "N/m^3", "stress_eigenvalues": "Pa",
-    "stress_eigenvectors": "1", "fabric_eigenvalues": "1", "fabric_eigenvectors": "1", "strain_rate_eigenvalues": "1/s",
-    "strain_rate_eigenvectors": "1", "pressure": "Pa", "shear_stress": "Pa", "friction": "1", "fabric_volumetric": "1",
-    "fabric_deviatoric": "1", "shear_rate": "1/s", "inertial_number": "1", "p_star": "1", "samples": "1",
-}
-_MEANING = {
-    "density": "rho = sum m phi", "volume_fraction": "nu = sum V_p phi", "number_density": "sum phi",
-    "velocity": "V = momentum / rho", "omega": "V_phi / (r Omega), scaled angular velocity",
-    "kinetic_stress": "sum m v v phi - rho V V", "contact_stress": "sum f (x) l along the branch (eq. 2.7)",
-    "stress": "kinetic + contact stress, compression positive", "fabric": "sum V_p phi sum_c n n (eq. 2.8)",
-    "coordination": "C = tr(F) / nu", "velocity_gradient": "L_ij = dV_i/dx_j", "strain_rate": "D = (L + L^T)/2",
-    "wall_force": "force density of walls and glued particles on the material", "pressure": "p = tr(sigma)/3",
-    "shear_stress": "tau = sigma_dev", "friction": "mu = tau / p", "fabric_volumetric": "F_v = tr(F)/3",
-    "fabric_deviatoric": "F_dev", "shear_rate": "gamma_dot = sqrt(2 D':D')",
-    "inertial_number": "I = gamma_dot <d> sqrt(rho_p / p) (eq. 2.4)", "p_star": "p* = p <d> / kn (eq. 6.11)",
-}
+# Each field's unit and meaning, from the C++ tables (bulk/coarse_graining.hpp: derived_fields,
+# sum_fields); "samples" is the sums' count per snapshot (`derive`).
+UNITS = {f["name"]: f["unit"] for f in _cg.derived_fields()} | {"samples": "1"}
+_MEANING = {f["name"]: f["meaning"] for f in _cg.derived_fields()} | {
+    "samples": next(f["meaning"] for f in _cg.sum_fields() if f["name"] == "samples") + ", per snapshot"}
 
 
 @dataclass(frozen=True)

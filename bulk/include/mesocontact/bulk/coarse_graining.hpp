@@ -168,6 +168,17 @@ struct Sums {
   void scale(double s);
 };
 
+// The table of the kernel sums, a row each: the member, its components per point, its name
+// (the bindings'), unit and meaning. The one list that sizes, adds, scales and binds them.
+struct SumField {
+  std::vector<double> Sums::*member;
+  std::size_t components;
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+const std::vector<SumField>& sum_fields();
+
 Sums coarse_grain(const Snapshot& snapshot, const Options& options);
 
 // Derived fields of (time-averaged) sums: sums are divided by their weight first.
@@ -196,6 +207,18 @@ struct Fields {
   std::vector<double> inertial_number;   // I = gamma_dot <d> sqrt(rho_p / p)   (eq. 2.4)
   std::vector<double> p_star;            // p* = p <d> / kn                       (eq. 6.11)
 };
+
+// The table of the derived fields, a row each: the member, its components per point, its name
+// (the bindings' and the Dataset's), unit and meaning with its equation. The one list that sizes
+// them (NaN where masked), binds them and gives the Dataset its units and long names.
+struct DerivedField {
+  std::vector<double> Fields::*member;
+  std::size_t components;
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+const std::vector<DerivedField>& derived_fields();
 
 Fields derive(const Sums& sums, const Options& options);
 

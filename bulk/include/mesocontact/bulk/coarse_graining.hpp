@@ -168,15 +168,18 @@ struct Sums {
   void scale(double s);
 };
 
-// The table of the kernel sums, a row each: the member, its components per point, its name
-// (the bindings'), unit and meaning. The one list that sizes, adds, scales and binds them.
-struct SumField {
-  std::vector<double> Sums::*member;
+// A row of a field table: the member of `Of` (Sums or Fields), its components per point, its
+// name (the bindings' and the Dataset's), unit and meaning with its equation.
+template <class Of>
+struct FieldRow {
+  std::vector<double> Of::*member;
   std::size_t components;
   const char* name;
   const char* unit;
   const char* meaning;
 };
+// The table of the kernel sums: the one list that sizes, adds, scales and binds them.
+using SumField = FieldRow<Sums>;
 const std::vector<SumField>& sum_fields();
 
 Sums coarse_grain(const Snapshot& snapshot, const Options& options);
@@ -208,16 +211,9 @@ struct Fields {
   std::vector<double> p_star;            // p* = p <d> / kn                       (eq. 6.11)
 };
 
-// The table of the derived fields, a row each: the member, its components per point, its name
-// (the bindings' and the Dataset's), unit and meaning with its equation. The one list that sizes
-// them (NaN where masked), binds them and gives the Dataset its units and long names.
-struct DerivedField {
-  std::vector<double> Fields::*member;
-  std::size_t components;
-  const char* name;
-  const char* unit;
-  const char* meaning;
-};
+// The table of the derived fields: the one list that sizes them (NaN where masked), binds them
+// and gives the Dataset its units and long names.
+using DerivedField = FieldRow<Fields>;
 const std::vector<DerivedField>& derived_fields();
 
 Fields derive(const Sums& sums, const Options& options);

@@ -36,6 +36,7 @@ import itertools
 import json
 import math
 import os
+import shutil
 import sys
 import time
 
@@ -45,6 +46,7 @@ from . import _files
 from .io import between_mobile
 
 from . import bulk, cg
+from ._core import Pair, law_names
 from . import config as _config
 from .cg import centre_profile, fit_centre_profile  # noqa: F401  (the band centre's closed form, here too)
 from .study_analysis import FITS, analyse, attribution_causes, read_table  # noqa: F401  (read_table: here too)
@@ -199,19 +201,7 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
     continues from the checkpoint its run left at its end, and is measured again over the longer
     run (what a run of the longer run_time gives, to the bit: tested); without it such a point is
     refused like a stale one (``force`` reruns it from the start)."""
-    import shutil
-
-
-    states = [study.state(i) for i in range(len(study.points))]
-    stale = [(i, diffs) for i, (st, diffs) in enumerate(states) if st == "stale"]
-    shorter = [(i, diffs) for i, (st, diffs) in enumerate(states) if st == "shorter"]
-    if (stale or (shorter and not extend)) and not force:
-        raise ValueError(_stale_message(study, stale, shorter))
-    if force and not extend:
-        stale += shorter
-    for i, _ in stale:  # --force: the old runs go
-        shutil.rmtree(study.point_dir(i))
-        states[i] = ("new", [])
+    states = _clear_stale(study, force, extend)
     os.makedirs(study.output, exist_ok=True)
     with _files.written(os.path.join(study.output, "study.json"), "w") as f:
         json.dump({"name": study.name, "why": study.why, "analysis": study.analysis, "keys": study.keys,
@@ -240,56 +230,20 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
             continue
         if analyse_only:
             continue
-        ckpt = os.path.join(d, "checkpoint.bin")
-        if state == "shorter":  # measured again over the longer run; until then not done
-            for name in ("measured.json", "measure_error.txt"):
-                if os.path.exists(os.path.join(d, name)):
-                    os.remove(os.path.join(d, name))
-        resume = ckpt if (state in ("started", "shorter") and _continuable(d)) else ""
-        if not resume and os.path.exists(os.path.join(d, "wall_seconds.txt")):
-            os.remove(os.path.join(d, "wall_seconds.txt"))  # a fresh attempt's wall time starts at 0
-        if not quiet:
-            verb = "continuing to the longer run_time" if state == "shorter" else "resuming" if resume else "running"
-            print(f"[{i + 1}/{n}] {label}: {verb} in {d}", flush=True)
-        record = (f"# study {study.name}, point {i} ({label}): the resolved configuration it ran with; alone: "
-                  f"mesocontact ringshear {os.path.join(d, 'config.toml')} --out DIR\n" + rc.to_toml())
-        os.makedirs(d, exist_ok=True)
-        t0 = time.time()
-        try:  # its progress line; the point's folder is the study's own: a fresh attempt clears it
-            s = bulk.run(rc.setup, d, threads=rc.threads, vtk=rc.vtk, resume=resume, quiet=quiet,
-                         overwrite=not resume, records={"config.toml": record})
-        except RuntimeError as e:  # a run that blew up: recorded, and the study goes on with its other points
-            with _files.written(os.path.join(d, "failed.txt"), "w") as f:
-                f.write(f"{e}\n")
-            failed.append((i, label, str(e)))
-            print(f"[{i + 1}/{n}] {label}: the run failed: {e}", file=sys.stderr, flush=True)
-            continue
-        wall = time.time() - t0 + _previous_wall(d)
-        with _files.written(os.path.join(d, "wall_seconds.txt"), "w") as f:  # summed over resumed attempts
-            f.write(f"{wall:.1f}\n")
-        _write_json(os.path.join(d, "ran.json"), {  # what made this point, as it ran (the README states it)
-            "command": getattr(study, "command", None) or f"mesocontact.study.run_study(Study({study.source!r}))",
-            "study_file": study.source, "cores": os.cpu_count(), "threads": rc.threads or os.cpu_count(),
-            "wall_seconds": wall, "finished": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-            "simulated_time": s["simulated_time"]})
-        if s["interrupted"]:
-            print(f"study {study.name}: interrupted in point {i}; run the same command again to resume", file=sys.stderr)
+        outcome = _run_point(study, i, rc, state, label, quiet)
+        if outcome == "interrupted":
             return None
-        try:
-            m = measure(d, rc.setup)
-        except Exception as e:  # noqa: BLE001  the run is kept; a rerun measures it again without running
-            with _files.written(os.path.join(d, "measure_error.txt"), "w") as f:
-                f.write(f"{type(e).__name__}: {e}\n")
-            print(f"[{i + 1}/{n}] {label}: the run finished but measuring it failed ({type(e).__name__}: {e}); "
-                  "run the study again to retry", file=sys.stderr, flush=True)
+        if isinstance(outcome, tuple):  # the run failed
+            failed.append((i, label, outcome[1]))
             continue
-        _store(d, m, wall, study.swept[i])
+        if outcome is None:  # measuring it failed: a rerun measures it again
+            continue
         ran += 1
         if not quiet:
             el = time.time() - t_study
             left = sum(1 for j in range(i + 1, n) if states[j][0] != "done")
-            print(f"[{i + 1}/{n}] {label}: {wall:.0f} s, steady = {m['steady']}, R_c(top) = "
-                  f"{m['centre_top'] * 1e3:.1f} mm, mu = {m['mu_band']:.3f}; study: {el / 60:.1f} min so far, "
+            print(f"[{i + 1}/{n}] {label}: {outcome['wall_seconds']:.0f} s, steady = {outcome['steady']}, R_c(top) = "
+                  f"{outcome['centre_top'] * 1e3:.1f} mm, mu = {outcome['mu_band']:.3f}; study: {el / 60:.1f} min so far, "
                   f"{left} point(s) left, ETA {left * el / ran / 60:.0f} min (at this session's mean)", flush=True)
     rows = table(study)
     with _files.written(os.path.join(study.output, "failures.csv"), "w", newline="") as f:
@@ -301,6 +255,75 @@ def run_study(study, quiet=False, analyse_only=False, remeasure=False, retry_fai
         analyse(study, quiet=quiet)
     study.failed = failed
     return rows
+
+
+def _clear_stale(study, force, extend):
+    """Each point's (state, differences); refuses (ValueError naming every changed key) a study
+    with a stale point, or a shorter one without ``extend``, unless ``force``, which clears them."""
+    states = [study.state(i) for i in range(len(study.points))]
+    stale = [(i, diffs) for i, (st, diffs) in enumerate(states) if st == "stale"]
+    shorter = [(i, diffs) for i, (st, diffs) in enumerate(states) if st == "shorter"]
+    if (stale or (shorter and not extend)) and not force:
+        raise ValueError(_stale_message(study, stale, shorter))
+    if force and not extend:
+        stale += shorter
+    for i, _ in stale:  # --force: the old runs go
+        shutil.rmtree(study.point_dir(i))
+        states[i] = ("new", [])
+    return states
+
+
+def _run_point(study, i, rc, state, label, quiet):
+    """Runs (or resumes, or continues to a longer run_time) point i and measures it: its
+    measurements (also stored as measured.json), "interrupted", ("failed", why) for a run that
+    failed (its failed.txt says why), or None when the run finished but measuring it failed
+    (measure_error.txt; the run is kept)."""
+    n = len(study.points)
+    d = study.point_dir(i)
+    ckpt = os.path.join(d, "checkpoint.bin")
+    if state == "shorter":  # measured again over the longer run; until then not done
+        for name in ("measured.json", "measure_error.txt"):
+            if os.path.exists(os.path.join(d, name)):
+                os.remove(os.path.join(d, name))
+    resume = ckpt if (state in ("started", "shorter") and _continuable(d)) else ""
+    if not resume and os.path.exists(os.path.join(d, "wall_seconds.txt")):
+        os.remove(os.path.join(d, "wall_seconds.txt"))  # a fresh attempt's wall time starts at 0
+    if not quiet:
+        verb = "continuing to the longer run_time" if state == "shorter" else "resuming" if resume else "running"
+        print(f"[{i + 1}/{n}] {label}: {verb} in {d}", flush=True)
+    record = (f"# study {study.name}, point {i} ({label}): the resolved configuration it ran with; alone: "
+              f"mesocontact ringshear {os.path.join(d, 'config.toml')} --out DIR\n" + rc.to_toml())
+    os.makedirs(d, exist_ok=True)
+    t0 = time.time()
+    try:  # its progress line; the point's folder is the study's own: a fresh attempt clears it
+        s = bulk.run(rc.setup, d, threads=rc.threads, vtk=rc.vtk, resume=resume, quiet=quiet,
+                     overwrite=not resume, records={"config.toml": record})
+    except RuntimeError as e:  # a run that blew up: recorded, and the study goes on with its other points
+        with _files.written(os.path.join(d, "failed.txt"), "w") as f:
+            f.write(f"{e}\n")
+        print(f"[{i + 1}/{n}] {label}: the run failed: {e}", file=sys.stderr, flush=True)
+        return ("failed", str(e))
+    wall = time.time() - t0 + _previous_wall(d)
+    with _files.written(os.path.join(d, "wall_seconds.txt"), "w") as f:  # summed over resumed attempts
+        f.write(f"{wall:.1f}\n")
+    _write_json(os.path.join(d, "ran.json"), {  # what made this point, as it ran (the README states it)
+        "command": getattr(study, "command", None) or f"mesocontact.study.run_study(Study({study.source!r}))",
+        "study_file": study.source, "cores": os.cpu_count(), "threads": rc.threads or os.cpu_count(),
+        "wall_seconds": wall, "finished": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        "simulated_time": s["simulated_time"]})
+    if s["interrupted"]:
+        print(f"study {study.name}: interrupted in point {i}; run the same command again to resume", file=sys.stderr)
+        return "interrupted"
+    try:
+        m = measure(d, rc.setup)
+    except Exception as e:  # noqa: BLE001  the run is kept; a rerun measures it again without running
+        with _files.written(os.path.join(d, "measure_error.txt"), "w") as f:
+            f.write(f"{type(e).__name__}: {e}\n")
+        print(f"[{i + 1}/{n}] {label}: the run finished but measuring it failed ({type(e).__name__}: {e}); "
+              "run the study again to retry", file=sys.stderr, flush=True)
+        return None
+    _store(d, m, wall, study.swept[i])
+    return m
 
 
 def _previous_wall(d):
@@ -474,10 +497,7 @@ def measure(run, setup):
     of the blocks' mean, ``blocks`` their number and ``block_lag1`` their pooled lag-1
     autocorrelation (`block_errors`); the band cells of each block go to ``local_blocks.csv``.
     """
-    import mesocontact as mc
-
     notes = []
-    nan = float("nan")
     m = {"steady": False}
     opts = cg.options(os.path.join(run, "setup.json"), width="1d")
     sw = cg.steady_window(run, opts)
@@ -493,12 +513,10 @@ def measure(run, setup):
     d = float(ds.attrs["mean_diameter"])
     rs = setup.geometry.split_radius
     om = setup.geometry.rotation_rate
-    law = setup.law
-    kn = float(law.k)
     radii = snaps[-1]["particles"]["radius"][snaps[-1]["particles"]["kind"] == 0]
     mass = float(np.mean(4 / 3 * math.pi * radii ** 3 * setup.density))
     m["mean_diameter"] = d
-    m["kappa"] = mass * setup.gravity / (kn * d)  # eq. 6.8
+    m["kappa"] = mass * setup.gravity / (float(setup.law.k) * d)  # eq. 6.8
     H = cg.surface_height(ds)
     m["surface_height"] = H
     band, b, bnotes = _band_of(ds, H, rs)
@@ -511,17 +529,42 @@ def measure(run, setup):
         f.write("r,z," + ",".join(LOCAL_FIELDS) + "\n")
         f.writelines(row + "\n" for row in _local_rows(ds, inside))
     # contact network in the band, global Bond number (eq. 5.1, 5.3)
-    normal = law.normal
-    pair = mc.Pair(d / 2, setup.density)
-    f_max = 0.0
-    cohesive = isinstance(normal, mc.Luding) and normal.parameters["kc"] > 0
-    if cohesive:
-        f_max = float(normal.max_attraction(pair, 10 * normal.delta_max_p(pair)))
-    m["f_max"] = f_max
+    network = _BandNetwork(setup.law.normal, d, setup.density)
+    m["f_max"] = network.f_max
+    try:
+        net, scalars = network(snaps, ds)
+        m.update(scalars)
+        _write_network(run, net)
+    except ValueError as e:
+        notes.append(f"contact network: {e}")
+    blocks, bnotes = _measure_blocks(run, snaps, opts, H, d, rs, om, network)
+    m.update(blocks)
+    notes += bnotes
+    m["mean_force_layer"] = _layer_mean_force(snaps, d)
+    m["bond_number"] = network.f_max / m["mean_force_layer"] if m["mean_force_layer"] > 0 else float("nan")  # eq. 5.3
+    m["mobile_particles"] = int(radii.size)
+    m["settle_kinetic_energy"] = _settled(run)
+    if m["settle_kinetic_energy"] > 1e-3:
+        notes.append(f"not at rest when the shearing started: kinetic energy per mobile particle "
+                     f"{m['settle_kinetic_energy']:.3g} <m> g <d>")
+    _plot_point(ds, band, os.path.join(run, "fields.png"), setup.name)
+    m["notes"] = "; ".join(notes)
+    return m
 
-    def network(snapshots, dataset):
-        """The band's contact network and its scalars (the whole window's and each block's)."""
-        net = cg.contact_network(snapshots, dataset, f_max=f_max or None, law=normal if cohesive else None)
+
+class _BandNetwork:
+    """The band's contact network of some snapshots and their Dataset, and its scalars; for a
+    cohesive law with the law's largest attraction f_max (eq. 5.1) and its local Bond numbers."""
+
+    def __init__(self, normal, mean_diameter, density):
+        self.normal = normal
+        self.cohesive = isinstance(normal, law_names["luding"]) and normal.parameters["kc"] > 0
+        pair = Pair(mean_diameter / 2, density)
+        self.f_max = float(normal.max_attraction(pair, 10 * normal.delta_max_p(pair))) if self.cohesive else 0.0
+
+    def __call__(self, snapshots, dataset):
+        nan = float("nan")
+        net = cg.contact_network(snapshots, dataset, f_max=self.f_max or None, law=self.normal if self.cohesive else None)
         t = net.tail_fit
         return net, dict(mean_force_band=net.mean_normal_force, mean_force_eq_5_7=net.mean_force_eq_5_7,
                          strong_share_deviatoric=net.strong_share_deviatoric,
@@ -529,36 +572,40 @@ def measure(run, setup):
                          tail_f0=t.f0 if t else nan, tail_f0_err=t.f0_err if t else nan,
                          tail_alpha=t.alpha if t else nan, tail_alpha_err=t.alpha_err if t else nan)
 
-    try:
-        net, scalars = network(snaps, ds)
-        m.update(scalars)
-        pd = net.pdf_by_direction
-        with _files.written(os.path.join(run, "force_pdf.csv"), "w") as f:
-            td = net.tangential_by_direction
-            np.savetxt(f, np.c_[net.pdf_normal[0], net.pdf_normal[1], net.pdf_tangential[1], pd["compressive"][1],
-                                pd["tensile"][1], pd["neutral"][1], td["compressive"][1], td["tensile"][1],
-                                td["neutral"][1], net.pdf_normal_local[1]], delimiter=",",
-                       header="f_over_mean,pdf_normal,pdf_tangential,pdf_compressive,pdf_tensile,pdf_neutral,"
-                              "pdf_tangential_compressive,pdf_tangential_tensile,pdf_tangential_neutral,"
-                              "pdf_normal_local",
-                       comments="", fmt="%.6g")
-        lb = net.local_bond_number
-        sp = net.sign_against_pressure
-        cols = [net.force_against_pressure[0], net.force_against_pressure[1], net.force_against_pressure[2],
-                lb.max_attraction, lb.simulation, sp[1], sp[2], sp[3], sp[4]]
-        header = ("pressure,mean_force,mean_force_eq_5_7,max_attraction,bond_local_simulation,mean_positive,mean_negative,"
-                  "fraction_positive,fraction_negative")
-        if lb.analytical is not None:
-            cols += [lb.max_attraction_law, lb.analytical]
-            header += ",max_attraction_law,bond_local_analytical"
-        with _files.written(os.path.join(run, "force_pressure.csv"), "w") as f:
-            np.savetxt(f, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.6g")
-    except ValueError as e:
-        notes.append(f"contact network: {e}")
-    # the blocks: each measured alone at the whole window's surface height
+
+def _write_network(run, net):
+    """force_pdf.csv (the PDFs by direction, eq. 5.8) and force_pressure.csv (<f> against p, eq.
+    5.7, the signed forces and the local Bond numbers) of a point's contact network."""
+    pd, td = net.pdf_by_direction, net.tangential_by_direction
+    with _files.written(os.path.join(run, "force_pdf.csv"), "w") as f:
+        np.savetxt(f, np.c_[net.pdf_normal[0], net.pdf_normal[1], net.pdf_tangential[1], pd["compressive"][1],
+                            pd["tensile"][1], pd["neutral"][1], td["compressive"][1], td["tensile"][1],
+                            td["neutral"][1], net.pdf_normal_local[1]], delimiter=",",
+                   header="f_over_mean,pdf_normal,pdf_tangential,pdf_compressive,pdf_tensile,pdf_neutral,"
+                          "pdf_tangential_compressive,pdf_tangential_tensile,pdf_tangential_neutral,"
+                          "pdf_normal_local",
+                   comments="", fmt="%.6g")
+    lb = net.local_bond_number
+    sp = net.sign_against_pressure
+    cols = [net.force_against_pressure[0], net.force_against_pressure[1], net.force_against_pressure[2],
+            lb.max_attraction, lb.simulation, sp[1], sp[2], sp[3], sp[4]]
+    header = ("pressure,mean_force,mean_force_eq_5_7,max_attraction,bond_local_simulation,mean_positive,mean_negative,"
+              "fraction_positive,fraction_negative")
+    if lb.analytical is not None:
+        cols += [lb.max_attraction_law, lb.analytical]
+        header += ",max_attraction_law,bond_local_analytical"
+    with _files.written(os.path.join(run, "force_pressure.csv"), "w") as f:
+        np.savetxt(f, np.column_stack(cols), delimiter=",", header=header, comments="", fmt="%.6g")
+
+
+def _measure_blocks(run, snaps, opts, H, d, rs, om, network):
+    """The window in `block_count` consecutive blocks, each measured alone at the whole window's
+    surface height H: ({<quantity>_block_err, blocks, block_snapshots, block_lag1}, notes); the
+    blocks' band cells go to local_blocks.csv."""
+    nan = float("nan")
     nb = block_count(len(snaps))
     edges = np.linspace(0, len(snaps), nb + 1).astype(int) if nb else []
-    values, rows = [], []
+    values, rows, notes = [], [], []
     for k in range(nb):
         part = slice(edges[k], edges[k + 1])
         dsb = cg.coarse_grain(snaps[part], opts, quiet=True)
@@ -574,11 +621,8 @@ def measure(run, setup):
             pass
         values.append([v.get(q, nan) for q in BLOCKED])
     err, lag1 = block_errors(values) if nb else (np.full(len(BLOCKED), nan), nan)
-    for q, e in zip(BLOCKED, err):
-        m[f"{q}_block_err"] = float(e)
-    m["blocks"] = int(nb)
-    m["block_snapshots"] = int(len(snaps) // nb) if nb else 0
-    m["block_lag1"] = float(lag1)
+    m = {f"{q}_block_err": float(e) for q, e in zip(BLOCKED, err)}
+    m.update(blocks=int(nb), block_snapshots=int(len(snaps) // nb) if nb else 0, block_lag1=float(lag1))
     if nb and np.isfinite(lag1) and lag1 > 0.5:
         notes.append(f"the blocks are correlated (lag-1 autocorrelation {lag1:.2f}): their errors are too small")
     if not nb:
@@ -586,16 +630,7 @@ def measure(run, setup):
     with _files.written(os.path.join(run, "local_blocks.csv"), "w") as f:
         f.write("block,r,z," + ",".join(LOCAL_FIELDS) + "\n")
         f.writelines(row + "\n" for row in rows)
-    m["mean_force_layer"] = _layer_mean_force(snaps, d)
-    m["bond_number"] = f_max / m["mean_force_layer"] if m["mean_force_layer"] > 0 else nan  # eq. 5.3
-    m["mobile_particles"] = int(radii.size)
-    m["settle_kinetic_energy"] = _settled(run)
-    if m["settle_kinetic_energy"] > 1e-3:
-        notes.append(f"not at rest when the shearing started: kinetic energy per mobile particle "
-                     f"{m['settle_kinetic_energy']:.3g} <m> g <d>")
-    _plot_point(ds, band, os.path.join(run, "fields.png"), setup.name)
-    m["notes"] = "; ".join(notes)
-    return m
+    return m, notes
 
 
 def _settled(run):

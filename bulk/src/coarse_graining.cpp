@@ -426,39 +426,49 @@ int thread_count(const Options& o, std::size_t items, std::size_t bytes_per_thre
 }
 }  // namespace
 
-Sums coarse_grain(const Snapshot& snap, const Options& o) {
-  o.validate();
-  const Particles& p = snap.particles;
-  const std::size_t n = p.size();
-  if (p.velocity.size() != n || p.radius.size() != n || p.density.size() != n || p.kind.size() != n)
-    throw std::invalid_argument("cg: particle arrays of different lengths");
-  const Grid grid(o);
-  auto mobile = [&](std::int64_t i) { return i >= 0 && static_cast<std::size_t>(i) < n && p.kind[static_cast<std::size_t>(i)] == Kind::mobile; };
+namespace {
+// A snapshot prepared for its sums: the grid, which particles are mobile, and per mobile particle
+// the fabric sum n n over its contacts (in the basis at its centre) and their count.
+struct Prepared {
+  const Snapshot& snap;
+  const Particles& p;
+  const Options& o;
+  Grid grid;
+  std::size_t n;
+  std::vector<T9> fab;
+  std::vector<double> count;
 
-  // Per particle: the sum of n n over its contacts (in the basis at its centre) and their count.
-  std::vector<T9> fab(n, T9{});
-  std::vector<double> count(n, 0.0);
-  for (const ContactRecord& c : snap.contacts) {
-    if (c.first < 0 || static_cast<std::size_t>(c.first) >= n || c.second >= static_cast<std::int64_t>(n))
-      throw std::invalid_argument("cg: a contact refers to particle " + std::to_string(c.first) + "/" +
-                                  std::to_string(c.second) + " of " + std::to_string(n));
-    const double len = norm(c.branch);
-    if (!(len > 0.0)) continue;
-    const Vec3 nc = (1.0 / len) * c.branch;
-    const std::size_t i = static_cast<std::size_t>(c.first);
-    if (mobile(c.first)) {
-      const Vec3 nl = grid.basis(nc, p.position[i]);
-      const T9 t = outer(nl, nl);
-      for (int k = 0; k < 9; ++k) fab[i][static_cast<std::size_t>(k)] += t[static_cast<std::size_t>(k)];
-      count[i] += 1.0;
+  Prepared(const Snapshot& s, const Options& options)
+      : snap(s), p(s.particles), o(options), grid(options), n(s.particles.size()), fab(n, T9{}), count(n, 0.0) {
+    if (p.velocity.size() != n || p.radius.size() != n || p.density.size() != n || p.kind.size() != n)
+      throw std::invalid_argument("cg: particle arrays of different lengths");
+    auto mobile = [this](std::int64_t i) { return is_mobile(i); };
+    for (const ContactRecord& c : snap.contacts) {
+      if (c.first < 0 || static_cast<std::size_t>(c.first) >= n || c.second >= static_cast<std::int64_t>(n))
+        throw std::invalid_argument("cg: a contact refers to particle " + std::to_string(c.first) + "/" +
+                                    std::to_string(c.second) + " of " + std::to_string(n));
+      const double len = norm(c.branch);
+      if (!(len > 0.0)) continue;
+      const Vec3 nc = (1.0 / len) * c.branch;
+      const std::size_t i = static_cast<std::size_t>(c.first);
+      if (mobile(c.first)) {
+        const Vec3 nl = grid.basis(nc, p.position[i]);
+        const T9 t = outer(nl, nl);
+        for (int k = 0; k < 9; ++k) fab[i][static_cast<std::size_t>(k)] += t[static_cast<std::size_t>(k)];
+        count[i] += 1.0;
+      }
+      if (mobile(c.second)) {
+        const std::size_t j = static_cast<std::size_t>(c.second);
+        const Vec3 nl = grid.basis(nc, p.position[i] + c.branch);  // at j's image
+        const T9 t = outer(nl, nl);
+        for (int k = 0; k < 9; ++k) fab[j][static_cast<std::size_t>(k)] += t[static_cast<std::size_t>(k)];
+        count[j] += 1.0;
+      }
     }
-    if (mobile(c.second)) {
-      const std::size_t j = static_cast<std::size_t>(c.second);
-      const Vec3 nl = grid.basis(nc, p.position[i] + c.branch);  // at j's image
-      const T9 t = outer(nl, nl);
-      for (int k = 0; k < 9; ++k) fab[j][static_cast<std::size_t>(k)] += t[static_cast<std::size_t>(k)];
-      count[j] += 1.0;
-    }
+  }
+
+  [[nodiscard]] bool is_mobile(std::int64_t i) const {
+    return i >= 0 && static_cast<std::size_t>(i) < n && p.kind[static_cast<std::size_t>(i)] == Kind::mobile;
   }
 
   // What a mobile particle i carries: mass, volume, momentum and its flux in the basis of the
@@ -468,18 +478,21 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
     Vec3 mv;
     T9 mvv, fab;
   };
-  auto terms = [&](std::size_t i) {
+  [[nodiscard]] ParticleTerms terms(std::size_t i) const {
     const double a = p.radius[i], vol = 4.0 / 3.0 * std::numbers::pi * a * a * a, m = vol * p.density[i];
     const Vec3 v = grid.basis(p.velocity[i], p.position[i]);
     const double r = std::hypot(p.position[i].x, p.position[i].y);
     const double mw = grid.cylindrical() && r > 0.0 ? m * v.y / r : 0.0;  // m v_phi / r
     return ParticleTerms{m, vol, mw, count[i], m * v, outer(m * v, v), fab[i]};
-  };
+  }
+
   // The contacts [c0, c1): stress(A, B, F) for each branch from A to A + B carrying the force F
   // on the particle at A (the whole branch between two mobile particles; from the mobile
   // centre to the contact point with a wall or glued particle), and wall(x, F) for the force
   // F a wall or glued particle exerts at the contact point x.
-  auto branches = [&](std::size_t c0, std::size_t c1, auto&& stress, auto&& wall) {
+  template <class Stress, class Wall>
+  void branches(std::size_t c0, std::size_t c1, Stress&& stress, Wall&& wall) const {
+    auto mobile = [this](std::int64_t i) { return is_mobile(i); };
     for (std::size_t k = c0; k < c1; ++k) {
       const ContactRecord& c = snap.contacts[k];
       const double len = norm(c.branch);
@@ -502,239 +515,275 @@ Sums coarse_grain(const Snapshot& snap, const Options& o) {
         wall(xj + b, -1.0 * c.force);
       }
     }
-  };
+  }
+};
 
-  // The particles [i0, i1) and contacts [c0, c1) into s.
-  auto work = [&](Sums& s, std::size_t i0, std::size_t i1, std::size_t c0, std::size_t c1) {
-    // Particles.
-    for (std::size_t i = i0; i < i1; ++i) {
-      if (p.kind[i] != Kind::mobile) continue;
-      const ParticleTerms t = terms(i);
-      const double a = p.radius[i], vol = t.vol, m = t.m, mw = t.mw;
-      const Vec3 mv = t.mv;
-      const T9& mvv = t.mvv;
-      double u[3];
-      grid.coords(p.position[i], u);
-      if (!grid.heaviside()) {
-        grid.smooth(u, [&](std::size_t q, double w, const double* g) {
-          s.samples[q] += 1.0;
-          s.density[q] += m * w;
-          s.number_density[q] += w;
-          s.volume_fraction[q] += vol * w;
-          s.contact_count[q] += count[i] * w;
-          add3(s.momentum, q, mv, w);
-          add9(s.momentum_flux, q, mvv, w);
-          add9(s.fabric, q, fab[i], vol * w);
-          s.angular_momentum[q] += mw * w;
-          for (int k = 0; k < 3; ++k) {
-            s.angular_momentum_gradient[3 * q + static_cast<std::size_t>(k)] += mw * g[k];
-            s.density_gradient[3 * q + static_cast<std::size_t>(k)] += m * g[k];
-            s.momentum_gradient[9 * q + static_cast<std::size_t>(k)] += mv.x * g[k];
-            s.momentum_gradient[9 * q + 3 + static_cast<std::size_t>(k)] += mv.y * g[k];
-            s.momentum_gradient[9 * q + 6 + static_cast<std::size_t>(k)] += mv.z * g[k];
-          }
-        });
-        continue;
-      }
-      int idx[3];
-      if (grid.cell(u, idx)) {
-        const std::size_t q = grid.index(idx[0], idx[1], idx[2]);
-        const double w = 1.0 / grid.cell_volume(idx[0]);
+// The direct sums of the particles [i0, i1) and contacts [c0, c1) into s (every kernel).
+void direct_sums(const Prepared& snapshot, Sums& s, std::size_t i0, std::size_t i1, std::size_t c0, std::size_t c1) {
+  const Particles& p = snapshot.p;
+  const Grid& grid = snapshot.grid;
+  const Options& o = snapshot.o;
+  const std::vector<double>& count = snapshot.count;
+  const std::vector<T9>& fab = snapshot.fab;
+  using ParticleTerms = Prepared::ParticleTerms;
+  auto terms = [&snapshot](std::size_t i) { return snapshot.terms(i); };
+  auto branches = [&snapshot](std::size_t a, std::size_t b, auto&& stress, auto&& wall) { snapshot.branches(a, b, stress, wall); };
+  // Particles.
+  for (std::size_t i = i0; i < i1; ++i) {
+    if (p.kind[i] != Kind::mobile) continue;
+    const ParticleTerms t = terms(i);
+    const double a = p.radius[i], vol = t.vol, m = t.m, mw = t.mw;
+    const Vec3 mv = t.mv;
+    const T9& mvv = t.mvv;
+    double u[3];
+    grid.coords(p.position[i], u);
+    if (!grid.heaviside()) {
+      grid.smooth(u, [&](std::size_t q, double w, const double* g) {
         s.samples[q] += 1.0;
         s.density[q] += m * w;
         s.number_density[q] += w;
+        s.volume_fraction[q] += vol * w;
         s.contact_count[q] += count[i] * w;
-        s.angular_momentum[q] += mw * w;
         add3(s.momentum, q, mv, w);
         add9(s.momentum_flux, q, mvv, w);
-        if (o.coordinates == Coordinates::xyz) {
-          s.volume_fraction[q] += vol * w;
-          add9(s.fabric, q, fab[i], vol * w);
+        add9(s.fabric, q, fab[i], vol * w);
+        s.angular_momentum[q] += mw * w;
+        for (int k = 0; k < 3; ++k) {
+          s.angular_momentum_gradient[3 * q + static_cast<std::size_t>(k)] += mw * g[k];
+          s.density_gradient[3 * q + static_cast<std::size_t>(k)] += m * g[k];
+          s.momentum_gradient[9 * q + static_cast<std::size_t>(k)] += mv.x * g[k];
+          s.momentum_gradient[9 * q + 3 + static_cast<std::size_t>(k)] += mv.y * g[k];
+          s.momentum_gradient[9 * q + 6 + static_cast<std::size_t>(k)] += mv.z * g[k];
         }
-      }
-      if (o.coordinates == Coordinates::xyz) continue;
-      // the volume of the sphere in each cell it cuts (exact)
-      const bool rz = o.coordinates == Coordinates::rz;
-      int z0 = 0, z1 = 0, r0 = 0, r1 = 0;
-      grid.cell_range(rz ? 1 : 0, u[rz ? 1 : 0] - a, u[rz ? 1 : 0] + a, z0, z1);
-      if (rz) grid.cell_range(0, u[0] - a, u[0] + a, r0, r1);
-      for (int ra = r0; ra <= r1; ++ra)
-        for (int zb = z0; zb <= z1; ++zb) {
-          const double vin = rz ? sphere_volume_in_ring_cell(u[0], u[1], a, grid.edge(0, ra), grid.edge(0, ra + 1),
-                                                             grid.edge(1, zb), grid.edge(1, zb + 1))
-                                : sphere_volume_in_slab(u[0], a, grid.edge(0, zb), grid.edge(0, zb + 1));
-          if (vin <= 0.0) continue;
-          const std::size_t q = rz ? grid.index(ra, zb, 0) : grid.index(zb, 0, 0);
-          const double w = vin / grid.cell_volume(rz ? ra : zb);
-          s.volume_fraction[q] += w;
-          add9(s.fabric, q, fab[i], w);
-        }
+      });
+      continue;
     }
-
-    // Contacts: the stress along the branch of each mobile particle (the whole branch between
-    // two mobile ones), and the force walls and glued particles exert at the contact point.
-    // -F (x) B along the line from A to A + B, in the basis at each point of the line
-    auto branch_stress = [&](const Vec3& A, const Vec3& B, const Vec3& F) {
-      struct Deposit {
-        const Grid& grid;
-        Sums& s;
-        Vec3 A, B, F;
-        T9 t{};
-        void node(double sq) {
-          const Vec3 x = A + sq * B;
-          t = outer(-1.0 * grid.basis(F, x), grid.basis(B, x));
-        }
-        void operator()(std::size_t q, double w, double sa, double sb) {
-          if (sa == sb) return add9(s.contact_stress, q, t, w);  // a quadrature node, payload set by node()
-          if (!grid.cylindrical()) return add9(s.contact_stress, q, outer(-1.0 * F, B), w);
-          const auto& r = detail::rule(3);  // a bin's sub-segment: the basis turns along it
-          for (std::size_t k = 0; k < r.x.size(); ++k) {
-            const Vec3 x = A + (sa + (sb - sa) * r.x[k]) * B;
-            add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w * r.w[k]);
-          }
-        }
-      } deposit{grid, s, A, B, F};
-      if (!grid.cylindrical()) deposit.t = outer(-1.0 * F, B);
-      grid.line(A, B, deposit);
-    };
-    auto wall_force = [&](const Vec3& x, const Vec3& F) {
-      double u[3];
-      grid.coords(x, u);
-      const Vec3 Fl = grid.basis(F, x);
-      if (!grid.heaviside()) return grid.smooth(u, [&](std::size_t q, double w, const double*) { add3(s.wall_force, q, Fl, w); });
-      int idx[3];
-      if (grid.cell(u, idx)) add3(s.wall_force, grid.index(idx[0], idx[1], idx[2]), Fl, 1.0 / grid.cell_volume(idx[0]));
-    };
-    branches(c0, c1, branch_stress, wall_force);
-  };
-  // One thread per contiguous share of particles and contacts, each into its own sums, added in
-  // thread order: identical results for a given thread count.
-  const std::size_t m = snap.contacts.size();
-  if (o.resolved_method() == Method::mesh) {
-    using namespace detail;
-    const Mesh mesh(o, grid.shape(), grid.dimension());
-    const int nt = thread_count(o, n + m, kComponents * sizeof(double) * mesh.nodes());
-    // The lattice data (kComponents per node) of the particles [i0, i1) and contacts [c0, c1).
-    auto mesh_work = [&](std::vector<double>& D, std::size_t i0, std::size_t i1, std::size_t c0, std::size_t c1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        if (p.kind[i] != Kind::mobile) continue;
-        const ParticleTerms t = terms(i);
-        double u[3];
-        grid.coords(p.position[i], u);
-        mesh.deposit(u, [&](std::size_t q, double w) {
-          double* d = &D[q * kComponents];
-          d[kRho] += t.m * w, d[kAng] += t.mw * w, d[kNum] += w, d[kVol] += t.vol * w, d[kCount] += t.count * w;
-          d[kMom] += t.mv.x * w, d[kMom + 1] += t.mv.y * w, d[kMom + 2] += t.mv.z * w;
-          for (std::size_t k = 0; k < 9; ++k) d[kFlux + k] += t.mvv[k] * w, d[kFab + k] += t.fab[k] * t.vol * w;
-        });
+    int idx[3];
+    if (grid.cell(u, idx)) {
+      const std::size_t q = grid.index(idx[0], idx[1], idx[2]);
+      const double w = 1.0 / grid.cell_volume(idx[0]);
+      s.samples[q] += 1.0;
+      s.density[q] += m * w;
+      s.number_density[q] += w;
+      s.contact_count[q] += count[i] * w;
+      s.angular_momentum[q] += mw * w;
+      add3(s.momentum, q, mv, w);
+      add9(s.momentum_flux, q, mvv, w);
+      if (o.coordinates == Coordinates::xyz) {
+        s.volume_fraction[q] += vol * w;
+        add9(s.fabric, q, fab[i], vol * w);
       }
-      auto stress = [&](const Vec3& A, const Vec3& B, const Vec3& F) {
-        const auto& rule = detail::rule(grid.line_order(norm(B)));
-        for (std::size_t k = 0; k < rule.x.size(); ++k) {
-          const Vec3 x = A + rule.x[k] * B;
-          const T9 t = outer(-1.0 * grid.basis(F, x), grid.basis(B, x));
-          double u[3];
-          grid.coords(x, u);
-          mesh.deposit(u, [&](std::size_t q, double w) {
-            for (std::size_t c = 0; c < 9; ++c) D[q * kComponents + kCs + c] += rule.w[k] * w * t[c];
-          });
+    }
+    if (o.coordinates == Coordinates::xyz) continue;
+    // the volume of the sphere in each cell it cuts (exact)
+    const bool rz = o.coordinates == Coordinates::rz;
+    int z0 = 0, z1 = 0, r0 = 0, r1 = 0;
+    grid.cell_range(rz ? 1 : 0, u[rz ? 1 : 0] - a, u[rz ? 1 : 0] + a, z0, z1);
+    if (rz) grid.cell_range(0, u[0] - a, u[0] + a, r0, r1);
+    for (int ra = r0; ra <= r1; ++ra)
+      for (int zb = z0; zb <= z1; ++zb) {
+        const double vin = rz ? sphere_volume_in_ring_cell(u[0], u[1], a, grid.edge(0, ra), grid.edge(0, ra + 1),
+                                                           grid.edge(1, zb), grid.edge(1, zb + 1))
+                              : sphere_volume_in_slab(u[0], a, grid.edge(0, zb), grid.edge(0, zb + 1));
+        if (vin <= 0.0) continue;
+        const std::size_t q = rz ? grid.index(ra, zb, 0) : grid.index(zb, 0, 0);
+        const double w = vin / grid.cell_volume(rz ? ra : zb);
+        s.volume_fraction[q] += w;
+        add9(s.fabric, q, fab[i], w);
+      }
+  }
+
+  // Contacts: the stress along the branch of each mobile particle (the whole branch between
+  // two mobile ones), and the force walls and glued particles exert at the contact point.
+  // -F (x) B along the line from A to A + B, in the basis at each point of the line
+  auto branch_stress = [&](const Vec3& A, const Vec3& B, const Vec3& F) {
+    struct Deposit {
+      const Grid& grid;
+      Sums& s;
+      Vec3 A, B, F;
+      T9 t{};
+      void node(double sq) {
+        const Vec3 x = A + sq * B;
+        t = outer(-1.0 * grid.basis(F, x), grid.basis(B, x));
+      }
+      void operator()(std::size_t q, double w, double sa, double sb) {
+        if (sa == sb) return add9(s.contact_stress, q, t, w);  // a quadrature node, payload set by node()
+        if (!grid.cylindrical()) return add9(s.contact_stress, q, outer(-1.0 * F, B), w);
+        const auto& r = detail::rule(3);  // a bin's sub-segment: the basis turns along it
+        for (std::size_t k = 0; k < r.x.size(); ++k) {
+          const Vec3 x = A + (sa + (sb - sa) * r.x[k]) * B;
+          add9(s.contact_stress, q, outer(-1.0 * grid.basis(F, x), grid.basis(B, x)), w * r.w[k]);
         }
-      };
-      auto wall = [&](const Vec3& x, const Vec3& F) {
-        const Vec3 Fl = grid.basis(F, x);
+      }
+    } deposit{grid, s, A, B, F};
+    if (!grid.cylindrical()) deposit.t = outer(-1.0 * F, B);
+    grid.line(A, B, deposit);
+  };
+  auto wall_force = [&](const Vec3& x, const Vec3& F) {
+    double u[3];
+    grid.coords(x, u);
+    const Vec3 Fl = grid.basis(F, x);
+    if (!grid.heaviside()) return grid.smooth(u, [&](std::size_t q, double w, const double*) { add3(s.wall_force, q, Fl, w); });
+    int idx[3];
+    if (grid.cell(u, idx)) add3(s.wall_force, grid.index(idx[0], idx[1], idx[2]), Fl, 1.0 / grid.cell_volume(idx[0]));
+  };
+  branches(c0, c1, branch_stress, wall_force);
+}
+
+// Samples, exactly: each mobile centre adds 1 on the box of grid points within its reach
+// (a difference array, summed along each axis).
+void exact_samples(const Prepared& snapshot, Sums& s) {
+  const Particles& p = snapshot.p;
+  const Grid& grid = snapshot.grid;
+  const std::size_t n = snapshot.n;
+  const int d = grid.dimension();
+  const int n0 = grid.n(0), n1 = grid.n(1), n2 = grid.n(2);
+  std::vector<double> diff(static_cast<std::size_t>(n0 + 1) * static_cast<std::size_t>(n1 + 1) * static_cast<std::size_t>(n2 + 1), 0.0);
+  auto at = [&](int a, int b, int c) -> double& {
+    return diff[(static_cast<std::size_t>(a) * static_cast<std::size_t>(n1 + 1) + static_cast<std::size_t>(b)) *
+                    static_cast<std::size_t>(n2 + 1) + static_cast<std::size_t>(c)];
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.kind[i] != Kind::mobile) continue;
+    double u[3];
+    int lo[3], hi[3];
+    grid.coords(p.position[i], u);
+    if (!grid.support(u, lo, hi)) continue;
+    for (int corner = 0; corner < (1 << d); ++corner) {
+      int idx[3] = {0, 0, 0}, sign = 1;
+      for (int k = 0; k < d; ++k)
+        if (corner >> k & 1) idx[k] = hi[k] + 1, sign = -sign;
+        else idx[k] = lo[k];
+      at(idx[0], idx[1], idx[2]) += sign;
+    }
+  }
+  for (int a = 1; a <= n0; ++a)
+    for (int b = 0; b <= n1; ++b)
+      for (int c = 0; c <= n2; ++c) at(a, b, c) += at(a - 1, b, c);
+  for (int a = 0; a <= n0; ++a)
+    for (int b = 1; b <= n1; ++b)
+      for (int c = 0; c <= n2; ++c) at(a, b, c) += at(a, b - 1, c);
+  for (int a = 0; a <= n0; ++a)
+    for (int b = 0; b <= n1; ++b)
+      for (int c = 1; c <= n2; ++c) at(a, b, c) += at(a, b, c - 1);
+  for (int a = 0; a < n0; ++a)
+    for (int b = 0; b < n1; ++b)
+      for (int c = 0; c < n2; ++c) s.samples[grid.index(a, b, c)] = at(a, b, c);
+}
+
+// The Gaussian's sums by the mesh method (cg_mesh.hpp): particles, branch nodes and wall contacts
+// deposited on a lattice and convolved, unpacked onto the grid; `samples` are counted exactly.
+Sums mesh_sums(const Prepared& snapshot) {
+  using namespace detail;
+  const Particles& p = snapshot.p;
+  const Grid& grid = snapshot.grid;
+  const Options& o = snapshot.o;
+  const std::size_t n = snapshot.n, m = snapshot.snap.contacts.size();
+  using ParticleTerms = Prepared::ParticleTerms;
+  auto terms = [&snapshot](std::size_t i) { return snapshot.terms(i); };
+  auto branches = [&snapshot](std::size_t a, std::size_t b, auto&& stress, auto&& wall) { snapshot.branches(a, b, stress, wall); };
+  const Mesh mesh(o, grid.shape(), grid.dimension());
+  const int nt = thread_count(o, n + m, kComponents * sizeof(double) * mesh.nodes());
+  // The lattice data (kComponents per node) of the particles [i0, i1) and contacts [c0, c1).
+  auto mesh_work = [&](std::vector<double>& D, std::size_t i0, std::size_t i1, std::size_t c0, std::size_t c1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (p.kind[i] != Kind::mobile) continue;
+      const ParticleTerms t = terms(i);
+      double u[3];
+      grid.coords(p.position[i], u);
+      mesh.deposit(u, [&](std::size_t q, double w) {
+        double* d = &D[q * kComponents];
+        d[kRho] += t.m * w, d[kAng] += t.mw * w, d[kNum] += w, d[kVol] += t.vol * w, d[kCount] += t.count * w;
+        d[kMom] += t.mv.x * w, d[kMom + 1] += t.mv.y * w, d[kMom + 2] += t.mv.z * w;
+        for (std::size_t k = 0; k < 9; ++k) d[kFlux + k] += t.mvv[k] * w, d[kFab + k] += t.fab[k] * t.vol * w;
+      });
+    }
+    auto stress = [&](const Vec3& A, const Vec3& B, const Vec3& F) {
+      const auto& rule = detail::rule(grid.line_order(norm(B)));
+      for (std::size_t k = 0; k < rule.x.size(); ++k) {
+        const Vec3 x = A + rule.x[k] * B;
+        const T9 t = outer(-1.0 * grid.basis(F, x), grid.basis(B, x));
         double u[3];
         grid.coords(x, u);
         mesh.deposit(u, [&](std::size_t q, double w) {
-          double* d = &D[q * kComponents + kWall];
-          d[0] += Fl.x * w, d[1] += Fl.y * w, d[2] += Fl.z * w;
+          for (std::size_t c = 0; c < 9; ++c) D[q * kComponents + kCs + c] += rule.w[k] * w * t[c];
         });
-      };
-      branches(c0, c1, stress, wall);
-    };
-    std::vector<std::vector<double>> part(static_cast<std::size_t>(nt));
-    #pragma omp parallel for schedule(static, 1) num_threads(nt)
-    for (int t = 0; t < nt; ++t) {
-      const auto T = static_cast<std::size_t>(nt), k = static_cast<std::size_t>(t);
-      std::vector<double> local(kComponents * mesh.nodes(), 0.0);
-      mesh_work(local, n * k / T, n * (k + 1) / T, m * k / T, m * (k + 1) / T);
-      part[k] = std::move(local);
-    }
-    for (std::size_t t = 1; t < part.size(); ++t)
-      for (std::size_t q = 0; q < part[0].size(); ++q) part[0][q] += part[t][q];
-    std::vector<double> value;
-    std::array<std::vector<double>, 3> gradient;
-    mesh.convolve(part[0], value, gradient, nt);
-
-    Sums s(o.points());
-    // Samples, exactly: each mobile centre adds 1 on the box of grid points within its reach
-    // (a difference array, summed along each axis).
-    const int d = grid.dimension();
-    const int n0 = grid.n(0), n1 = grid.n(1), n2 = grid.n(2);
-    std::vector<double> diff(static_cast<std::size_t>(n0 + 1) * static_cast<std::size_t>(n1 + 1) * static_cast<std::size_t>(n2 + 1), 0.0);
-    auto at = [&](int a, int b, int c) -> double& {
-      return diff[(static_cast<std::size_t>(a) * static_cast<std::size_t>(n1 + 1) + static_cast<std::size_t>(b)) *
-                      static_cast<std::size_t>(n2 + 1) + static_cast<std::size_t>(c)];
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      if (p.kind[i] != Kind::mobile) continue;
-      double u[3];
-      int lo[3], hi[3];
-      grid.coords(p.position[i], u);
-      if (!grid.support(u, lo, hi)) continue;
-      for (int corner = 0; corner < (1 << d); ++corner) {
-        int idx[3] = {0, 0, 0}, sign = 1;
-        for (int k = 0; k < d; ++k)
-          if (corner >> k & 1) idx[k] = hi[k] + 1, sign = -sign;
-          else idx[k] = lo[k];
-        at(idx[0], idx[1], idx[2]) += sign;
       }
-    }
-    for (int a = 1; a <= n0; ++a)
-      for (int b = 0; b <= n1; ++b)
-        for (int c = 0; c <= n2; ++c) at(a, b, c) += at(a - 1, b, c);
-    for (int a = 0; a <= n0; ++a)
-      for (int b = 1; b <= n1; ++b)
-        for (int c = 0; c <= n2; ++c) at(a, b, c) += at(a, b - 1, c);
-    for (int a = 0; a <= n0; ++a)
-      for (int b = 0; b <= n1; ++b)
-        for (int c = 1; c <= n2; ++c) at(a, b, c) += at(a, b, c - 1);
-    for (int a = 0; a < n0; ++a) {
-      const double fac = grid.geometry(a), ra = grid.point(0, a);
-      for (int b = 0; b < n1; ++b)
-        for (int c = 0; c < n2; ++c) {
-          const std::size_t q = grid.index(a, b, c);
-          s.samples[q] = at(a, b, c);
-          const double* v = &value[q * kComponents];
-          s.density[q] = fac * v[kRho], s.angular_momentum[q] = fac * v[kAng];
-          s.number_density[q] = fac * v[kNum], s.volume_fraction[q] = fac * v[kVol], s.contact_count[q] = fac * v[kCount];
-          for (std::size_t k = 0; k < 3; ++k)
-            s.momentum[3 * q + k] = fac * v[kMom + k], s.wall_force[3 * q + k] = fac * v[kWall + k];
-          for (std::size_t k = 0; k < 9; ++k)
-            s.momentum_flux[9 * q + k] = fac * v[kFlux + k], s.fabric[9 * q + k] = fac * v[kFab + k],
-            s.contact_stress[9 * q + k] = fac * v[kCs + k];
-          for (int k = 0; k < d; ++k) {
-            const std::size_t dir = static_cast<std::size_t>(grid.direction(k));
-            double g[kGradient];
-            for (int cmp = 0; cmp < kGradient; ++cmp) {
-              g[cmp] = fac * gradient[static_cast<std::size_t>(k)][q * kGradient + static_cast<std::size_t>(cmp)];
-              if (grid.cylindrical() && dir == 0) g[cmp] -= fac * v[cmp] / ra;  // d/dr of 1/(Theta r)
-            }
-            s.density_gradient[3 * q + dir] = g[kRho];
-            s.angular_momentum_gradient[3 * q + dir] = g[kAng];
-            for (std::size_t cmp = 0; cmp < 3; ++cmp) s.momentum_gradient[9 * q + 3 * cmp + dir] = g[kMom + cmp];
-          }
-        }
-    }
-    s.weight = 1.0;
-    return s;
+    };
+    auto wall = [&](const Vec3& x, const Vec3& F) {
+      const Vec3 Fl = grid.basis(F, x);
+      double u[3];
+      grid.coords(x, u);
+      mesh.deposit(u, [&](std::size_t q, double w) {
+        double* d = &D[q * kComponents + kWall];
+        d[0] += Fl.x * w, d[1] += Fl.y * w, d[2] += Fl.z * w;
+      });
+    };
+    branches(c0, c1, stress, wall);
+  };
+  std::vector<std::vector<double>> part(static_cast<std::size_t>(nt));
+  #pragma omp parallel for schedule(static, 1) num_threads(nt)
+  for (int t = 0; t < nt; ++t) {
+    const auto T = static_cast<std::size_t>(nt), k = static_cast<std::size_t>(t);
+    std::vector<double> local(kComponents * mesh.nodes(), 0.0);
+    mesh_work(local, n * k / T, n * (k + 1) / T, m * k / T, m * (k + 1) / T);
+    part[k] = std::move(local);
   }
+  for (std::size_t t = 1; t < part.size(); ++t)
+    for (std::size_t q = 0; q < part[0].size(); ++q) part[0][q] += part[t][q];
+  std::vector<double> value;
+  std::array<std::vector<double>, 3> gradient;
+  mesh.convolve(part[0], value, gradient, nt);
+
+  Sums s(o.points());
+  exact_samples(snapshot, s);
+  const int d = grid.dimension();
+  const int n0 = grid.n(0), n1 = grid.n(1), n2 = grid.n(2);
+  for (int a = 0; a < n0; ++a) {
+    const double fac = grid.geometry(a), ra = grid.point(0, a);
+    for (int b = 0; b < n1; ++b)
+      for (int c = 0; c < n2; ++c) {
+        const std::size_t q = grid.index(a, b, c);
+        const double* v = &value[q * kComponents];
+        s.density[q] = fac * v[kRho], s.angular_momentum[q] = fac * v[kAng];
+        s.number_density[q] = fac * v[kNum], s.volume_fraction[q] = fac * v[kVol], s.contact_count[q] = fac * v[kCount];
+        for (std::size_t k = 0; k < 3; ++k)
+          s.momentum[3 * q + k] = fac * v[kMom + k], s.wall_force[3 * q + k] = fac * v[kWall + k];
+        for (std::size_t k = 0; k < 9; ++k)
+          s.momentum_flux[9 * q + k] = fac * v[kFlux + k], s.fabric[9 * q + k] = fac * v[kFab + k],
+          s.contact_stress[9 * q + k] = fac * v[kCs + k];
+        for (int k = 0; k < d; ++k) {
+          const std::size_t dir = static_cast<std::size_t>(grid.direction(k));
+          double g[kGradient];
+          for (int cmp = 0; cmp < kGradient; ++cmp) {
+            g[cmp] = fac * gradient[static_cast<std::size_t>(k)][q * kGradient + static_cast<std::size_t>(cmp)];
+            if (grid.cylindrical() && dir == 0) g[cmp] -= fac * v[cmp] / ra;  // d/dr of 1/(Theta r)
+          }
+          s.density_gradient[3 * q + dir] = g[kRho];
+          s.angular_momentum_gradient[3 * q + dir] = g[kAng];
+          for (std::size_t cmp = 0; cmp < 3; ++cmp) s.momentum_gradient[9 * q + 3 * cmp + dir] = g[kMom + cmp];
+        }
+      }
+  }
+  s.weight = 1.0;
+  return s;
+}
+}  // namespace
+
+Sums coarse_grain(const Snapshot& snap, const Options& o) {
+  o.validate();
+  const Prepared x(snap, o);
+  if (o.resolved_method() == Method::mesh) return mesh_sums(x);
+  // One thread per contiguous share of particles and contacts, each into its own sums, added in
+  // thread order: identical results for a given thread count.
+  const std::size_t n = x.n, m = snap.contacts.size();
   const int nt = thread_count(o, n + m, 60 * sizeof(double) * o.points());
   std::vector<Sums> part(static_cast<std::size_t>(nt));
   #pragma omp parallel for schedule(static, 1) num_threads(nt)
   for (int t = 0; t < nt; ++t) {
     const auto T = static_cast<std::size_t>(nt), k = static_cast<std::size_t>(t);
     Sums local(o.points());
-    work(local, n * k / T, n * (k + 1) / T, m * k / T, m * (k + 1) / T);
+    direct_sums(x, local, n * k / T, n * (k + 1) / T, m * k / T, m * (k + 1) / T);
     part[k] = std::move(local);
   }
   Sums s = std::move(part[0]);

@@ -389,13 +389,9 @@ void bind_bulk(py::module_& root);  // bulk.cpp
 void bind_cg(py::module_& root);    // cg.cpp
 void bind_agglomerate(py::module_& root);  // agglomerate.cpp
 
-PYBIND11_MODULE(_core, m) {
-  m.doc() = "mesocontact compiled core: contact laws, binary collisions (CVODE / exact / Verlet), closed forms.";
-
-  // C++ std::invalid_argument and std::domain_error arrive as ValueError (pybind11's default
-  // mapping); anything else unexpected as RuntimeError with the C++ message.
-
-  // ---- Pair ----
+namespace {
+// The sections of the module, each bound by one function.
+void bind_pair(py::module_& m) {
   py::class_<Pair>(m, "Pair", R"doc(
 Two spheres colliding head-on.
 
@@ -436,8 +432,10 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
         s << "Pair(reduced_mass=" << p.reduced_mass << ", reduced_radius=" << p.reduced_radius << ")";
         return s.str();
       });
+}
 
-  // ---- laws ----
+// The law base class, one class per registered law (and per part), and the laws' own closed forms.
+void bind_law_classes(py::module_& m) {
   py::class_<Law> law(m, "Law", "A normal contact law (base class): parameters, not yet bound to a pair.");
   law.def_property_readonly("parameters", [](const Law& l) { return as_dict(l.values()); },
                             "The constructor arguments as a dict: type(law)(**law.parameters) rebuilds the law.")
@@ -570,8 +568,10 @@ reduced_mass m_r = m1 m2/(m1+m2) [kg]; reduced_radius r12 = 2 a1 a2/(a1+a2) [m]
            "The largest attraction f_a = kc d_min(d_max) [N] a contact can exert after loading to the\n"
            "overlap d_max [m] (eq. 3.9 and 5.10; k2(d_max) by the law's interpolation, eq. 3.10/3.44).\n"
            "Element-wise over arrays; NaN for d_max < 0.");
+}
 
-  // ---- collisions ----
+// collide, sweep, sweep_models and their results.
+void bind_collisions(py::module_& m) {
   py::class_<Trajectory>(m, "Trajectory", "Samples of one collision, numpy arrays of equal length (SI units).")
       .def_readonly("t", &Trajectory::t, "time since the collision started [s]")
       .def_readonly("delta", &Trajectory::delta, "overlap d [m]")
@@ -691,9 +691,10 @@ Collisions at every impact velocity of the array v [m/s] on `threads` threads
 (0: all cores; ValueError outside [0, 4096]); method as in collide (default "auto": exact for
 the piecewise-linear laws, CVODE for Hertz). Returns a SweepResult of numpy arrays in input order, identical
 for any thread count. Ctrl-C stops it (KeyboardInterrupt); max_steps as in collide.)doc");
+}
 
-
-  // ---- closed forms ----
+// The analytics submodule: the closed forms of chapter 3 and of the Hertz law.
+void bind_closed_forms(py::module_& m) {
   auto a = m.def_submodule("analytics", R"doc(
 Closed forms of chapter 3 (exact for gamma0 = 0, fa = 0 unless stated). Each accepts
 numpy arrays element-wise. eta = (kp-k1)/k1, beta = kc/k1, chi = v_i/v_p (eq. 3.26).
@@ -779,7 +780,18 @@ d_min (beta > 1, k2/k1 > 2 beta/(beta-1)). NaN where the pair does not stick (st
           const contact::Hertz h({1.0, 0.0, contact::Hertz::End::force}, 2.0 * R_star);
           return py::vectorize([G_star, h](double x) { return analytics::hertz::mindlin_tangential_stiffness(G_star, h, x); })(d);
         }, "G_star"_a, "R_star"_a, "d"_a, "k_t = 8 G* sqrt(R* d) [N/m], Mindlin's no-slip stiffness");
+}
+}  // namespace
 
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "mesocontact compiled core: contact laws, binary collisions (CVODE / exact / Verlet), closed forms.";
+
+  // C++ std::invalid_argument and std::domain_error arrive as ValueError (pybind11's default
+  // mapping); anything else unexpected as RuntimeError with the C++ message.
+  bind_pair(m);
+  bind_law_classes(m);
+  bind_collisions(m);
+  bind_closed_forms(m);
   bind_bulk(m);
   bind_cg(m);
   bind_agglomerate(m);

@@ -327,6 +327,13 @@ def test_the_rheology_fit_recovers_eq_6_12_and_6_15_with_block_errors(tmp_path):
     assert c["mu_global against kappa (rank correlation)"].verdict == "agrees in trend"
 
 
+def test_the_quasi_static_points_are_the_kappa_line_and_slower(tmp_path):
+    # the kappa line at Omega 0.314 rad/s, one point slower, two faster (the rate line)
+    om = np.array([0.314, 0.314, 0.0628, 0.314, 3.14, 1.57, 0.314])
+    r = synthetic(tmp_path, "rheology", {"point": np.arange(om.size)}, swept={"geometry.rotation_rate": om})
+    assert sa._quasi_static(r) == [0, 1, 2, 3, 6]
+
+
 def test_pooled_blocks_are_the_ones_every_point_has():
     # a point measured over six blocks beside points of five: its sixth block is not a pooled block
     cells = {"point": np.r_[np.zeros(50), np.ones(60)], "block": np.r_[np.repeat(np.arange(5), 10),

@@ -791,9 +791,13 @@ def _block(cells, b):
 
 
 def _quasi_static(r):
-    """The points of the reference rate (the smallest Omega): the kappa line."""
+    """The points at the kappa line's rate (the Omega most points share) or slower: the faster
+    ones are the rate line of eq. 6.18-6.20."""
     om = r.swept("geometry.rotation_rate") if "swept:geometry.rotation_rate" in r.table else np.zeros(len(r.points))
-    return [k for k in range(len(r.points)) if om[k] <= om.min() * 1.0001]
+    om = np.abs(np.asarray(om, float))
+    values, counts = np.unique(np.round(om, 12), return_counts=True)
+    reference = values[np.argmax(counts)]  # the most common rate (the smallest of equally common ones)
+    return [k for k in range(len(r.points)) if om[k] <= reference * 1.0001]
 
 
 def _cell_fits(c):

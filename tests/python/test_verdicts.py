@@ -334,6 +334,14 @@ def test_the_quasi_static_points_are_the_kappa_line_and_slower(tmp_path):
     assert sa._quasi_static(r) == [0, 1, 2, 3, 6]
 
 
+def test_a_quasi_static_point_has_enduring_contacts(tmp_path):
+    # I^2/p* = 0.04, 0.9, 3.4, NaN (not measured: kept), 37
+    t = {"point": np.arange(5), "inertial_number_band": np.array([0.012, 0.0095, 0.0108, np.nan, 0.0111]),
+         "p_star_band": np.array([3.4e-3, 1e-4, 3.45e-5, 1e-3, 3.35e-6])}
+    r = synthetic(tmp_path, "rheology", t)
+    assert sa._enduring(r, range(5)) == [0, 1, 3]
+
+
 def test_pooled_blocks_are_the_ones_every_point_has():
     # a point measured over six blocks beside points of five: its sixth block is not a pooled block
     cells = {"point": np.r_[np.zeros(50), np.ones(60)], "block": np.r_[np.repeat(np.arange(5), 10),

@@ -889,14 +889,55 @@ def _fdev_line_over_points(r, qs):
             constant(r.name, "b_mu_Fdev", slope, math.sqrt(cov[0, 0]), "", headline=True, error_source=src)]
 
 
+# A contact lasts t_c ~ sqrt(<m>/kn), during which the shear moves a neighbour by about
+# gamma_dot t_c <d> against an overlap of about p* <d>: their squared ratio over p* is, up to a
+# constant, I^2/p*. Above 1 the band's contacts are collisions rather than enduring contacts:
+# measured on the ch. 6 study, the band's contact density F_v is ordered by it across the kn, g
+# and Omega lines, and kn = 1e4 N/m at I^2/p* = 3.4 (Omega/2pi = 0.05 1/s) has half the F_v and
+# 0.027 less F_dev than at 0.12 (the thesis's Omega/2pi = 0.01 1/s), where it lies on eq. 6.17
+# (results/ch6-softness-gravity-rate/README.md). The thesis's quasi-static points sat at ~0.1.
+ENDURING_CONTACTS = 1.0  # the largest I^2/p* of a quasi-static point's band
+
+
+def _enduring(r, points):
+    """Of `points`, those whose band's I^2/p* is below ENDURING_CONTACTS (all where the table does
+    not have the band's I and p*)."""
+    t = r.table
+    if "inertial_number_band" not in t or "p_star_band" not in t:
+        return list(points)
+    with np.errstate(all="ignore"):
+        ratio = t["inertial_number_band"] ** 2 / t["p_star_band"]
+    return [k for k in points if not ratio[k] >= ENDURING_CONTACTS]
+
+
 def fit_rheology(r):
     """Eq. 6.9 (global friction against kappa), 6.12, 6.15, 6.16, 6.17 on the quasi-static
-    points' band cells with I < 0.02, and the I slopes of 6.18-6.20 on all cells. Errors: the larger
-    of the same fits' spread over the blocks of the points' windows (``local_blocks.csv``) and the
-    fit's own error (the misfit, the same in every block); the fit's own where there are no blocks."""
+    points' band cells with I < 0.02, and the I slopes of 6.18-6.20 on all cells. A quasi-static
+    point is at the kappa line's rate or slower with enduring contacts (`ENDURING_CONTACTS`); the
+    kappa line's points with collisional contacts are fitted too, as rows that are not headlines.
+    Errors: the larger of the same fits' spread over the blocks of the points' windows
+    (``local_blocks.csv``) and the fit's own error (the misfit, the same in every block); the
+    fit's own where there are no blocks."""
+    t = r.table
+    line = _quasi_static(r)
+    qs = _enduring(r, line)
+    out = _kappa_line_fits(r, qs)
+    if len(qs) < len(line):
+        dropped = ", ".join(str(int(t["point"][k])) for k in line if k not in qs)
+        for c in _kappa_line_fits(r, line):
+            if c.quantity.startswith("mu_global against kappa") or c.quantity.split(" ")[0] in ("kappa_alpha", "kappa0"):
+                continue
+            c.quantity = f"{c.quantity} [with the collisional points {dropped}]"
+            c.headline = False
+            out.append(c)
+    out += _rate_line_fits(r)
+    return out
+
+
+def _kappa_line_fits(r, qs):
+    """Eq. 6.9, 6.12, 6.15, 6.16, 6.17 over the points `qs` (fit_rheology)."""
     out = []
     t = r.table
-    qs = _quasi_static(r)
     kap, mug = t["kappa"][qs], t["mu_global"][qs]
     mue, src = point_errors(t, "mu_global")
     mue = mue[qs]
@@ -923,7 +964,6 @@ def fit_rheology(r):
     if not c:
         return out
     blocks_qs = local_cells(r, qs, name="local_blocks")
-    blocks_all = local_cells(r, name="local_blocks")
 
     fits = _cell_fits(c)
     spread = _block_spread(lambda b: _cell_fits(_block(blocks_qs, b)), _common_blocks(blocks_qs)) \
@@ -942,6 +982,13 @@ def fit_rheology(r):
             out.append(constant(r.name, key, v, e, notes.get(key, ""), headline=not cells_only, error_source=esrc,
                                 quantity=f"{key} (band cells, least squares in mu)" if cells_only else None))
     out += eq_6_17_points
+    return out
+
+
+def _rate_line_fits(r):
+    """The I slopes of eq. 6.18-6.20 over the band cells of all points."""
+    out = []
+    blocks_all = local_cells(r, name="local_blocks")
     a = local_cells(r)
     rates = _rate_fits(a)
     rspread = _block_spread(lambda b: _rate_fits(_block(blocks_all, b)), _common_blocks(blocks_all)) \

@@ -18,21 +18,21 @@ namespace mesocontact::bindings {
 
 namespace py = pybind11;
 
-template <class Setup>
-bool is_nested(const bulk::SetupFieldOf<Setup>& f) {
-  return std::holds_alternative<std::pair<bulk::Geometry Setup::*, double bulk::Geometry::*>>(f.member);
+// fn(the member pointer) for a field that is a member of the set-up itself; nothing for a nested
+// (geometry.*) one.
+template <class Setup, class Fn>
+void with_own_member(const bulk::SetupFieldOf<Setup>& f, Fn&& fn) {
+  std::visit([&](auto m) {
+    if constexpr (!std::is_same_v<decltype(m), bulk::GeometryMember<Setup>>) fn(m);
+  }, f.member);
 }
 
 // One read-write attribute per field of the table.
 template <class Setup, class Class>
 void def_fields(Class& cls, const std::vector<bulk::SetupFieldOf<Setup>>& fields) {
   for (const auto& f : fields) {
-    if (is_nested(f)) continue;
     const std::string doc = std::string(f.meaning) + (*f.unit ? std::string(" [") + f.unit + "]" : std::string());
-    std::visit([&](auto m) {  // (pybind11 copies a property's docstring)
-      if constexpr (!std::is_same_v<decltype(m), std::pair<bulk::Geometry Setup::*, double bulk::Geometry::*>>)
-        cls.def_readwrite(f.name, m, doc.c_str());
-    }, f.member);
+    with_own_member(f, [&](auto m) { cls.def_readwrite(f.name, m, doc.c_str()); });  // (pybind11 copies the doc)
   }
 }
 
@@ -55,27 +55,18 @@ py::list field_table(const std::vector<bulk::SetupFieldOf<Setup>>& fields) {
 template <class Setup>
 py::dict fields_state(const std::vector<bulk::SetupFieldOf<Setup>>& fields, const Setup& s) {
   py::dict d;
-  for (const auto& f : fields) {
-    if (is_nested(f)) continue;
-    std::visit([&](auto m) {
-      if constexpr (!std::is_same_v<decltype(m), std::pair<bulk::Geometry Setup::*, double bulk::Geometry::*>>)
-        d[f.name] = py::cast(s.*m);
-    }, f.member);
-  }
+  for (const auto& f : fields) with_own_member(f, [&](auto m) { d[f.name] = py::cast(s.*m); });
   return d;
 }
 
 // The inverse of fields_state: every field must be there (ValueError naming the first missing).
 template <class Setup>
 void set_fields_state(const std::vector<bulk::SetupFieldOf<Setup>>& fields, Setup& s, const py::dict& d) {
-  for (const auto& f : fields) {
-    if (is_nested(f)) continue;
-    if (!d.contains(f.name)) throw std::invalid_argument(std::string("a pickled set-up without its field ") + f.name);
-    std::visit([&](auto m) {
-      if constexpr (!std::is_same_v<decltype(m), std::pair<bulk::Geometry Setup::*, double bulk::Geometry::*>>)
-        s.*m = d[f.name].template cast<std::remove_reference_t<decltype(s.*m)>>();
-    }, f.member);
-  }
+  for (const auto& f : fields)
+    with_own_member(f, [&](auto m) {
+      if (!d.contains(f.name)) throw std::invalid_argument(std::string("a pickled set-up without its field ") + f.name);
+      s.*m = d[f.name].template cast<std::remove_reference_t<decltype(s.*m)>>();
+    });
 }
 
 }  // namespace mesocontact::bindings

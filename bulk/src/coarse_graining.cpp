@@ -442,7 +442,6 @@ struct Prepared {
       : snap(s), p(s.particles), o(options), grid(options), n(s.particles.size()), fab(n, T9{}), count(n, 0.0) {
     if (p.velocity.size() != n || p.radius.size() != n || p.density.size() != n || p.kind.size() != n)
       throw std::invalid_argument("cg: particle arrays of different lengths");
-    auto mobile = [this](std::int64_t i) { return is_mobile(i); };
     for (const ContactRecord& c : snap.contacts) {
       if (c.first < 0 || static_cast<std::size_t>(c.first) >= n || c.second >= static_cast<std::int64_t>(n))
         throw std::invalid_argument("cg: a contact refers to particle " + std::to_string(c.first) + "/" +
@@ -451,13 +450,13 @@ struct Prepared {
       if (!(len > 0.0)) continue;
       const Vec3 nc = (1.0 / len) * c.branch;
       const std::size_t i = static_cast<std::size_t>(c.first);
-      if (mobile(c.first)) {
+      if (is_mobile(c.first)) {
         const Vec3 nl = grid.basis(nc, p.position[i]);
         const T9 t = outer(nl, nl);
         for (int k = 0; k < 9; ++k) fab[i][static_cast<std::size_t>(k)] += t[static_cast<std::size_t>(k)];
         count[i] += 1.0;
       }
-      if (mobile(c.second)) {
+      if (is_mobile(c.second)) {
         const std::size_t j = static_cast<std::size_t>(c.second);
         const Vec3 nl = grid.basis(nc, p.position[i] + c.branch);  // at j's image
         const T9 t = outer(nl, nl);
@@ -492,14 +491,13 @@ struct Prepared {
   // F a wall or glued particle exerts at the contact point x.
   template <class Stress, class Wall>
   void branches(std::size_t c0, std::size_t c1, Stress&& stress, Wall&& wall) const {
-    auto mobile = [this](std::int64_t i) { return is_mobile(i); };
     for (std::size_t k = c0; k < c1; ++k) {
       const ContactRecord& c = snap.contacts[k];
       const double len = norm(c.branch);
       if (!(len > 0.0)) continue;
       const std::size_t i = static_cast<std::size_t>(c.first);
       const Vec3& xi = p.position[i];
-      const bool mi = mobile(c.first), mj = mobile(c.second);
+      const bool mi = is_mobile(c.first), mj = is_mobile(c.second);
       if (mi && mj) {
         stress(xi, c.branch, c.force);
       } else if (mi) {
@@ -525,13 +523,10 @@ void direct_sums(const Prepared& snapshot, Sums& s, std::size_t i0, std::size_t 
   const Options& o = snapshot.o;
   const std::vector<double>& count = snapshot.count;
   const std::vector<T9>& fab = snapshot.fab;
-  using ParticleTerms = Prepared::ParticleTerms;
-  auto terms = [&snapshot](std::size_t i) { return snapshot.terms(i); };
-  auto branches = [&snapshot](std::size_t a, std::size_t b, auto&& stress, auto&& wall) { snapshot.branches(a, b, stress, wall); };
   // Particles.
   for (std::size_t i = i0; i < i1; ++i) {
     if (p.kind[i] != Kind::mobile) continue;
-    const ParticleTerms t = terms(i);
+    const Prepared::ParticleTerms t = snapshot.terms(i);
     const double a = p.radius[i], vol = t.vol, m = t.m, mw = t.mw;
     const Vec3 mv = t.mv;
     const T9& mvv = t.mvv;
@@ -627,7 +622,7 @@ void direct_sums(const Prepared& snapshot, Sums& s, std::size_t i0, std::size_t 
     int idx[3];
     if (grid.cell(u, idx)) add3(s.wall_force, grid.index(idx[0], idx[1], idx[2]), Fl, 1.0 / grid.cell_volume(idx[0]));
   };
-  branches(c0, c1, branch_stress, wall_force);
+  snapshot.branches(c0, c1, branch_stress, wall_force);
 }
 
 // Samples, exactly: each mobile centre adds 1 on the box of grid points within its reach
@@ -679,16 +674,13 @@ Sums mesh_sums(const Prepared& snapshot) {
   const Grid& grid = snapshot.grid;
   const Options& o = snapshot.o;
   const std::size_t n = snapshot.n, m = snapshot.snap.contacts.size();
-  using ParticleTerms = Prepared::ParticleTerms;
-  auto terms = [&snapshot](std::size_t i) { return snapshot.terms(i); };
-  auto branches = [&snapshot](std::size_t a, std::size_t b, auto&& stress, auto&& wall) { snapshot.branches(a, b, stress, wall); };
   const Mesh mesh(o, grid.shape(), grid.dimension());
   const int nt = thread_count(o, n + m, kComponents * sizeof(double) * mesh.nodes());
   // The lattice data (kComponents per node) of the particles [i0, i1) and contacts [c0, c1).
   auto mesh_work = [&](std::vector<double>& D, std::size_t i0, std::size_t i1, std::size_t c0, std::size_t c1) {
     for (std::size_t i = i0; i < i1; ++i) {
       if (p.kind[i] != Kind::mobile) continue;
-      const ParticleTerms t = terms(i);
+      const Prepared::ParticleTerms t = snapshot.terms(i);
       double u[3];
       grid.coords(p.position[i], u);
       mesh.deposit(u, [&](std::size_t q, double w) {
@@ -719,7 +711,7 @@ Sums mesh_sums(const Prepared& snapshot) {
         d[0] += Fl.x * w, d[1] += Fl.y * w, d[2] += Fl.z * w;
       });
     };
-    branches(c0, c1, stress, wall);
+    snapshot.branches(c0, c1, stress, wall);
   };
   std::vector<std::vector<double>> part(static_cast<std::size_t>(nt));
   #pragma omp parallel for schedule(static, 1) num_threads(nt)

@@ -921,12 +921,10 @@ def fit_rheology(r):
     t = r.table
     line = _quasi_static(r)
     qs = _enduring(r, line)
-    out = _kappa_line_fits(r, qs)
+    out = _global_friction_fits(r, qs) + _local_fits(r, qs)
     if len(qs) < len(line):
         dropped = ", ".join(str(int(t["point"][k])) for k in line if k not in qs)
-        for c in _kappa_line_fits(r, line):
-            if c.quantity.startswith("mu_global against kappa") or c.quantity.split(" ")[0] in ("kappa_alpha", "kappa0"):
-                continue
+        for c in _local_fits(r, line):
             c.quantity = f"{c.quantity} [with the collisional points {dropped}]"
             c.headline = False
             out.append(c)
@@ -934,8 +932,8 @@ def fit_rheology(r):
     return out
 
 
-def _kappa_line_fits(r, qs):
-    """Eq. 6.9, 6.12, 6.15, 6.16, 6.17 over the points `qs` (fit_rheology)."""
+def _global_friction_fits(r, qs):
+    """Eq. 6.9 (mu_global against kappa) over the points `qs` (fit_rheology)."""
     out = []
     t = r.table
     kap, mug = t["kappa"][qs], t["mu_global"][qs]
@@ -960,6 +958,12 @@ def _kappa_line_fits(r, qs):
                                 error_source=esrc))
         except (RuntimeError, ValueError):
             pass
+    return out
+
+
+def _local_fits(r, qs):
+    """Eq. 6.12, 6.15, 6.16, 6.17 over the band cells and medians of the points `qs` (fit_rheology)."""
+    out = []
     c = local_cells(r, qs)
     if not c:
         return out

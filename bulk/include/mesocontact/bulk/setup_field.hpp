@@ -24,8 +24,10 @@ enum class FieldType : unsigned char { number, integer, text, numbers };
 // The member a field is: a number, an integer, a text, a list of numbers, or a number of the
 // set-up's geometry (the ring shear's "geometry.*" fields).
 template <class Setup>
+using GeometryMember = std::pair<Geometry Setup::*, double Geometry::*>;  // s.*first .* second
+template <class Setup>
 using FieldMember = std::variant<double Setup::*, int Setup::*, std::uint64_t Setup::*, std::string Setup::*,
-                                 std::vector<double> Setup::*, std::pair<Geometry Setup::*, double Geometry::*>>;
+                                 std::vector<double> Setup::*, GeometryMember<Setup>>;
 
 template <class Setup>
 struct SetupFieldOf {
@@ -58,7 +60,7 @@ struct SetupFieldOf {
   [[nodiscard]] double get(const Setup& s) const {
     return std::visit([&](auto m) -> double {
       using M = decltype(m);
-      if constexpr (std::is_same_v<M, std::pair<Geometry Setup::*, double Geometry::*>>) return (s.*(m.first)).*(m.second);
+      if constexpr (std::is_same_v<M, GeometryMember<Setup>>) return (s.*(m.first)).*(m.second);
       else if constexpr (std::is_same_v<M, std::string Setup::*> || std::is_same_v<M, std::vector<double> Setup::*>)
         throw std::logic_error(std::string("bulk: the set-up field ") + name + " is not a number");
       else return static_cast<double>(s.*m);
@@ -68,8 +70,6 @@ struct SetupFieldOf {
 
 // The member of a field, typed: `member_of<std::string>(f, s)` (std::bad_variant_access if it is
 // another kind).
-template <class T, class Setup>
-[[nodiscard]] T& member_of(const SetupFieldOf<Setup>& f, Setup& s) { return s.*std::get<T Setup::*>(f.member); }
 template <class T, class Setup>
 [[nodiscard]] const T& member_of(const SetupFieldOf<Setup>& f, const Setup& s) {
   return s.*std::get<T Setup::*>(f.member);

@@ -11,6 +11,36 @@ set_target_properties(mesocontact_bulk PROPERTIES POSITION_INDEPENDENT_CODE ON E
 # sqrt without the errno branch (results unchanged: no input here is negative or NaN by design).
 target_compile_options(mesocontact_bulk PRIVATE -fno-math-errno)
 
+# The vector pair pass (src/pair_block.hpp): src/pair_lanes.cpp compiled once per x86-64
+# instruction set, each in its own namespace (no inline function compiled for one set can then
+# stand in for another's at link time); src/pair_lanes_dispatch.cpp picks one at run time from
+# what the CPU has. Elsewhere (or with a compiler without the flags) only the scalar kernel is built.
+target_sources(mesocontact_bulk PRIVATE src/pair_lanes_dispatch.cpp)
+include(CheckCXXCompilerFlag)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  foreach(set IN ITEMS avx2 avx512)
+    if(set STREQUAL "avx2")
+      set(flag -mavx2)
+      set(width 4)
+    else()
+      set(flag -mavx512f)
+      set(width 8)
+    endif()
+    check_cxx_compiler_flag(${flag} MESOCONTACT_COMPILER_HAS_${set})
+    if(MESOCONTACT_COMPILER_HAS_${set})
+      add_library(mesocontact_lanes_${set} OBJECT src/pair_lanes.cpp)
+      target_link_libraries(mesocontact_lanes_${set} PRIVATE mesocontact::contact)
+      target_compile_options(mesocontact_lanes_${set} PRIVATE ${flag} -fno-math-errno)
+      target_compile_definitions(mesocontact_lanes_${set} PRIVATE MESOCONTACT_LANES_NS=${set} MESOCONTACT_LANES_WIDTH=${width}
+                                 MESOCONTACT_LANES_NAME="${set}")
+      set_target_properties(mesocontact_lanes_${set} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      target_sources(mesocontact_bulk PRIVATE $<TARGET_OBJECTS:mesocontact_lanes_${set}>)
+      string(TOUPPER ${set} SET)
+      target_compile_definitions(mesocontact_bulk PRIVATE MESOCONTACT_HAVE_${SET})
+    endif()
+  endforeach()
+endif()
+
 # The ring-shear command line from C++ (the Python one is `mesocontact ringshear`).
 add_executable(mesocontact-ringshear ringshear_main.cpp)
 target_link_libraries(mesocontact-ringshear PRIVATE mesocontact::bulk)

@@ -467,6 +467,9 @@ planes: PlanarWall objects, walls after the geometry's own (fixed, moving or ser
       .def("momentum", [](const Simulation& s) { const Vec3 p = s.momentum(); return std::array<double, 3>{p.x, p.y, p.z}; })
       .def_property_readonly("shortest_contact_time", &Simulation::shortest_contact_time)
       .def_property_readonly("neighbour_rebuilds", &Simulation::neighbour_rebuilds)
+      .def_property_readonly("pair_kernel", &Simulation::pair_kernel,
+                             "the pair kernel the run uses: 'avx512', 'avx2' (SIMD lanes) or 'scalar' (the reference; "
+                             "MESOCONTACT_SIMD=off); each gives the same bits")
       .def("set_rotation_rate", &Simulation::set_rotation_rate, "omega"_a)
       .def_property("speed_limit", &Simulation::speed_limit, &Simulation::set_speed_limit,
                     "the fastest a mobile particle may move [m/s] (0: no limit); a run control that save() does not keep")

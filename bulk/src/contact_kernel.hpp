@@ -9,6 +9,7 @@
 #include "mesocontact/contact/branch.hpp"
 #include "mesocontact/contact/rolling_torsion.hpp"
 #include "mesocontact/contact/tangential.hpp"
+#include "contact_stages.hpp"
 
 namespace mesocontact::bulk::detail {
 
@@ -118,38 +119,36 @@ struct ContactForces {
   double normal = 0.0;       // signed normal force, repulsive > 0 [N]
 };
 
+// The normal force [N] of the pair's law m at overlap d and approach velocity vn, after the
+// history h has taken the new overlap (contact/: update, then the line's or the law's force).
+template <class Model>
+MESOCONTACT_HOT_INLINE double normal_force(const Model& m, typename Model::State& h, double d, double vn) {
+  h = m.update(h, d);
+  if constexpr (contact::PiecewiseLinear<Model>) return m.line(h).force(d, vn);
+  else return m.force(h, d, vn);  // Hertz: clipped at zero for the force end
+}
+// The tangential spring's stiffness kt [N/m] at overlap d (Mindlin's needs R*; the constant
+// spring's hot path stays free of R* and sqrt). Not read where the surfaces are apart.
+template <class Friction>
+MESOCONTACT_HOT_INLINE double tangential_stiffness(const Friction& friction, double ai, double aj, double d) {
+  if constexpr (Friction::constant_stiffness) return (void)ai, (void)aj, (void)d, friction.stiffness;
+  else return friction.stiffness_at(reduced_radius(ai, aj), d);
+}
+
 // The forces of one contact for the normal law m (this pair's), the tangential part's model
 // `friction` (contact/tangential.hpp: CoulombFriction or MindlinFriction) and the rolling and
-// torsion parts `resist`, updating the history h.
+// torsion parts `resist`, updating the history h: the scalar kernel, the reference (the vector
+// pair pass computes the same stages, contact_geometry and tangential_and_torques, on lanes).
 template <class Model, class Friction, class Resist, class History>
 MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Friction& friction, bool friction_on,
                                                     const Resist& resist, double dt, History& h, const Kinematics& k) {
-  const double dist = norm(k.rel);
-  const double d = k.ai + k.aj - dist;
-  const Vec3 n = (1.0 / dist) * k.rel;  // from i to j
-  const Vec3 vrel = k.vi - k.vj;
-  const double vn = dot(vrel, n);  // approach velocity dd/dt
-  h.normal = m.update(h.normal, d);
-  double fn;
-  if constexpr (contact::PiecewiseLinear<Model>) fn = m.line(h.normal).force(d, vn);
-  else fn = m.force(h.normal, d, vn);  // Hertz: clipped at zero for the force end
-  Vec3 ft{};
-  const double li = k.ai - 0.5 * d, lj = k.aj - 0.5 * d;  // lever arms to the contact point
-  if (friction_on && d > 0.0) {
-    const Vec3 vc = vrel + cross(li * k.wi + lj * k.wj, n);
-    const Vec3 vt = vc - dot(vc, n) * n;
-    // Mindlin's stiffness only where the part has one: the constant spring's hot path stays free of R* and sqrt
-    double kt;
-    if constexpr (Friction::constant_stiffness) kt = friction.stiffness;
-    else kt = friction.stiffness_at(reduced_radius(k.ai, k.aj), d);
-    const auto r = friction.update(h.spring, n, vt, dt, fn, kt);
-    ft = r.force;
-    h.spring = r.displacement;
-  } else {
-    h.spring = {};
-  }
-  const Vec3 nxft = cross(n, ft);
-  ContactForces out{ft - fn * n, li * nxft, lj * nxft, fn};
+  const ContactGeometry<double> g = contact_geometry(k.rel, k.ai, k.aj, k.vi, k.vj);
+  const double d = g.d;
+  const Vec3& n = g.n;
+  const double fn = normal_force(m, h.normal, d, g.vn);
+  const double kt = friction_on && d > 0.0 ? tangential_stiffness(friction, k.ai, k.aj, d) : 0.0;
+  const BasicContactForces<double> t = tangential_and_torques(friction, friction_on, dt, g, k.ai, k.aj, k.wi, k.wj, fn, kt, h.spring);
+  ContactForces out{t.on_i, t.torque_i, t.torque_j, fn};
   if constexpr (Resist::enabled) {
     if (d > 0.0) {
       // the limits' load F = max(0, f_n + kc d) (contact/rolling_torsion.hpp)

@@ -287,6 +287,7 @@ long Simulation::steps() const { return impl_->engine->steps; }
 const Config& Simulation::config() const { return impl_->engine->config; }
 const Particles& Simulation::particles() const { return impl_->engine->p; }
 std::vector<Vec3> Simulation::forces() const { return impl_->engine->forces(); }
+std::string Simulation::pair_kernel() const { return impl_->engine->pair_kernel(); }
 std::vector<ContactRecord> Simulation::contacts() const { return impl_->engine->contacts(); }
 Energies Simulation::energies() const { return impl_->engine->energies(); }
 std::size_t Simulation::neighbour_rebuilds() const { return impl_->engine->rebuilds(); }

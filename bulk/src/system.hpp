@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -23,6 +24,7 @@
 #include "contact_kernel.hpp"
 #include "domain.hpp"
 #include "neighbour_list.hpp"
+#include "pair_block.hpp"
 #include "walls.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 #include "mesocontact/contact/normal_law.hpp"
@@ -47,6 +49,7 @@ struct Engine {
   virtual std::size_t rebuilds() const = 0;
   virtual std::size_t pair_count() const = 0;
   virtual double shortest_contact_time() const = 0;
+  virtual std::string pair_kernel() const = 0;
   virtual void save(CheckpointWriter& w) const = 0;
   virtual void load(const CheckpointReader& r) = 0;
   virtual void set_rotation_rate(double omega) = 0;
@@ -108,6 +111,9 @@ class System final : public Engine {
     if (config.skin <= 0.0) config.skin = n ? 0.2 * asum / static_cast<double>(n) : 0.0;
     cutoff_ = 2.0 * max_radius_ + config.skin;
     check_domain();
+    // the vector pair pass where the CPU has one and the contacts have no rolling or torsion part
+    // (theirs are scalar only); the scalar kernel otherwise, and with MESOCONTACT_SIMD=off
+    if constexpr (!Resist::enabled) lanes_ = lane_kernels();
     force_.assign(n, {});
     torque_.assign(n, {});
     walls_.assign(n * slots_, History{model_.far_apart(), Friction::History::fresh()});
@@ -179,6 +185,7 @@ class System final : public Engine {
   void set_speed_limit(double limit) override { speed_limit_ = limit; }
   [[nodiscard]] double speed_limit() const override { return speed_limit_; }
   void refresh() override { compute_forces_only(); }
+  std::string pair_kernel() const override { return lanes_ ? lanes_->name : "scalar"; }
 
   double shortest_contact_time() const override {
     // pi sqrt(m_r / k) for the lightest pair on the stiffest branch; a wall contact has m_r = m.
@@ -458,6 +465,7 @@ class System final : public Engine {
   struct Accumulator {
     std::vector<Vec3> force, torque;  // for the particles [lo, hi]
     std::size_t lo = 0, hi = 0, begin = 0, end = 0;  // particle span, pair range
+    std::unique_ptr<PairBlock> block;  // the vector pair pass's (pair_block.hpp), where it runs
   };
 
   // threads = 0 (automatic): all cores, except below kSerialBelow particles, where a step
@@ -693,6 +701,110 @@ class System final : public Engine {
     }
   }
 
+  // The vector pair pass over the pairs [begin, end) of one thread: the same contacts, forces and
+  // sums as pair_range (the reference), its arithmetic on lanes (pair_block.hpp). The touching
+  // pairs are gathered into a block; the kernels evaluate the geometry, the engine each pair's
+  // normal law (the law's own code), the kernels the tangential part and the torques; the forces
+  // are then added in pair order, as pair_range adds them.
+  struct RunningSum {  // the first particle's force and torque while its pairs come
+    std::uint32_t current = 0;
+    Vec3 force{}, torque{};
+  };
+  template <bool Rotating>
+  void pair_range_lanes(std::size_t begin, std::size_t end, Vec3* F, Vec3* T, bool adhesive_range, PairBlock& b) {
+    const Vec3* x = p.position.data();
+    const Vec3* v = p.velocity.data();
+    const Vec3* w = p.spin.data();
+    const double* radius = p.radius.data();
+    RunningSum sum{begin < end ? pairs_[begin].i : 0, {}, {}};
+    auto put = [&](PairBlock::Columns& c, std::size_t l, const Vec3& u) { c[0][l] = u.x, c[1][l] = u.y, c[2][l] = u.z; };
+    Pair* const pairs = pairs_.data();  // locals: the stores below may alias a member's data pointer
+    Vec3* const pair_force = pair_force_.data();
+    double* const pair_normal = pair_normal_.data();
+    // Without branches on whether a pair touches (in a packing that is a coin flip per pair, and a
+    // mispredicted branch costs more than gathering it): every pair is written at the block's end,
+    // which advances past it only if it touches. The ones that do not have no force and no spring;
+    // the ones that do get theirs back from the block.
+    std::size_t count = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      Pair& q = pairs[k];
+      const Vec3 rel = domain_.apply(q.image, x[q.j]) - x[q.i];
+      const double ai = radius[q.i], aj = radius[q.j];
+      const double reach = ai + aj;
+      const bool apart = (dot(rel, rel) >= reach * reach) & (q.h.normal.phase == Model::Phase::apart) & !adhesive_range;
+      const std::size_t l = count;
+      b.pair[l] = static_cast<std::uint32_t>(k);
+      put(b.rel, l, rel), put(b.vi, l, v[q.i]), put(b.wi, l, w[q.i]), put(b.spring, l, q.h.spring);
+      b.ai[l] = ai, b.aj[l] = aj;
+      if constexpr (Rotating) put(b.vj, l, domain_.rotate(q.image, v[q.j])), put(b.wj, l, domain_.rotate(q.image, w[q.j]));
+      else put(b.vj, l, v[q.j]), put(b.wj, l, w[q.j]);
+      q.h.spring = {};
+      pair_force[k] = {};
+      pair_normal[k] = 0.0;
+      count += static_cast<std::size_t>(!apart);
+      if (count == kBlockPairs) b.count = count, block_forces<Rotating>(b, F, T, sum), count = 0;
+    }
+    if (count > 0) b.count = count, block_forces<Rotating>(b, F, T, sum);
+    if (begin < end) {
+      F[sum.current] += sum.force;
+      T[sum.current] += sum.torque;
+    }
+  }
+  // One block of pair_range_lanes: the kernels and the laws, then the sums in pair order.
+  template <bool Rotating>
+  void block_forces(PairBlock& b, Vec3* F, Vec3* T, RunningSum& sum) {
+    const std::size_t n = b.count, lanes = (n + static_cast<std::size_t>(lanes_->width) - 1) /
+                                               static_cast<std::size_t>(lanes_->width) * static_cast<std::size_t>(lanes_->width);
+    auto pad = [&](auto&... column) {  // the padding lanes copy the last pair
+      for (std::size_t l = n; l < lanes; ++l) ((column[l] = column[n - 1]), ...);
+    };
+    auto pad3 = [&](auto&... columns) { (pad(columns[0], columns[1], columns[2]), ...); };
+    pad3(b.rel, b.vi, b.vj, b.wi, b.wj, b.spring), pad(b.ai, b.aj);
+    lanes_->geometry(b);
+    const Friction& fr = friction_;
+    const bool on = friction_on_;
+    for (std::size_t l = 0; l < n; ++l) {  // the normal law of each pair (contact_kernel.hpp), as contact_forces
+      Pair& q = pairs_[b.pair[l]];
+      const double d = b.d[l];
+      b.fn[l] = normal_force(pair_model(q.i, q.j), q.h.normal, d, b.vn[l]);
+      b.kt[l] = on && d > 0.0 ? tangential_stiffness(fr, b.ai[l], b.aj[l], d) : 0.0;
+    }
+    pad(b.fn, b.kt);
+    if constexpr (std::is_same_v<Friction, contact::CoulombFriction>) lanes_->coulomb(fr, on, config.time_step, b);
+    else lanes_->mindlin(fr, on, config.time_step, b);
+    auto get = [](const PairBlock::Columns& c, std::size_t l) { return Vec3{c[0][l], c[1][l], c[2][l]}; };
+    Pair* const pairs = pairs_.data();  // locals, as in pair_range_lanes
+    Vec3* const pair_force = pair_force_.data();
+    double* const pair_normal = pair_normal_.data();
+    std::uint32_t current = sum.current;
+    Vec3 f_current = sum.force, t_current = sum.torque;
+    for (std::size_t l = 0; l < n; ++l) {
+      const std::size_t k = b.pair[l];
+      Pair& q = pairs[k];
+      if (q.i != current) {
+        F[current] += f_current;
+        T[current] += t_current;
+        f_current = {}, t_current = {};
+        current = q.i;
+      }
+      q.h.spring = get(b.spring, l);
+      const Vec3 f = get(b.force, l), tj = get(b.torque_j, l);
+      if constexpr (Rotating) {
+        F[q.j] -= domain_.rotate_back(q.image, f);
+        T[q.j] += domain_.rotate_back(q.image, tj);
+      } else {
+        F[q.j] -= f;
+        T[q.j] += tj;
+      }
+      f_current += f;
+      t_current += get(b.torque_i, l);
+      pair_force[k] = f;
+      pair_normal[k] = b.fn[l];
+    }
+    sum = {current, f_current, t_current};
+    b.count = 0;
+  }
+
   // Forces of one step. Pairs are split into `threads` contiguous ranges; each thread adds
   // its pairs' forces into its own accumulator (thread 0: force_/torque_ directly), then the
   // accumulators are summed in thread order: identical results for a given thread count.
@@ -727,8 +839,15 @@ class System final : public Engine {
       // shifted base pointers: F[i] addresses acc.force[i - lo]
       Vec3* F = acc.force.data() - acc.lo;
       Vec3* T = acc.torque.data() - acc.lo;
-      if (domain_.rotating_images()) pair_range<true>(acc.begin, acc.end, F, T, adhesive_range);
-      else pair_range<false>(acc.begin, acc.end, F, T, adhesive_range);
+      if (lanes_) {
+        if (!acc.block) acc.block = std::make_unique<PairBlock>();
+        if (domain_.rotating_images()) pair_range_lanes<true>(acc.begin, acc.end, F, T, adhesive_range, *acc.block);
+        else pair_range_lanes<false>(acc.begin, acc.end, F, T, adhesive_range, *acc.block);
+      } else if (domain_.rotating_images()) {
+        pair_range<true>(acc.begin, acc.end, F, T, adhesive_range);
+      } else {
+        pair_range<false>(acc.begin, acc.end, F, T, adhesive_range);
+      }
     }
     const int nw = wall_count();
     const double omega = config.geometry.rotation_rate;
@@ -798,6 +917,7 @@ class System final : public Engine {
   }
 
   Model model_;
+  const LaneKernels* lanes_ = nullptr;  // the vector pair pass's kernels (pair_block.hpp); none: the scalar kernel
   std::vector<Wall> wall_bodies_;  // walls.hpp, in slot order: the geometry's, then the planes
   int geometry_walls_ = 0;         // how many of them are the geometry's
   int slots_ = 3;                  // wall slots per particle (max(3, walls))

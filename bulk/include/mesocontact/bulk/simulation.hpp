@@ -231,6 +231,10 @@ class Simulation {
   [[nodiscard]] std::size_t neighbour_rebuilds() const;
   [[nodiscard]] std::size_t pair_count() const;
   [[nodiscard]] double shortest_contact_time() const;  // pi sqrt(m_r,min / k_stiffest) [s]
+  // The pair kernel this run uses: "avx512" or "avx2" (the vector pair pass, where the CPU has
+  // it and the contacts have no rolling or torsion part), or "scalar" (the reference; forced by
+  // MESOCONTACT_SIMD=off). Every kernel gives the same bits (bulk/README.md, "Parallelism").
+  [[nodiscard]] std::string pair_kernel() const;
   // Every wall in slot order (a contact with slot w has second = -1 - w): the geometry's
   // ("floor", "inner_cylinder", "outer_cylinder") then the planes by their names.
   [[nodiscard]] std::vector<std::string> wall_names() const;

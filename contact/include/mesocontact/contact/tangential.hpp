@@ -45,32 +45,39 @@ inline constexpr Field G_star_field{"G_star", "Pa", "effective shear modulus G*,
                                     "Mindlin 1949"};
 
 // One step of the slider (steps 1-4 above) with the spring's stiffness kt [N/m] of this step.
-struct SlideResult {
-  Vec3 force;         // f_t [N]
-  Vec3 displacement;  // new history xi [m]
-  bool sliding = false;
+// T: double, or a pack of SIMD lanes (vec3.hpp): one definition for the scalar kernel and the
+// bulk engine's vector one, which computes in each lane exactly what this computes.
+template <class T>
+struct BasicSlideResult {
+  BasicVec3<T> force;         // f_t [N]
+  BasicVec3<T> displacement;  // new history xi [m]
+  decltype(T{} > T{}) sliding{};  // bool, or the lanes' mask
 };
+using SlideResult = BasicSlideResult<double>;
 // normal: unit contact normal; tangential_velocity: v_t (already in the tangent plane).
 // Written with selects rather than early returns: whether a contact slides flips from
 // step to step in a sheared packing, and a mispredicted branch costs more than step 4.
-[[nodiscard]] MESOCONTACT_HOT_INLINE SlideResult coulomb_slide(Vec3 displacement, const Vec3& normal,
-                                                            const Vec3& tangential_velocity, double dt,
-                                                            double normal_force, double kt, double damping,
-                                                            double friction) {
-  const double length2 = dot(displacement, displacement);
+template <class T>
+[[nodiscard]] MESOCONTACT_HOT_INLINE BasicSlideResult<T> coulomb_slide(
+    BasicVec3<T> displacement, const BasicVec3<T>& normal, const BasicVec3<T>& tangential_velocity,
+    const Scalar<T>& dt, const Scalar<T>& normal_force, const Scalar<T>& kt, const Scalar<T>& damping,
+    const Scalar<T>& friction) {
+  using std::fabs;
+  using std::sqrt;
+  const T length2 = dot(displacement, displacement);
   displacement -= dot(displacement, normal) * normal;  // step 1
-  const double projected2 = dot(displacement, displacement);
-  const double keep = projected2 > 0.0 ? std::sqrt(length2 / projected2) : 1.0;
+  const T projected2 = dot(displacement, displacement);
+  const T keep = select(projected2 > T(0.0), sqrt(length2 / projected2), T(1.0));
   displacement *= keep;
   displacement += dt * tangential_velocity;  // step 2
-  Vec3 force = -kt * displacement - damping * tangential_velocity;  // step 3
-  const double limit = friction * std::fabs(normal_force);
-  const double magnitude2 = dot(force, force);
-  const bool sliding = magnitude2 > limit * limit;
-  const double scale = sliding ? limit / std::sqrt(magnitude2) : 1.0;  // step 4 (magnitude2 > 0 when sliding)
+  BasicVec3<T> force = -kt * displacement - damping * tangential_velocity;  // step 3
+  const T limit = friction * fabs(normal_force);
+  const T magnitude2 = dot(force, force);
+  const auto sliding = magnitude2 > limit * limit;
+  const T scale = select(sliding, limit / sqrt(magnitude2), T(1.0));  // step 4 (magnitude2 > 0 when sliding)
   force *= scale;
-  const Vec3 slid = (kt > 0.0 ? -1.0 / kt : 0.0) * (force + damping * tangential_velocity);
-  return {force, sliding ? slid : displacement, sliding};
+  const BasicVec3<T> slid = select(kt > T(0.0), T(-1.0) / kt, T(0.0)) * (force + damping * tangential_velocity);
+  return {force, select(sliding, slid, displacement), sliding};
 }
 
 // The history both tangential models keep, and how it transforms (LAMMPS's history transfer):
@@ -119,11 +126,14 @@ struct CoulombFriction {
                                                      double normal_force) const {
     return coulomb_slide(displacement, normal, tangential_velocity, dt, normal_force, stiffness, damping, friction);
   }
-  // The same with the spring's stiffness kt [N/m] of this step given (stiffness_at).
-  [[nodiscard]] MESOCONTACT_HOT_INLINE Result update(Vec3 displacement, const Vec3& normal,
-                                                     const Vec3& tangential_velocity, double dt,
-                                                     double normal_force, double kt) const {
-    return coulomb_slide(displacement, normal, tangential_velocity, dt, normal_force, kt, damping, friction);
+  // The same with the spring's stiffness kt [N/m] of this step given (stiffness_at); T: double
+  // or the bulk engine's lanes (one contact per lane).
+  template <class T>
+  [[nodiscard]] MESOCONTACT_HOT_INLINE BasicSlideResult<T> update(BasicVec3<T> displacement, const BasicVec3<T>& normal,
+                                                                  const BasicVec3<T>& tangential_velocity,
+                                                                  const Scalar<T>& dt, const Scalar<T>& normal_force,
+                                                                  const Scalar<T>& kt) const {
+    return coulomb_slide(displacement, normal, tangential_velocity, dt, normal_force, kt, T(damping), T(friction));
   }
 };
 
@@ -147,10 +157,12 @@ struct MindlinFriction {
   [[nodiscard]] MESOCONTACT_HOT_INLINE double stiffness_at(double reduced_radius, double d) const {
     return 8.0 * shear_modulus * std::sqrt(reduced_radius * (d > 0.0 ? d : 0.0));
   }
-  [[nodiscard]] MESOCONTACT_HOT_INLINE Result update(Vec3 displacement, const Vec3& normal,
-                                                     const Vec3& tangential_velocity, double dt,
-                                                     double normal_force, double kt) const {
-    return coulomb_slide(displacement, normal, tangential_velocity, dt, normal_force, kt, damping, friction);
+  template <class T>  // double or lanes, as CoulombFriction::update
+  [[nodiscard]] MESOCONTACT_HOT_INLINE BasicSlideResult<T> update(BasicVec3<T> displacement, const BasicVec3<T>& normal,
+                                                                  const BasicVec3<T>& tangential_velocity,
+                                                                  const Scalar<T>& dt, const Scalar<T>& normal_force,
+                                                                  const Scalar<T>& kt) const {
+    return coulomb_slide(displacement, normal, tangential_velocity, dt, normal_force, kt, T(damping), T(friction));
   }
 };
 

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -863,14 +864,27 @@ class System final : public Engine {
           f += acc.force[i - acc.lo];
           t += acc.torque[i - acc.lo];
         }
-      const Radial rad = radial_walls_ && p.kind[i] == Kind::mobile ? Radial::of(p.position[i]) : Radial{};
+      // r and e_r (a hypot and two divisions) only where a cylinder may touch the particle; a
+      // cylinder it is clear of gives what the exact overlap would: no contact
+      std::optional<Radial> radial;
+      auto rad = [&]() -> const Radial& {
+        if (!radial) radial = radial_walls_ ? Radial::of(p.position[i]) : Radial{};
+        return *radial;
+      };
       if (p.kind[i] == Kind::mobile)
         for (int w = 0; w < nw; ++w) {
           const std::size_t slot = i * slots_ + static_cast<std::size_t>(w);
           History& h = walls_[slot];
+          const bool apart = h.normal.phase == Model::Phase::apart && !adhesive_range;
+          if (apart && wall_bodies_[static_cast<std::size_t>(w)].clear_of(p.position[i], p.radius[i])) {
+            h.spring = {};
+            wall_force_[slot] = {};
+            wall_normal_[slot] = 0.0;
+            continue;
+          }
           Vec3 nrm;
-          const double d = wall_overlap(i, w, rad, nrm);
-          if (d <= 0.0 && h.normal.phase == Model::Phase::apart && !adhesive_range) {
+          const double d = wall_overlap(i, w, wall_bodies_[static_cast<std::size_t>(w)].needs_radial() ? rad() : Radial{}, nrm);
+          if (d <= 0.0 && apart) {
             h.spring = {};
             wall_force_[slot] = {};
             wall_normal_[slot] = 0.0;

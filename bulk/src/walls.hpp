@@ -60,6 +60,15 @@ class Wall {
   // Whether the wall's surface moves (rigidly at Omega about z) where a sphere at distance r
   // from the axis touches it: the floor beyond R_s, the outer cylinder everywhere.
   [[nodiscard]] bool moves_at(double r) const { return r > moves_beyond_; }
+  // Whether a cylinder certainly does not touch a sphere of radius a at x, by more than the
+  // rounding of r^2 = x^2 + y^2 against hypot's r (1e-12 relative): overlap() would give d < 0. Lets
+  // the engine skip the hypot and divisions of Radial::of for particles clear of both cylinders.
+  [[nodiscard]] bool clear_of(const Vec3& x, double a) const {
+    const double r2 = x.x * x.x + x.y * x.y;
+    if (kind_ == Kind::inner_cylinder) return r2 > (radius_ + a) * (radius_ + a) * (1.0 + 1e-12);
+    if (kind_ == Kind::outer_cylinder) return radius_ > a && r2 < (radius_ - a) * (radius_ - a) * (1.0 - 1e-12);
+    return false;
+  }
   [[nodiscard]] Kind kind() const { return kind_; }
   [[nodiscard]] bool needs_radial() const { return kind_ == Kind::inner_cylinder || kind_ == Kind::outer_cylinder; }
   [[nodiscard]] bool is_plane() const { return kind_ == Kind::plane; }

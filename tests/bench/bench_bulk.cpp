@@ -1,6 +1,6 @@
 // Bulk DEM benchmark on LAMMPS's settled packing (tests/bench/lammps, not a test).
 //
-//   bench_bulk DATA MU STEPS THREADS [TILE] [CROP]
+//   bench_bulk DATA MU STEPS THREADS [TILE] [CROP] [LAW]
 //
 // The problem of tests/bench/lammps/problem.lmp: polydisperse spheres periodic in x and y on a
 // granular floor at z = 0, gravity 9.81, linear spring-dashpot kn = 100 N/m with exactly
@@ -9,7 +9,13 @@
 // TILE n copies the periodic box n x n times (N = 1e4 n^2); CROP L > 0 keeps the full-depth
 // column x, y < L [m] as a periodic box of side L, without the particles that would overlap
 // an image across the new seam (N ~ 1e4 (L/24 mm)^2, the same packing structure).
-// 1000 warm-up steps, then STEPS timed ones; prints particle-steps per second.
+// LAW: spring_dashpot (the default, LAMMPS's law), luding (k1 = 100, k2 = 500, kc = 20 N/m,
+// phi_f = 0.05, the same viscosity: the plastic adhesive law of ch. 5 on the same packing) or
+// hertz (E* = 1e6 Pa, which puts the packing's weight-bearing overlaps near the spring's, with
+// Mindlin's tangential spring G* = 4e5 Pa and the same mu). MESOCONTACT_SIMD picks the pair
+// kernel (bulk/README.md); it is printed.
+// min(1000, STEPS) warm-up steps, then STEPS timed ones; prints particle-steps per second.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +38,11 @@ int main(int argc, char** argv) {
   const int threads = std::atoi(argv[4]);
   const int tile = argc > 5 ? std::atoi(argv[5]) : 1;
   const double crop = argc > 6 ? std::atof(argv[6]) : 0.0;
+  const std::string law = argc > 7 ? argv[7] : "spring_dashpot";
+  if (law != "spring_dashpot" && law != "luding" && law != "hertz") {
+    std::fprintf(stderr, "bench_bulk: LAW must be spring_dashpot, luding or hertz, got %s\n", law.c_str());
+    return 2;
+  }
   const LammpsData data = read_lammps_data(path);
   const double lx = data.box[1] - data.box[0], ly = data.box[3] - data.box[2];
   Particles p;
@@ -62,8 +73,17 @@ int main(int argc, char** argv) {
   c.geometry.kind = Geometry::Kind::box;
   c.geometry.length_x = box_x;
   c.geometry.length_y = box_y;
-  c.law.normal = mesocontact::contact::NormalLaw::spring_dashpot_law(100.0, 0.002);
-  c.law.tangential = mesocontact::contact::CoulombSpring{2.0 / 7.0 * 100.0, 0.0, mu};
+  namespace mc = mesocontact::contact;
+  c.law.normal = mc::NormalLaw::spring_dashpot_law(100.0, 0.002);
+  c.law.tangential = mc::CoulombSpring{2.0 / 7.0 * 100.0, 0.0, mu};
+  if (law == "luding") c.law.normal = mc::NormalLaw::luding_law({100.0, 500.0, 20.0, 0.05, mc::Luding::Interpolation::linear}, 0.002);
+  if (law == "hertz") {
+    mc::HertzLaw h;
+    h.E_star = 1e6;
+    c.law.normal = mc::NormalLaw(h);
+    c.law.tangential = mc::MindlinSpring{4e5, 0.0, mu};
+    c.max_impact_speed = 0.05;
+  }
   // params.lmp: dt = t_c/50 of the mean pair (d = 1.1 mm), t_c = pi / sqrt(k/m_r - (gamma/2m_r)^2)
   const double m = 2000.0 * std::numbers::pi / 6.0 * std::pow(1.1e-3, 3), mr = m / 2;
   const double tc = std::numbers::pi / std::sqrt(100.0 / mr - std::pow(0.002 / (2 * mr), 2));
@@ -71,15 +91,16 @@ int main(int argc, char** argv) {
   c.skin = 0.11e-3;
   c.threads = threads;
   Simulation sim(c, p);
-  sim.step(1000);
+  sim.step(std::min(1000L, steps));  // warm-up
   const std::size_t rebuilds0 = sim.neighbour_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   sim.step(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double rate = static_cast<double>(p.size()) * static_cast<double>(steps) / wall;
-  std::printf("mesocontact N=%zu mu=%g threads=%d steps=%ld wall=%.3f s rebuilds=%zu pairs=%zu "
-              "particle_steps_per_s=%.4e ns_per_particle_step=%.1f kinetic=%.17g\n",
-              p.size(), mu, threads, steps, wall, sim.neighbour_rebuilds() - rebuilds0, sim.pair_count(), rate,
-              1e9 / rate, sim.energies().kinetic);
+  std::printf("mesocontact N=%zu law=%s kernel=%s mu=%g threads=%d steps=%ld wall=%.3f s rebuilds=%zu pairs=%zu "
+              "contacts=%zu particle_steps_per_s=%.4e ns_per_particle_step=%.1f kinetic=%.17g\n",
+              p.size(), law.c_str(), sim.pair_kernel().c_str(), mu, threads, steps, wall,
+              sim.neighbour_rebuilds() - rebuilds0, sim.pair_count(), sim.contacts().size(), rate, 1e9 / rate,
+              sim.energies().kinetic);
   return 0;
 }

@@ -671,12 +671,9 @@ class System final : public Engine {
       const Vec3 rel = domain_.apply(q.image, x[q.j]) - x[q.i];
       const double ai = radius[q.i], aj = radius[q.j];
       const double sum = ai + aj;
-      if (dot(rel, rel) >= sum * sum && q.h.normal.phase == Model::Phase::apart && !adhesive_range) {
-        q.h.spring = {};
-        pair_force_[k] = {};
-        pair_normal_[k] = 0.0;
-        continue;
-      }
+      // A pair apart is left as it is: its springs, force and normal force are zero since the step
+      // it parted (contact_forces zeroes them where d <= 0; a new pair starts with zeros).
+      if (dot(rel, rel) >= sum * sum && q.h.normal.phase == Model::Phase::apart && !adhesive_range) continue;
       Vec3 f, ti, tj;
       double fn;
       if constexpr (Rotating) {
@@ -720,12 +717,10 @@ class System final : public Engine {
     RunningSum sum{begin < end ? pairs_[begin].i : 0, {}, {}};
     auto put = [&](PairBlock::Columns& c, std::size_t l, const Vec3& u) { c[0][l] = u.x, c[1][l] = u.y, c[2][l] = u.z; };
     Pair* const pairs = pairs_.data();  // locals: the stores below may alias a member's data pointer
-    Vec3* const pair_force = pair_force_.data();
-    double* const pair_normal = pair_normal_.data();
     // Without branches on whether a pair touches (in a packing that is a coin flip per pair, and a
     // mispredicted branch costs more than gathering it): every pair is written at the block's end,
-    // which advances past it only if it touches. The ones that do not have no force and no spring;
-    // the ones that do get theirs back from the block.
+    // which advances past it only if it touches. A pair apart is left as it is (as pair_range
+    // leaves it: zero springs and forces since it parted).
     std::size_t count = 0;
     for (std::size_t k = begin; k < end; ++k) {
       Pair& q = pairs[k];
@@ -739,9 +734,6 @@ class System final : public Engine {
       b.ai[l] = ai, b.aj[l] = aj;
       if constexpr (Rotating) put(b.vj, l, domain_.rotate(q.image, v[q.j])), put(b.wj, l, domain_.rotate(q.image, w[q.j]));
       else put(b.vj, l, v[q.j]), put(b.wj, l, w[q.j]);
-      q.h.spring = {};
-      pair_force[k] = {};
-      pair_normal[k] = 0.0;
       count += static_cast<std::size_t>(!apart);
       if (count == kBlockPairs) b.count = count, block_forces<Rotating>(b, F, T, sum), count = 0;
     }

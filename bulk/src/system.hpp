@@ -114,7 +114,10 @@ class System final : public Engine {
     check_domain();
     // the vector pair pass where the CPU has one and the contacts have no rolling or torsion part
     // (theirs are scalar only); the scalar kernel otherwise, and with MESOCONTACT_SIMD=off
-    if constexpr (!Resist::enabled) lanes_ = lane_kernels();
+    // (and a tangential model with a kernel in pair_lanes.cpp: LaneKernels)
+    if constexpr (!Resist::enabled && (std::is_same_v<Friction, contact::CoulombFriction> ||
+                                       std::is_same_v<Friction, contact::MindlinFriction>))
+      lanes_ = lane_kernels();
     force_.assign(n, {});
     torque_.assign(n, {});
     walls_.assign(n * slots_, History{model_.far_apart(), Friction::History::fresh()});
@@ -764,7 +767,7 @@ class System final : public Engine {
     }
     pad(b.fn, b.kt);
     if constexpr (std::is_same_v<Friction, contact::CoulombFriction>) lanes_->coulomb(fr, on, config.time_step, b);
-    else lanes_->mindlin(fr, on, config.time_step, b);
+    else if constexpr (std::is_same_v<Friction, contact::MindlinFriction>) lanes_->mindlin(fr, on, config.time_step, b);
     auto get = [](const PairBlock::Columns& c, std::size_t l) { return Vec3{c[0][l], c[1][l], c[2][l]}; };
     Pair* const pairs = pairs_.data();  // locals, as in pair_range_lanes
     Vec3* const pair_force = pair_force_.data();

@@ -8,7 +8,13 @@ status=0
 while [ $# -ge 2 ]; do
   set_name=$1 object=$2
   shift 2
-  outside=$(nm -g -C --defined-only "$object" | grep -v "mesocontact::bulk::$set_name::" || true)
+  # besides its own: what the compiler adds to any C++ object (the reference to the runtime's
+  # exception personality) and, under AddressSanitizer, the ODR indicator of each of its own
+  # globals (__odr_asan.<mangled name in the set's namespace>)
+  mangled="11mesocontact4bulk${#set_name}${set_name}"
+  outside=$(nm -g --defined-only "$object" | awk '{print $NF}' |
+    grep -v -e "^DW\.ref\.__gxx_personality_v0\$" -e "^__odr_asan\._ZN$mangled" |
+    c++filt | grep -v "mesocontact::bulk::$set_name::" || true)
   if [ -n "$outside" ]; then
     echo "$object ($set_name) defines symbols outside mesocontact::bulk::$set_name:" >&2
     echo "$outside" >&2

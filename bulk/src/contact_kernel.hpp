@@ -128,10 +128,13 @@ MESOCONTACT_HOT_INLINE double normal_force(const Model& m, typename Model::State
   else return m.force(h, d, vn);  // Hertz: clipped at zero for the force end
 }
 // The tangential spring's stiffness kt [N/m] at overlap d (Mindlin's needs R*; the constant
-// spring's hot path stays free of R* and sqrt). Not read where the surfaces are apart.
+// spring's hot path stays free of R* and sqrt); 0 where the part acts not or the surfaces are
+// apart (not read there).
 template <class Friction>
-MESOCONTACT_HOT_INLINE double tangential_stiffness(const Friction& friction, double ai, double aj, double d) {
-  if constexpr (Friction::constant_stiffness) return (void)ai, (void)aj, (void)d, friction.stiffness;
+MESOCONTACT_HOT_INLINE double tangential_stiffness(const Friction& friction, bool friction_on, double ai, double aj,
+                                                   double d) {
+  if (!(friction_on && d > 0.0)) return 0.0;
+  if constexpr (Friction::constant_stiffness) return (void)ai, (void)aj, friction.stiffness;
   else return friction.stiffness_at(reduced_radius(ai, aj), d);
 }
 
@@ -146,7 +149,7 @@ MESOCONTACT_HOT_INLINE ContactForces contact_forces(const Model& m, const Fricti
   const double d = g.d;
   const Vec3& n = g.n;
   const double fn = normal_force(m, h.normal, d, g.vn);
-  const double kt = friction_on && d > 0.0 ? tangential_stiffness(friction, k.ai, k.aj, d) : 0.0;
+  const double kt = tangential_stiffness(friction, friction_on, k.ai, k.aj, d);
   const BasicContactForces<double> t = tangential_and_torques(friction, friction_on, dt, g, k.ai, k.aj, k.wi, k.wj, fn, kt, h.spring);
   ContactForces out{t.on_i, t.torque_i, t.torque_j, fn};
   if constexpr (Resist::enabled) {

@@ -115,9 +115,7 @@ class System final : public Engine {
     // the vector pair pass where the CPU has one and the contacts have no rolling or torsion part
     // (theirs are scalar only); the scalar kernel otherwise, and with MESOCONTACT_SIMD=off
     // (and a tangential model with a kernel in pair_lanes.cpp: LaneKernels)
-    if constexpr (!Resist::enabled && (std::is_same_v<Friction, contact::CoulombFriction> ||
-                                       std::is_same_v<Friction, contact::MindlinFriction>))
-      lanes_ = lane_kernels();
+    if constexpr (!Resist::enabled && kFrictionOnLanes) lanes_ = lane_kernels();
     force_.assign(n, {});
     torque_.assign(n, {});
     walls_.assign(n * slots_, History{model_.far_apart(), Friction::History::fresh()});
@@ -661,16 +659,10 @@ class System final : public Engine {
     const Friction fr = friction_;
     const bool on = friction_on_;
     const double dt = config.time_step;
-    std::uint32_t current = begin < end ? pairs_[begin].i : 0;
-    Vec3 f_current{}, t_current{};
+    RunningSum run{begin < end ? pairs_[begin].i : 0, {}, {}};
     for (std::size_t k = begin; k < end; ++k) {
       Pair& q = pairs_[k];
-      if (q.i != current) {
-        F[current] += f_current;
-        T[current] += t_current;
-        f_current = {}, t_current = {};
-        current = q.i;
-      }
+      next_first(q, F, T, run);
       const Vec3 rel = domain_.apply(q.image, x[q.j]) - x[q.i];
       const double ai = radius[q.i], aj = radius[q.j];
       const double sum = ai + aj;
@@ -683,23 +675,44 @@ class System final : public Engine {
         const Vec3 wj = domain_.rotate(q.image, w[q.j]);
         contact_force(fr, on, resist_, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i],
                       domain_.rotate(q.image, v[q.j]), wj, wj, f, ti, tj, fn);
-        F[q.j] -= domain_.rotate_back(q.image, f);
-        T[q.j] += domain_.rotate_back(q.image, tj);
       } else {
         contact_force(fr, on, resist_, dt, pair_model(q.i, q.j), q.h, rel, ai, aj, v[q.i], w[q.i], v[q.j], w[q.j], w[q.j], f,
                       ti, tj, fn);
-        F[q.j] -= f;
-        T[q.j] += tj;
       }
-      f_current += f;
-      t_current += ti;
+      add_pair<Rotating>(q, f, ti, tj, F, T, run);
       pair_force_[k] = f;
       pair_normal_[k] = fn;
     }
-    if (begin < end) {
-      F[current] += f_current;
-      T[current] += t_current;
+    if (begin < end) finish(run, F, T);
+  }
+
+  // The first particle's force and torque while its pairs come (pairs are sorted by it).
+  struct RunningSum {
+    std::uint32_t current = 0;
+    Vec3 force{}, torque{};
+  };
+  // Where pair q starts the pairs of another first particle, the running sum goes into F and T.
+  MESOCONTACT_HOT_INLINE static void next_first(const Pair& q, Vec3* F, Vec3* T, RunningSum& run) {
+    if (q.i != run.current) finish(run, F, T), run = {q.i, {}, {}};
+  }
+  MESOCONTACT_HOT_INLINE static void finish(const RunningSum& run, Vec3* F, Vec3* T) {
+    F[run.current] += run.force;
+    T[run.current] += run.torque;
+  }
+  // Adds pair q's force f on its first body and the torques ti, tj on both, in pair order (both
+  // kernels): the second body's at once (turned back from q's image), the first's into the sum.
+  template <bool Rotating>
+  MESOCONTACT_HOT_INLINE void add_pair(const Pair& q, const Vec3& f, const Vec3& ti, const Vec3& tj, Vec3* F, Vec3* T,
+                                       RunningSum& run) const {
+    if constexpr (Rotating) {
+      F[q.j] -= domain_.rotate_back(q.image, f);
+      T[q.j] += domain_.rotate_back(q.image, tj);
+    } else {
+      F[q.j] -= f;
+      T[q.j] += tj;
     }
+    run.force += f;
+    run.torque += ti;
   }
 
   // The vector pair pass over the pairs [begin, end) of one thread: the same contacts, forces and
@@ -707,10 +720,6 @@ class System final : public Engine {
   // pairs are gathered into a block; the kernels evaluate the geometry, the engine each pair's
   // normal law (the law's own code), the kernels the tangential part and the torques; the forces
   // are then added in pair order, as pair_range adds them.
-  struct RunningSum {  // the first particle's force and torque while its pairs come
-    std::uint32_t current = 0;
-    Vec3 force{}, torque{};
-  };
   template <bool Rotating>
   void pair_range_lanes(std::size_t begin, std::size_t end, Vec3* F, Vec3* T, bool adhesive_range, PairBlock& b) {
     const Vec3* x = p.position.data();
@@ -741,10 +750,7 @@ class System final : public Engine {
       if (count == kBlockPairs) b.count = count, block_forces<Rotating>(b, F, T, sum), count = 0;
     }
     if (count > 0) b.count = count, block_forces<Rotating>(b, F, T, sum);
-    if (begin < end) {
-      F[sum.current] += sum.force;
-      T[sum.current] += sum.torque;
-    }
+    if (begin < end) finish(sum, F, T);
   }
   // One block of pair_range_lanes: the kernels and the laws, then the sums in pair order.
   template <bool Rotating>
@@ -763,7 +769,7 @@ class System final : public Engine {
       Pair& q = pairs_[b.pair[l]];
       const double d = b.d[l];
       b.fn[l] = normal_force(pair_model(q.i, q.j), q.h.normal, d, b.vn[l]);
-      b.kt[l] = on && d > 0.0 ? tangential_stiffness(fr, b.ai[l], b.aj[l], d) : 0.0;
+      b.kt[l] = tangential_stiffness(fr, on, b.ai[l], b.aj[l], d);
     }
     pad(b.fn, b.kt);
     if constexpr (std::is_same_v<Friction, contact::CoulombFriction>) lanes_->coulomb(fr, on, config.time_step, b);
@@ -772,32 +778,18 @@ class System final : public Engine {
     Pair* const pairs = pairs_.data();  // locals, as in pair_range_lanes
     Vec3* const pair_force = pair_force_.data();
     double* const pair_normal = pair_normal_.data();
-    std::uint32_t current = sum.current;
-    Vec3 f_current = sum.force, t_current = sum.torque;
+    RunningSum run = sum;  // a local, kept in registers (the stores below may alias a reference)
     for (std::size_t l = 0; l < n; ++l) {
       const std::size_t k = b.pair[l];
       Pair& q = pairs[k];
-      if (q.i != current) {
-        F[current] += f_current;
-        T[current] += t_current;
-        f_current = {}, t_current = {};
-        current = q.i;
-      }
+      next_first(q, F, T, run);
       q.h.spring = get(b.spring, l);
-      const Vec3 f = get(b.force, l), tj = get(b.torque_j, l);
-      if constexpr (Rotating) {
-        F[q.j] -= domain_.rotate_back(q.image, f);
-        T[q.j] += domain_.rotate_back(q.image, tj);
-      } else {
-        F[q.j] -= f;
-        T[q.j] += tj;
-      }
-      f_current += f;
-      t_current += get(b.torque_i, l);
+      const Vec3 f = get(b.force, l);
+      add_pair<Rotating>(q, f, get(b.torque_i, l), get(b.torque_j, l), F, T, run);
       pair_force[k] = f;
       pair_normal[k] = b.fn[l];
     }
-    sum = {current, f_current, t_current};
+    sum = run;
     b.count = 0;
   }
 
@@ -870,15 +862,12 @@ class System final : public Engine {
         for (int w = 0; w < nw; ++w) {
           const std::size_t slot = i * slots_ + static_cast<std::size_t>(w);
           History& h = walls_[slot];
+          const Wall& body = wall_bodies_[static_cast<std::size_t>(w)];
           const bool apart = h.normal.phase == Model::Phase::apart && !adhesive_range;
-          if (apart && wall_bodies_[static_cast<std::size_t>(w)].clear_of(p.position[i], p.radius[i])) {
-            h.spring = {};
-            wall_force_[slot] = {};
-            wall_normal_[slot] = 0.0;
-            continue;
-          }
+          // clear of a cylinder: d <= 0 without computing it (Wall::clear_of)
+          const bool clear = apart && body.clear_of(p.position[i], p.radius[i]);
           Vec3 nrm;
-          const double d = wall_overlap(i, w, wall_bodies_[static_cast<std::size_t>(w)].needs_radial() ? rad() : Radial{}, nrm);
+          const double d = clear ? 0.0 : wall_overlap(i, w, body.needs_radial() ? rad() : Radial{}, nrm);
           if (d <= 0.0 && apart) {
             h.spring = {};
             wall_force_[slot] = {};
@@ -888,7 +877,6 @@ class System final : public Engine {
           const double a = p.radius[i];
           // the wall as a body: contact point velocity, no spin, infinite radius
           const Vec3 xc = p.position[i] + (a - 0.5 * d) * nrm;
-          const Wall& body = wall_bodies_[static_cast<std::size_t>(w)];
           const bool moving = !body.is_plane() && body.moves_at(std::hypot(xc.x, xc.y));
           const Vec3 vw = body.is_plane() ? body.velocity() : moving ? Vec3{-omega * xc.y, omega * xc.x, 0.0} : Vec3{};
           const Vec3 ww = moving ? Vec3{0.0, 0.0, omega} : Vec3{};  // its spin: for rolling and torsion only
@@ -925,6 +913,9 @@ class System final : public Engine {
     walls_ = walls;
   }
 
+  // the tangential models with a kernel on lanes (LaneKernels: block_forces calls it)
+  static constexpr bool kFrictionOnLanes =
+      std::is_same_v<Friction, contact::CoulombFriction> || std::is_same_v<Friction, contact::MindlinFriction>;
   Model model_;
   const LaneKernels* lanes_ = nullptr;  // the vector pair pass's kernels (pair_block.hpp); none: the scalar kernel
   std::vector<Wall> wall_bodies_;  // walls.hpp, in slot order: the geometry's, then the planes

@@ -2,6 +2,7 @@
 // and its one-contact kernel (contact/contact_forces.hpp), per atom of the group.
 #include "fix_wall_mesocontact.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -63,16 +64,25 @@ struct WallKernel final : FixWallMesocontact::Kernel {
     const int stride = 1 + R::kSize;
     bool radial = false;
     for (const mb::detail::Wall& b : bodies) radial = radial || b.needs_radial();
+    const int walls = static_cast<int>(bodies.size());
     for (int i = 0; i < at.nlocal; ++i) {
+      double* out = at.out[i];
+      if (out[8 * walls] != 0.0) std::fill(out, out + 8 * walls + 1, 0.0);  // rows of no contact stay zero
       if (!(at.mask[i] & at.groupbit)) continue;
       const mc::Vec3 x{at.x[i][0], at.x[i][1], at.x[i][2]};
       const double a = at.radius[i];
-      // r and e_r (a hypot and two divisions) only where a cylinder needs them
-      const mb::detail::Radial rad = radial ? mb::detail::Radial::of(x) : mb::detail::Radial{};
+      // r and e_r (a hypot and two divisions) only where a cylinder may touch (as the bulk engine)
+      bool near = radial && adhesive;
+      for (std::size_t w = 0; radial && !near && w < bodies.size(); ++w)
+        near = bodies[w].needs_radial() &&
+               (at.rows[i][static_cast<std::ptrdiff_t>(stride) * static_cast<std::ptrdiff_t>(w)] != 0.0 ||
+                !bodies[w].clear_of(x, a));
+      const mb::detail::Radial rad = near ? mb::detail::Radial::of(x) : mb::detail::Radial{};
       for (std::size_t w = 0; w < bodies.size(); ++w) {
         double* row = at.rows[i] + static_cast<std::ptrdiff_t>(stride) * static_cast<std::ptrdiff_t>(w);
         const mb::detail::Wall& body = bodies[w];
         const bool apart = row[0] == 0.0 && !adhesive;  // no contact held and no attractive range
+        if (apart && body.needs_radial() && !near) continue;  // clear of the cylinders
         mc::Vec3 n;
         const double d = body.overlap(x, a, rad, n);
         if (d <= 0.0 && apart) continue;  // the row stays fresh (zeros)
@@ -92,6 +102,13 @@ struct WallKernel final : FixWallMesocontact::Kernel {
         row[0] = h.normal.phase != Model::Phase::apart ? 1.0 : 0.0;
         if (row[0] == 0.0)
           for (int k = 1; k < stride; ++k) row[k] = 0.0;
+        if (row[0] != 0.0) {  // the contact as the bulk engine lists it (ContactRecord)
+          double* o = out + 8 * static_cast<std::ptrdiff_t>(w);
+          const mc::Vec3 b = (a - d) * n;
+          o[0] = c.on_i.x, o[1] = c.on_i.y, o[2] = c.on_i.z, o[3] = b.x, o[4] = b.y, o[5] = b.z, o[6] = d;
+          o[7] = c.normal;
+          out[8 * walls] += 1.0;
+        }
         at.f[i][0] += c.on_i.x, at.f[i][1] += c.on_i.y, at.f[i][2] += c.on_i.z;
         at.torque[i][0] += c.torque_i.x, at.torque[i][1] += c.torque_i.y, at.torque[i][2] += c.torque_i.z;
         // the particle's force on the wall, and its torque about the z axis (at the contact point)
@@ -171,6 +188,10 @@ FixWallMesocontact::FixWallMesocontact(LAMMPS* lmp, int narg, char** arg) : Fix(
     error->all(FLERR, std::string("fix wall/mesocontact: ") + e.what());
   }
   row_size_ = kernel_->walls() * (1 + kernel_->history_size());
+  out_size_ = 8 * kernel_->walls() + 1;
+  peratom_flag = 1;
+  size_peratom_cols = out_size_;
+  peratom_freq = 1;
   load_.assign(static_cast<std::size_t>(4 * kernel_->walls()), 0.0);
   load_all_ = load_;
   vector_flag = 1;
@@ -191,6 +212,7 @@ FixWallMesocontact::~FixWallMesocontact() {
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(rows_);
+  memory->destroy(out_);
 }
 
 int FixWallMesocontact::setmask() { return POST_FORCE; }
@@ -205,7 +227,7 @@ void FixWallMesocontact::run(bool update_rows) {
   std::fill(load_.begin(), load_.end(), 0.0);
   load_summed_ = false;
   const View at{atom->x,     atom->v,   atom->f,      atom->omega, atom->torque, atom->radius, atom->mask,
-                groupbit,    atom->nlocal, dt_,       rows_,       update_rows,  load_.data()};
+                groupbit,    atom->nlocal, dt_,       rows_,       update_rows,  load_.data(), out_};
   kernel_->compute(at, update->ntimestep - time_origin_);
 }
 
@@ -220,14 +242,24 @@ double FixWallMesocontact::compute_vector(int n) {
 }
 
 double FixWallMesocontact::memory_usage() {
-  return static_cast<double>(atom->nmax) * row_size_ * sizeof(double);
+  return static_cast<double>(atom->nmax) * (row_size_ + out_size_) * sizeof(double);
 }
 
-void FixWallMesocontact::grow_arrays(int nmax) { memory->grow(rows_, nmax, row_size_, "wall/mesocontact:rows"); }
+void FixWallMesocontact::grow_arrays(int nmax) {
+  memory->grow(rows_, nmax, row_size_, "wall/mesocontact:rows");
+  memory->grow(out_, nmax, out_size_, "wall/mesocontact:array");
+  array_atom = out_;
+}
 
-void FixWallMesocontact::copy_arrays(int i, int j, int) { std::memcpy(rows_[j], rows_[i], sizeof(double) * row_size_); }
+void FixWallMesocontact::copy_arrays(int i, int j, int) {
+  std::memcpy(rows_[j], rows_[i], sizeof(double) * row_size_);
+  std::memcpy(out_[j], out_[i], sizeof(double) * out_size_);
+}
 
-void FixWallMesocontact::set_arrays(int i) { std::fill(rows_[i], rows_[i] + row_size_, 0.0); }
+void FixWallMesocontact::set_arrays(int i) {
+  std::fill(rows_[i], rows_[i] + row_size_, 0.0);
+  std::fill(out_[i], out_[i] + out_size_, 0.0);
+}
 
 int FixWallMesocontact::pack_exchange(int i, double* buf) {
   std::memcpy(buf, rows_[i], sizeof(double) * row_size_);

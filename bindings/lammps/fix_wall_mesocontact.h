@@ -15,7 +15,12 @@
 // History: one row per atom and wall (the pair style's layout, contact_rows.hpp) that follows
 // the atom across ranks and into restart files; a run's set-up evaluates forces without
 // advancing it. Output: a global vector of 4 per wall, the force of the particles on the wall
-// (x, y, z) [N] and its torque about the z axis [N m], summed over ranks (f_ID[1], ...).
+// (x, y, z) [N] and its torque about the z axis [N m], summed over ranks (f_ID[1], ...); and a
+// per-atom array of 8 per wall and one more column, each atom's wall contacts as the bulk
+// engine lists them (ContactRecord): the wall's force on the atom (x, y, z) [N], the branch
+// vector from the atom's centre to the wall surface, (a - d) n [m], the overlap d [m] and the
+// signed normal force (repulsive > 0) [N], zeros where the atom does not touch that wall; the
+// last column counts the walls it touches (a dump's `thresh` on it keeps the touching atoms).
 #ifndef MESOCONTACT_FIX_WALL_MESOCONTACT_H
 #define MESOCONTACT_FIX_WALL_MESOCONTACT_H
 
@@ -58,12 +63,15 @@ class FixWallMesocontact : public Fix {
     double** rows;
     bool update;
     double* load;  // 4 per wall, this rank's
+    double** out;  // the per-atom array: 8 per wall, then the count
   };
 
  protected:
   std::unique_ptr<Kernel> kernel_;
   int row_size_ = 0;           // per atom: (1 + the history row) per wall
   double** rows_ = nullptr;    // [atom][wall * (1 + size) + k]; k = 0: whether the row holds a contact
+  int out_size_ = 0;           // per atom: 8 per wall + 1 (the per-atom array)
+  double** out_ = nullptr;     // [atom][8 w + k], [atom][8 W]: the per-atom array
   double dt_ = 0.0;
   bigint time_origin_ = 0;     // the step the moving planes start from
   std::vector<double> load_, load_all_;

@@ -17,7 +17,7 @@ src = open(os.path.join(here, "compare.py")).read()
 cut = src.index('rows = ["z_m,r_m')
 ns = {"__file__": os.path.join(here, "compare.py")}
 exec(compile(src[:cut], "compare.py", "exec"), ns)
-cg, lammps, bulk = ns["cg"], ns["lammps"], ns["bulk"]
+cg = ns["cg"]
 sector, copies, settled = ns["sector"], ns["copies"], ns["settled"]
 snaps_l, snaps_f = ns["snaps_l"], ns["snaps_f"]
 setup = os.path.join(settled, "setup.json")

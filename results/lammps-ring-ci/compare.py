@@ -13,67 +13,29 @@ run folders (not committed); this folder gets compare_<SECONDS>s[_LABEL].csv and
 """
 import json
 import os
-import subprocess
 import sys
 
 import numpy as np
 
-from mesocontact import cg, lammps
+from mesocontact import cg
+import rings
 
 here = os.path.dirname(os.path.abspath(__file__))
 work = sys.argv[1] if len(sys.argv) > 1 else "/tmp/lammps-ring-ci"
 T = float(sys.argv[2]) if len(sys.argv) > 2 else 2.0
 label = sys.argv[3] if len(sys.argv) > 3 else ""
-sets = [a for k in sys.argv[4:] for a in ("--set", k)]
 tag = f"{T:g}s" + (f"_{label}" if label else "")
-os.makedirs(work, exist_ok=True)
-py = [sys.executable, "-m", "mesocontact"]
-settled, wedge, ring = (os.path.join(work, n) for n in ("settled", "wedge", "ring"))
-if not os.path.exists(os.path.join(settled, "checkpoint.bin")):
-    subprocess.run(py + ["ringshear", "--preset", "ci", "--time", "0", "--threads", "1", "--no-vtk", "--quiet",
-                         "--out", settled] + sets, check=True)
-if not os.path.exists(os.path.join(wedge, "profile.csv")):
-    subprocess.run(["cp", "-r", settled, wedge], check=True)
-    subprocess.run(py + ["ringshear", "--resume", "--out", wedge, "--time", repr(T), "--threads", "1", "--quiet"],
-                   check=True)
-if not os.path.exists(os.path.join(ring, "end.restart")):
-    e = lammps.export_ring(settled, ring, run_time=T, output_interval=0.05)
-    r = lammps.run(open(e.deck).read(), ranks=2, folder=ring, timeout=3600)
-    print(f"LAMMPS: {e.atoms} atoms, {e.steps} steps on 2 ranks: {r.wall_seconds:.0f} s, {r.rate():.3g} particle-steps/s")
-
-setup = json.load(open(os.path.join(settled, "setup.json")))
+settled = rings.settle(work, sys.argv[4:])
+wedge = rings.bulk_wedge(settled, os.path.join(work, "wedge"), T)
+ring = rings.lammps_ring(settled, os.path.join(work, "ring"), T, 0.05, ranks=2)
 # the bulk engine on a periodic half ring (its widest wedge, pi: 9 of the 18 copies LAMMPS starts from)
-full = os.path.join(work, "full")
-if not os.path.exists(os.path.join(full, "done")):
-    from mesocontact import bulk, config
-
-    os.makedirs(os.path.join(full, "snapshots"), exist_ok=True)
-    rc = config.resolve(os.path.join(settled, "config.toml")).setup
-    fr = lammps.read_dump(os.path.join(ring, "dump.atoms"))[0]  # the exported state, as LAMMPS read it
-    half = np.mod(np.arctan2(fr["y"], fr["x"]), 2 * np.pi) < np.pi
-    fr = lammps.Frame(fr.step, fr.box, {k: v[half] for k, v in fr.columns.items()})
-    kinds_of = {t: k for k, t in lammps.KIND_TYPES.items()}  # atom type -> the bulk engine's kind
-    g = rc.geometry
-    sim = bulk.Simulation(rc.law, bulk.Geometry("ring", inner_radius=g.inner_radius, outer_radius=g.outer_radius,
-                                                split_radius=g.split_radius, wedge_angle=np.pi,
-                                                rotation_rate=g.rotation_rate),
-                          rc.time_step, fr.vectors("x", "y", "z"), fr["radius"], density=rc.density,
-                          velocities=fr.vectors("vx", "vy", "vz"), spins=fr.vectors("omegax", "omegay", "omegaz"),
-                          kinds=[kinds_of[int(t)] for t in fr["type"]], gravity=(0, 0, -rc.gravity), threads=2)
-    every = int(round(0.05 / rc.time_step))
-    for k in range(1, int(round(T / 0.05)) + 1):
-        sim.step(every)
-        sim.write_snapshot(os.path.join(full, "snapshots", f"snap_{k:06d}.bin"))
-    open(os.path.join(full, "done"), "w").write(f"{T} s\n")
+full = rings.bulk_half_ring(settled, ring, os.path.join(work, "full"), T, 0.05)
+setup = json.load(open(os.path.join(settled, "setup.json")))
 theta, t0 = setup["geometry"]["wedge_angle"], setup["settle_time"]
 copies = int(round(2 * np.pi / theta))
 
-# the bulk wedge: snapshots of the second second of shearing
-from mesocontact import bulk  # noqa: E402
-
-files = sorted(os.path.join(wedge, "snapshots", f) for f in os.listdir(os.path.join(wedge, "snapshots")))
-snaps_b = [bulk.read_snapshot(f) for f in files]
-snaps_b = [s for s in snaps_b if s["time"] - t0 > T / 2 - 1e-9]
+# the bulk wedge: snapshots of the second half of the shearing
+snaps_b = rings.bulk_snapshots(wedge, T / 2, t0)
 db = cg.coarse_grain(snaps_b, setup=os.path.join(settled, "setup.json"), quiet=True)
 
 
@@ -97,16 +59,15 @@ def sector(snap, k):
     con = snap["contacts"]
     ck = con[keep[con["first"]]].copy()
     ck["first"] = idx[ck["first"]]
-    ck["second"] = np.where(idx[ck["second"]] >= 0, idx[ck["second"]], 0)  # only the branch vector is read
+    # a partner outside the sector: index 0 (only the branch vector is read); walls keep -1 - w
+    ck["second"] = np.where(ck["second"] < 0, ck["second"], np.maximum(idx[np.maximum(ck["second"], 0)], 0))
     ck["force"], ck["branch"] = turn(ck["force"]), turn(ck["branch"])
     return {"time": snap["time"], "rotation_rate": snap["rotation_rate"], "particles": q, "contacts": ck,
             "walls": snap["walls"]}
 
 
-snaps_l = [s for s in lammps.ring_snapshots(ring) if s["time"] > T / 2 - 1e-9]
-files_f = sorted(os.path.join(full, "snapshots", f) for f in os.listdir(os.path.join(full, "snapshots")))
-snaps_f = [bulk.read_snapshot(f) for f in files_f]
-snaps_f = [s for s in snaps_f if s["time"] > T / 2 - 1e-9]
+snaps_l = rings.ring_snapshots(ring, T / 2)
+snaps_f = rings.bulk_snapshots(full, T / 2)
 
 
 def by_sector(snaps, n=copies):

@@ -207,6 +207,70 @@ def test_plane_wall_as_the_bulk_engines(moving, tmp_path):
     assert abs(fz - floor.force[2]) < 1e-9 * abs(floor.force[2]) and floor.force[2] < 0
 
 
+def test_ring_walls_as_the_bulk_engines(tmp_path):
+    """fix wall/mesocontact ring: two packings on the split-bottom floor, one against the inner
+    cylinder and across the split radius, one against the turning outer cylinder, step as the
+    bulk engine's ring walls (its periodic wedge holds both, clear of its edges), round-off apart;
+    the walls' loads (force, torque about z) as the bulk engine's."""
+    law = PACKING_LAWS["luding_rolling_torsion"]
+    ri, rs, ro, omega, theta = 0.02, 0.03, 0.04, 2.0, np.pi / 2
+    x, radii, v, w = packing()
+    side = x.max(0) - x.min(0)
+
+    def placed(r_inner, phi):  # the cube's inner face's centres at r_inner, its middle on the ray phi, on the floor
+        c = x - x.min(0) - np.array([0.0, 0.5 * side[1], 0.0])
+        c[:, 0] += r_inner
+        c[:, 2] += 0.99 * radii.max()
+        return lammps._rotate(c, phi)
+
+    def deepest(r_inner, wall):  # the largest overlap of the cube with a cylinder [m]
+        c = placed(r_inner, 0.0)
+        r = np.hypot(c[:, 0], c[:, 1])
+        return (ri - (r - radii)).max() if wall == "inner" else (r + radii - ro).max()
+
+    # each cube pressed 2% of a radius into its cylinder (its deepest sphere: a few secant steps)
+    r_in, r_out = ri + A, ro - A - side[0]
+    for _ in range(3):
+        r_in += deepest(r_in, "inner") - 0.02 * A
+        r_out -= deepest(r_out, "outer") - 0.02 * A
+    xs = np.concatenate([placed(r_in, 0.5), placed(r_out, 1.1)])
+    rad, vs, ws = np.tile(radii, 2), np.tile(v, (2, 1)), np.tile(w, (2, 1))
+    r = np.hypot(xs[:, 0], xs[:, 1])
+    assert (r - rad < ri).any() and (r + rad > ro).any() and (r < rs).any() and (r > rs).any()
+    dt, steps = 1e-5, 300
+    sim = bulk.Simulation(law, bulk.Geometry("ring", inner_radius=ri, outer_radius=ro, split_radius=rs,
+                                             wedge_angle=theta, rotation_rate=omega),
+                          dt, xs, rad, density=RHO, velocities=vs, spins=ws, gravity=(0, 0, -9.81))
+    sim.step(steps)
+    order = np.argsort(sim.ids)
+    data = str(tmp_path / "in.data")
+    lammps.write_data(data, xs, rad, RHO, velocities=vs, spins=ws, box=((-0.05, 0.05), (-0.05, 0.05), (-0.01, 0.03)))
+    deck = (lammps.header() + f"read_data {data}\n{lammps.pair_lines(law)}\ntimestep {dt!r}\n"
+            "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\n"
+            "fix g all gravity 9.81 vector 0 0 -1\n"
+            f"fix walls all wall/mesocontact ring {ri!r} {ro!r} {rs!r} {omega!r} law {law.words}\n"
+            f"dump 1 all custom {steps} dump.atoms id x y z vx vy vz omegax omegay omegaz\n"
+            "dump_modify 1 sort id format float %.17g\n"
+            "thermo_style custom step " + " ".join(f"f_walls[{k}]" for k in range(1, 13)) +
+            f"\nthermo_modify format float %.17g\nthermo {steps}\nrun {steps}\n")
+    out = lammps.run(deck, ranks=2, folder=str(tmp_path))
+    last = lammps.read_dump(str(tmp_path / "dump.atoms"))[-1]
+    ours = {"x": sim.positions[order], "v": sim.velocities[order], "w": sim.spins[order]}
+    theirs = {"x": last.vectors("x", "y", "z"), "v": last.vectors("vx", "vy", "vz"),
+              "w": last.vectors("omegax", "omegay", "omegaz")}
+    assert np.abs(ours["x"] - xs).max() > 1e-6
+    for k in ("x", "v", "w"):
+        err = np.abs(ours[k] - theirs[k]).max() / np.abs(ours[k]).max()
+        print(f"ring walls {k}: {err:.3e}")
+        assert err < 1e-11, k
+    row = [float(z) for z in [ln for ln in out.log.splitlines() if ln.strip().startswith(str(steps) + " ")][-1].split()[1:]]
+    for k, s in enumerate(sim.walls()):
+        assert s.name == lammps.RING_WALL_NAMES[k] and s.contacts > 0, s.name
+        f, tz = np.array(row[4 * k:4 * k + 3]), row[4 * k + 3]
+        assert np.abs(f - np.array(s.force)).max() < 1e-9 * np.abs(s.force).max(), s.name
+        assert abs(tz - s.torque[2]) < 1e-9 * max(abs(s.torque[2]), 1e-300) + 1e-18, s.name
+
+
 def test_ring_export_runs_and_reads_back(tmp_path):
     """The ci preset, settled by the bulk engine, exported as a full ring (export_ring: 18 copies
     of its 20 deg wedge), sheared 1000 steps in LAMMPS on 2 ranks and read back: every atom, and
@@ -241,6 +305,7 @@ def test_ring_export_runs_and_reads_back(tmp_path):
         p = s["particles"]
         assert len(p) == e.atoms and set(np.unique(p["kind"])) == {0, 1, 2}
         c = s["contacts"]
+        c = c[c["second"] >= 0]  # the pairs (the walls' contacts: below)
         # every touching pair but those of two glued particles (excluded from the list), from the positions
         x, a, glued = p["position"], p["radius"], p["kind"] > 0
         dist = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
@@ -250,6 +315,28 @@ def test_ring_export_runs_and_reads_back(tmp_path):
         virial = -np.einsum("ki,ki->", c["force"], c["branch"])  # sum over contacts of f_i . (x_i - x_j)
         _, _, _, pxx, pyy, pzz, vol = thermo[step]
         assert abs(virial - (pxx + pyy + pzz) * vol) < 1e-9 * abs(virial)
+    # the walls' contacts of the exported state (dump.walls, the wall fix's per-atom array) are the
+    # bulk engine's in every copy: the same atoms on the same walls, branch and overlap from the
+    # same positions (copy 0 unrotated: the same bits), the normal force but for its damping term
+    # (the bulk's last force used the half-step velocities, LAMMPS's set-up the full-step ones)
+    sim = bulk.Simulation.load(str(settled / "checkpoint.bin"), threads=1)
+    bc = sim.contacts()
+    at = {int(v): k for k, v in enumerate(sim.ids)}  # id -> index: the exporter's atom order
+    wb = bc["second"] < 0
+    c0 = snaps[0]["contacts"]
+    wl = c0["second"] < 0
+    assert wb.sum() > 0 and wl.sum() == e.copies * wb.sum()
+    ids = snaps[0]["particles"]["id"][c0["first"][wl]]
+    got = {(int(i // n_wedge), int(i % n_wedge), int(w)): (b, d, f)
+           for i, w, b, d, f in zip(ids, c0["second"][wl], c0["branch"][wl], c0["overlap"][wl], c0["normal_force"][wl])}
+    for i, w, b, d, f in zip(bc["first"][wb], bc["second"][wb], bc["branch"][wb], bc["overlap"][wb],
+                             bc["normal_force"][wb]):
+        for k in range(e.copies):
+            bl, dl, fl = got[(k, at[int(i)], int(w))]
+            turned = lammps._rotate(b[None, :], k * 2 * np.pi / e.copies)[0]
+            assert np.abs(bl - turned).max() <= (0.0 if k == 0 else 1e-15), (k, i, w)
+            assert abs(dl - d) <= (0.0 if k == 0 else 1e-12 * d)
+            assert abs(fl - f) < 1e-3 * f
     # the particles' mass as LAMMPS holds it (the preset's density)
     assert np.allclose(snaps[-1]["particles"]["density"], setup.density, rtol=1e-12)
     # 1 rank steps the ring as 2 do (the same bits but for the order of the force sums)

@@ -89,3 +89,36 @@ def test_read_dump_sorts_by_id_and_refuses_broken_files(tmp_path):
     p.write_text(text.replace("0.5 0.25", "0.5 x"))
     with pytest.raises(ValueError):
         lammps.read_dump(p)
+    p.write_text(text.replace("2 1 0.5 0.25 1.0", "2 1 0.5 0.25"))  # a value missing
+    with pytest.raises(ValueError, match="values found"):
+        lammps.read_dump(p)
+
+
+def _frame(step, item, names, rows):
+    head = f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF {item}\n{len(rows)}\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n0 2\n"
+    kind = "ATOMS" if item == "ATOMS" else "ENTRIES"
+    return head + f"ITEM: {kind} {' '.join(names)}\n" + "".join(" ".join(map(str, r)) + "\n" for r in rows)
+
+
+def test_ring_snapshots_read_the_walls_contacts(tmp_path):
+    """dump.walls (fix wall/mesocontact's per-atom array: 8 per wall of the ring's 3) becomes
+    contact records with second = -1 - wall, as the bulk engine lists them; other columns are refused."""
+    import json
+
+    (tmp_path / "setup.json").write_text(json.dumps({"time_step": 1e-5, "geometry": {"rotation_rate": 0.5}}))
+    atoms = ["id", "type", "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz", "radius", "mass"]
+    rows = [[1, 1, 0.3, 0, 0.0009, 0, 0, 0, 0, 0, 0, 0.001, 8e-6], [2, 2, -0.3, 0, 0.5, 0, 0, 0, 0, 0, 0, 0.001, 8e-6]]
+    (tmp_path / "dump.atoms").write_text(_frame(0, "ATOMS", atoms, rows))
+    (tmp_path / "dump.contacts").write_text(_frame(0, "ENTRIES", [f"c{k}" for k in range(7)], []))
+    walls = ["id"] + [f"f_walls[{k}]" for k in range(1, 25)]
+    touch = [1] + [0.0] * 24
+    touch[1:9] = [0.01, 0.0, 2.0, 0.0, 0.0, -0.0008, 0.0002, 2.0]  # the floor: force, branch, overlap, normal force
+    (tmp_path / "dump.walls").write_text(_frame(0, "ATOMS", walls, [touch]))
+    (tmp_path / "in.lammps").write_text("")
+    c = lammps.ring_snapshots(str(tmp_path))[0]["contacts"]
+    assert len(c) == 1 and c["first"][0] == 0 and c["second"][0] == -1
+    assert c["force"][0].tolist() == [0.01, 0.0, 2.0] and c["branch"][0].tolist() == [0.0, 0.0, -0.0008]
+    assert c["overlap"][0] == 0.0002 and c["normal_force"][0] == 2.0
+    (tmp_path / "dump.walls").write_text(_frame(0, "ATOMS", walls[:-1], [touch[:-1]]))
+    with pytest.raises(ValueError, match="columns"):
+        lammps.ring_snapshots(str(tmp_path))

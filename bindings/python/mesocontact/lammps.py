@@ -221,7 +221,13 @@ def _dump_frames(path):
         names = head.split()[2:]
         if k + 9 + n > len(lines):
             raise ValueError(f"{path}:{k + 9}: {n} rows announced, the file ends first")
-        rows = np.array([[float(z) for z in lines[k + 9 + r].split()] for r in range(n)]).reshape(n, len(names))
+        words = " ".join(lines[k + 9:k + 9 + n]).split()
+        if len(words) != n * len(names):
+            raise ValueError(f"{path}:{k + 10}: {n} rows of {len(names)} columns announced, {len(words)} values found")
+        try:
+            rows = np.array(words, dtype=float).reshape(n, len(names))
+        except ValueError as e:
+            raise ValueError(f"{path}:{k + 10}: a value of the frame at step {step} is not a number ({e})") from None
         frames.append((step, box, names, rows))
         k += 9 + n
     return frames
@@ -244,6 +250,8 @@ def read_dump(path):
 # ---- ring shear: a run folder's state as a full ring in LAMMPS, and the LAMMPS run back ----
 
 KIND_TYPES = {0: 1, 1: 2, 2: 3}  # the bulk engine's kinds (mobile, glued, glued rotating) as LAMMPS atom types
+RING_WALL_NAMES = ("floor", "inner_cylinder", "outer_cylinder")  # fix wall/mesocontact ring's walls, the bulk's order
+RING_WALLS = len(RING_WALL_NAMES)
 
 
 class RingExport:
@@ -275,9 +283,11 @@ def export_ring(run_folder, out, run_time=None, output_interval=None, include=No
     afresh). Atom types: 1 mobile, 2 glued at rest, 3 glued and turning (``fix move rotate`` at
     Omega); the smooth walls behind the glued particles are ``fix wall/mesocontact ring`` (the
     bulk engine's floor, inner and outer cylinder); the law is the run's, as ``pair_coeff``
-    words. Dumps every `output_interval` [s]: ``dump.atoms`` (id type x v omega radius mass) and
+    words. Dumps every `output_interval` [s]: ``dump.atoms`` (id type x v omega radius mass),
     ``dump.contacts`` (ids of both atoms, the force on the first, the normal force, the overlap:
-    compute pair/local), read back by `ring_snapshots`.
+    compute pair/local) and ``dump.walls`` (the atoms touching a wall: per wall the force on the
+    atom, the branch to the wall surface, the overlap and the normal force: the wall fix's
+    per-atom array), read back by `ring_snapshots`.
 
     Parameters
     ----------
@@ -335,6 +345,7 @@ def export_ring(run_folder, out, run_time=None, output_interval=None, include=No
     gmag = float(setup.gravity)  # [m/s^2], along -z (the ring's axis)
     words = setup.law.words
     omega = g.rotation_rate
+    wall_columns = " ".join(f"f_walls[{k}]" for k in range(1, 8 * RING_WALLS + 1))
     turn = "" if omega == 0 else (f"fix turn turning move rotate 0 0 0 0 0 1 {2 * np.pi / omega!r}\n")
     grav = "" if gmag == 0 else f"fix gravity mobile gravity {gmag!r} vector 0 0 -1\n"
     deck = f"""# {setup.name} as a full ring in LAMMPS: {copies} copies of the {np.degrees(theta):.6g} deg wedge of
@@ -357,6 +368,8 @@ dump         atoms all custom {every} dump.atoms id type x y z vx vy vz omegax o
 dump_modify  atoms sort id format float %.17g first yes
 dump         contacts all local {every} dump.contacts c_ids[1] c_ids[2] c_pairs[2] c_pairs[3] c_pairs[4] c_pairs[5] c_pairs[6]
 dump_modify  contacts format float %.17g first yes
+dump         walls mobile custom {every} dump.walls id {wall_columns}
+dump_modify  walls sort id format float %.17g first yes thresh f_walls[{8 * RING_WALLS + 1}] > 0
 variable     torque equal f_walls[12]
 compute      ppair all pressure NULL pair
 thermo_style custom step time ke v_torque c_ppair[1] c_ppair[2] c_ppair[3] vol
@@ -397,8 +410,11 @@ def ring_snapshots(folder, dt=None):
     step, the time counted from the start of the LAMMPS run.
 
     Contacts are the particle pairs with a force (compute pair/local): the force on
-    the first, the branch vector first -> second, the overlap and the normal force. The walls'
-    contacts are not in them (their stress acts at the walls, outside the band's cells)."""
+    the first, the branch vector first -> second, the overlap and the normal force; and, where the
+    folder has ``dump.walls``, each atom's contacts with the smooth walls as the bulk engine lists
+    them (second = -1 - wall, the branch from the centre to the wall surface), so that the stress
+    near the walls is the bulk engine's. Without it (a deck from before the walls' dump) the walls'
+    contacts are missing: the stress within a kernel width of the walls is then incomplete."""
     import json
 
     with open(os.path.join(folder, "setup.json")) as f:
@@ -407,6 +423,8 @@ def ring_snapshots(folder, dt=None):
     omega = sj["geometry"]["rotation_rate"]
     atoms = read_dump(os.path.join(folder, "dump.atoms"))
     local = {s: r for s, r in _read_local(os.path.join(folder, "dump.contacts"))}
+    wpath = os.path.join(folder, "dump.walls")
+    walls = {s: (names, rows) for s, _, names, rows in _dump_frames(wpath)} if os.path.exists(wpath) else None
     first = atoms[0].step
     kinds = {t: k for k, t in KIND_TYPES.items()}
     out = []
@@ -434,6 +452,33 @@ def ring_snapshots(folder, dt=None):
         con["force"] = rows[:, 2:5]
         con["branch"] = x[j] - x[i]
         con["overlap"], con["normal_force"] = rows[:, 6], rows[:, 5]
+        if walls is not None:
+            con = np.concatenate([con, _wall_contacts(walls.get(fr.step), index, con.dtype, fr.step)])
         out.append({"time": (fr.step - first) * dt, "rotation_rate": omega, "particles": part, "contacts": con,
-                    "walls": ["floor", "inner_cylinder", "outer_cylinder"]})
+                    "walls": list(RING_WALL_NAMES)})
     return out
+
+
+def _wall_contacts(frame, index, dtype, step):
+    """The wall contacts of one ``dump.walls`` frame (names, rows) as contact records (second =
+    -1 - wall); ValueError where its columns are not the wall fix's per-atom array."""
+    out = np.zeros(0, dtype=dtype)
+    if frame is None:
+        return out
+    names, rows = frame
+    want = ["id"] + [f"f_walls[{k}]" for k in range(1, 8 * RING_WALLS + 1)]
+    if list(names) != want:
+        raise ValueError(f"dump.walls at step {step}: columns {list(names)}, expected {want} (export_ring's)")
+    if rows.size == 0:
+        return out
+    ids = rows[:, 0].astype(np.int64)
+    parts = []
+    for w in range(RING_WALLS):
+        q = rows[:, 1 + 8 * w:1 + 8 * (w + 1)]
+        on = (q[:, 6] > 0.0) | (q[:, 7] != 0.0)  # in contact or in an attractive range, as the pairs
+        c = np.zeros(int(on.sum()), dtype=dtype)
+        c["first"], c["second"] = index[ids[on]], -1 - w
+        c["force"], c["branch"] = q[on, 0:3], q[on, 3:6]
+        c["overlap"], c["normal_force"] = q[on, 6], q[on, 7]
+        parts.append(c)
+    return np.concatenate(parts)

@@ -1,0 +1,140 @@
+"""Every coarse-grained field of LAMMPS's full ring against the bulk engine's half ring (and,
+with --one-rank, LAMMPS on 1 rank against 2), with errors from independent time blocks.
+
+    PYTHONPATH=build/python /usr/bin/python3 results/lammps-ring-ci/fields.py WORKDIR SECONDS [LABEL KEY=VALUE...]
+        [--from T0] [--block DT] [--interval DT] [--one-rank]
+
+The ci preset (changed by the ringshear --set words KEY=VALUE, named LABEL in the output files)
+is settled once and sheared SECONDS from that state by LAMMPS on 2 ranks (full ring, 18 copies
+of the wedge) and by the bulk engine (periodic half ring, 9 copies) (rings.py; runs that exist
+in WORKDIR are reused). Each ring is coarse-grained whole (rz, the preset's kernel) per time block
+of DT seconds (default 1) from T0 (default SECONDS / 4) to SECONDS; per cell the block-mean
+difference D_b = L_b - F_b, its mean over the n blocks and that mean's standard error sd/sqrt(n)
+give t = mean/SE, Student-distributed with n - 1 degrees of freedom where the rings agree:
+chi2/dof = <t^2> is then (n - 1)/(n - 3) and 5% of the cells lie beyond the t-quantile 0.975.
+The cells: volume fraction above 0.3 and the field finite in every block of both rings (cells
+within a kernel width of each other are correlated: chi2/dof keeps its mean, not its spread).
+Also per field: the difference of the field's mean over those cells, against its block SE (a
+common shift of every cell, which the per-cell test is weak against), and the block SE with blocks
+twice as long over the block SE (about 1 where the blocks are independent; above where not).
+Writes fields_<SECONDS>s[_LABEL].csv and .png beside this file.
+"""
+import argparse
+import os
+
+import numpy as np
+from scipy import stats
+
+from mesocontact import cg
+import rings
+
+FIELDS = ("omega", "volume_fraction", "pressure", "shear_stress", "friction", "shear_rate", "coordination",
+          "fabric_deviatoric")
+
+
+def block_fields(snaps, setup, t_from, t_to, width):
+    """Per block (t_from + k width, t_from + (k + 1) width]: the whole-ring cg fields (dict name -> (nr, nz))."""
+    edges = np.arange(t_from, t_to + 1e-9, width)
+    out = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        b = [s for s in snaps if lo + 1e-9 < s["time"] <= hi + 1e-9]
+        if not b:
+            raise ValueError(f"no snapshot in the block ({lo:g}, {hi:g}] s")
+        ds = cg.coarse_grain(b, setup=setup, quiet=True)
+        out.append({f: np.asarray(ds[f].values, dtype=float) for f in FIELDS} | {"r": ds.r.values, "z": ds.z.values})
+    return out
+
+
+def compare(a, b, nu):
+    """The block test of a against b (block_fields lists of the same blocks), field by field."""
+    n = len(a)
+    rows = []
+    for f in FIELDS:
+        A, B = np.array([x[f] for x in a]), np.array([x[f] for x in b])
+        ok = (nu > 0.3) & np.all(np.isfinite(A), axis=0) & np.all(np.isfinite(B), axis=0)
+        D = (A - B)[:, ok]
+        m, se = D.mean(0), D.std(0, ddof=1) / np.sqrt(n)
+        good = se > 0
+        t = m[good] / se[good]
+        q = stats.t.ppf(0.975, n - 1)
+        whole = D.mean(1)  # per block, the difference of the field's mean over the cells
+        # the block SE again with blocks twice as long (pairs of blocks merged)
+        pairs = D[: 2 * (n // 2)].reshape(n // 2, 2, -1).mean(1)
+        se2 = pairs.std(0, ddof=1) / np.sqrt(n // 2)
+        rows.append({"field": f, "cells": int(good.sum()), "blocks": n,
+                     "chi2_dof": float(np.mean(t ** 2)), "chi2_expected": (n - 1) / (n - 3),
+                     "beyond_t975": float(np.mean(abs(t) > q)),
+                     "mean_diff": float(whole.mean()), "mean_diff_se": float(whole.std(ddof=1) / np.sqrt(n)),
+                     "mean_value": float(np.nanmean(B[:, ok])),
+                     "se_ratio_2x": float(np.median(se2[good] / se[good]))})
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("work")
+    ap.add_argument("seconds", type=float)
+    ap.add_argument("label", nargs="?", default="")
+    ap.add_argument("sets", nargs="*")
+    ap.add_argument("--from", dest="t_from", type=float)
+    ap.add_argument("--block", type=float, default=1.0)
+    ap.add_argument("--interval", type=float, default=0.1)
+    ap.add_argument("--one-rank", action="store_true")
+    o = ap.parse_args()
+    T, t0 = o.seconds, (o.t_from if o.t_from is not None else o.seconds / 4)
+    here = os.path.dirname(os.path.abspath(__file__))
+    tag = f"{T:g}s" + (f"_{o.label}" if o.label else "")
+    settled = rings.settle(o.work, o.sets)
+    ring = rings.lammps_ring(settled, os.path.join(o.work, "ring"), T, o.interval, ranks=2)
+    half = rings.bulk_half_ring(settled, ring, os.path.join(o.work, "half"), T, o.interval)
+    L = block_fields(rings.ring_snapshots(ring, t0), os.path.join(ring, "setup.json"), t0, T, o.block)
+    F = block_fields(rings.bulk_snapshots(half, t0), os.path.join(half, "setup.json"), t0, T, o.block)
+    nu = np.mean([x["volume_fraction"] for x in F], axis=0)
+    table = [("lammps_2_ranks-bulk_half_ring", r) for r in compare(L, F, nu)]
+    if o.one_rank:
+        ring1 = rings.lammps_ring(settled, os.path.join(o.work, "ring1"), T, o.interval, ranks=1)
+        L1 = block_fields(rings.ring_snapshots(ring1, t0), os.path.join(ring1, "setup.json"), t0, T, o.block)
+        table += [("lammps_1_rank-lammps_2_ranks", r) for r in compare(L1, L, nu)]
+    keys = list(table[0][1])
+    with open(os.path.join(here, f"fields_{tag}.csv"), "w") as f:
+        f.write("comparison," + ",".join(keys) + "\n")
+        for name, r in table:
+            f.write(name + "," + ",".join(f"{r[k]:.6g}" if isinstance(r[k], float) else str(r[k]) for k in keys) + "\n")
+    print(f"{T:g} s, blocks of {o.block:g} s from {t0:g} s ({len(L)} blocks); chi2/dof expected "
+          f"{(len(L) - 1) / (len(L) - 3):.2f} where they agree, 5% beyond t975")
+    for name, r in table:
+        print(f"{name:32s} {r['field']:18s} cells {r['cells']:4d}  chi2/dof {r['chi2_dof']:6.2f}  beyond {r['beyond_t975']:.3f}"
+              f"  mean diff {r['mean_diff']:+.3e} +- {r['mean_diff_se']:.1e} (mean {r['mean_value']:.3e})"
+              f"  SE(2x)/SE {r['se_ratio_2x']:.2f}")
+    plot(L, F, nu, T, t0, os.path.join(here, f"fields_{tag}.png"))
+
+
+def plot(L, F, nu, T, t0, path):
+    """omega, nu, p and mu against r at half the filling height: block means +- block SE."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    r, z = F[0]["r"], F[0]["z"]
+    zc = z[np.argmax(np.nanmax(nu, axis=0) < 0.3)] / 2 if np.any(np.nanmax(nu, axis=0) < 0.3) else z.mean()
+    iz = int(np.argmin(abs(z - zc)))
+    fig, axes = plt.subplots(2, 2, figsize=(8, 5.6), sharex=True)
+    for ax, f, lab in zip(axes.flat, ("omega", "volume_fraction", "pressure", "friction"),
+                          ("omega / Omega", "volume fraction", "pressure [Pa]", "mu = tau / p")):
+        for blocks, name, col in ((L, "LAMMPS, full ring, 2 ranks", "C0"), (F, "bulk, half ring", "C1")):
+            v = np.array([b[f][:, iz] for b in blocks])
+            ok = nu[:, iz] > 0.3
+            ax.errorbar(r[ok], v.mean(0)[ok], yerr=(v.std(0, ddof=1) / np.sqrt(len(v)))[ok], color=col, lw=0.9,
+                        capsize=2, label=name)
+        ax.set_ylabel(lab)
+    for ax in axes[1]:
+        ax.set_xlabel("r [m]")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(f"z = {z[iz] * 1e3:.0f} mm, {t0:g}-{T:g} s of shearing, {len(L)} blocks (error: block SE)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+if __name__ == "__main__":
+    main()

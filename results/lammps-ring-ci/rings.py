@@ -1,0 +1,90 @@
+"""The runs compare.py and fields.py read: the ci preset settled once by the bulk engine, then
+sheared from that state by the bulk engine on its periodic wedge and on a periodic half ring,
+and by LAMMPS (pair_style mesocontact, fix wall/mesocontact ring) on the full ring. Each run is
+made once per folder and skipped where its output exists (delete the folder to redo it).
+"""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from mesocontact import bulk, config, lammps
+
+PY = [sys.executable, "-m", "mesocontact"]
+
+
+def settle(work, sets=()):
+    """WORKDIR/settled: the ci preset (changed by the ringshear --set KEY=VALUE words `sets`) settled."""
+    settled = os.path.join(work, "settled")
+    if not os.path.exists(os.path.join(settled, "checkpoint.bin")):
+        os.makedirs(work, exist_ok=True)
+        subprocess.run(PY + ["ringshear", "--preset", "ci", "--time", "0", "--threads", "1", "--no-vtk", "--quiet",
+                             "--out", settled] + [a for k in sets for a in ("--set", k)], check=True)
+    return settled
+
+
+def bulk_wedge(settled, folder, seconds):
+    """The bulk engine on the preset's own periodic wedge, `seconds` of shearing from `settled`."""
+    if not os.path.exists(os.path.join(folder, "profile.csv")):
+        subprocess.run(["cp", "-r", settled, folder], check=True)
+        subprocess.run(PY + ["ringshear", "--resume", "--out", folder, "--time", repr(seconds), "--threads", "1",
+                             "--quiet"], check=True)
+    return folder
+
+
+def lammps_ring(settled, folder, seconds, interval, ranks=2):
+    """LAMMPS on the full ring (export_ring: the settled wedge's copies), `ranks` MPI ranks."""
+    if not os.path.exists(os.path.join(folder, "end.restart")):
+        e = lammps.export_ring(settled, folder, run_time=seconds, output_interval=interval)
+        r = lammps.run(open(e.deck).read(), ranks=ranks, folder=folder, timeout=6 * 3600)
+        print(f"LAMMPS: {e.atoms} atoms, {e.steps} steps on {ranks} rank(s): {r.wall_seconds:.0f} s, "
+              f"{r.rate():.3g} particle-steps/s")
+        with open(os.path.join(folder, "wall_seconds"), "w") as f:
+            f.write(f"{r.wall_seconds:.1f} s on {ranks} rank(s), {r.rate():.4g} particle-steps/s\n")
+    return folder
+
+
+def bulk_half_ring(settled, ring, folder, seconds, interval):
+    """The bulk engine on a periodic half ring (its widest wedge, pi): the half of the exported
+    state LAMMPS read (`ring`'s first dump frame) with 0 <= phi < pi. Its setup.json is the
+    settled run's with wedge_angle = pi."""
+    if not os.path.exists(os.path.join(folder, "done")):
+        os.makedirs(os.path.join(folder, "snapshots"), exist_ok=True)
+        rc = config.resolve(os.path.join(settled, "config.toml")).setup
+        fr = lammps.read_dump(os.path.join(ring, "dump.atoms"))[0]
+        half = np.mod(np.arctan2(fr["y"], fr["x"]), 2 * np.pi) < np.pi
+        fr = lammps.Frame(fr.step, fr.box, {k: v[half] for k, v in fr.columns.items()})
+        kinds_of = {t: k for k, t in lammps.KIND_TYPES.items()}  # atom type -> the bulk engine's kind
+        g = rc.geometry
+        sim = bulk.Simulation(rc.law, bulk.Geometry("ring", inner_radius=g.inner_radius, outer_radius=g.outer_radius,
+                                                    split_radius=g.split_radius, wedge_angle=np.pi,
+                                                    rotation_rate=g.rotation_rate),
+                              rc.time_step, fr.vectors("x", "y", "z"), fr["radius"], density=rc.density,
+                              velocities=fr.vectors("vx", "vy", "vz"), spins=fr.vectors("omegax", "omegay", "omegaz"),
+                              kinds=[kinds_of[int(t)] for t in fr["type"]], gravity=(0, 0, -rc.gravity), threads=1)
+        every = int(round(interval / rc.time_step))
+        for k in range(1, int(round(seconds / interval)) + 1):
+            sim.step(every)
+            sim.write_snapshot(os.path.join(folder, "snapshots", f"snap_{k:06d}.bin"))
+        with open(os.path.join(settled, "setup.json")) as f:
+            sj = json.load(f)
+        sj["geometry"]["wedge_angle"] = np.pi
+        with open(os.path.join(folder, "setup.json"), "w") as f:
+            json.dump(sj, f, indent=1)
+        with open(os.path.join(folder, "done"), "w") as f:
+            f.write(f"{seconds} s\n")
+    return folder
+
+
+def bulk_snapshots(folder, t_min=-np.inf, t0=0.0):
+    """A bulk run's snapshots at shearing time (snapshot time - t0) > t_min."""
+    d = os.path.join(folder, "snapshots")
+    snaps = [bulk.read_snapshot(os.path.join(d, f)) for f in sorted(os.listdir(d))]
+    return [s for s in snaps if s["time"] - t0 > t_min - 1e-9]
+
+
+def ring_snapshots(folder, t_min=-np.inf):
+    """A LAMMPS ring run's snapshots at shearing time > t_min."""
+    return [s for s in lammps.ring_snapshots(folder) if s["time"] > t_min - 1e-9]

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import mesocontact as mc
-from mesocontact import bulk, lammps
+from mesocontact import bulk, cg, lammps
 
 OK, WHY = lammps.available()
 if not OK:
@@ -353,6 +353,15 @@ def test_ring_export_runs_and_reads_back(tmp_path):
     # and the command line coarse-grains the LAMMPS folder as it does a bulk run folder
     subprocess.run([sys.executable, "-m", "mesocontact", "cg", str(ring), "--window", "all", "--quiet"], check=True)
     assert (ring / "cg" / "fields.csv").exists() and (ring / "cg" / "band.csv").exists()
+    # and a study point's measurement runs on it: the surface where the bulk engine's state has it
+    subprocess.run([sys.executable, "-m", "mesocontact", "measure", str(ring)], check=True)
+    import json
+
+    m = json.load(open(ring / "measurements.json"))
+    sim.write_snapshot(str(tmp_path / "start.bin"))
+    h0 = cg.surface_height(cg.coarse_grain([bulk.read_snapshot(str(tmp_path / "start.bin"))],
+                                           setup=str(settled / "setup.json"), quiet=True))
+    assert m["snapshots_averaged"] >= 1 and abs(m["surface_height"] - h0) < 0.01 * h0
 
 
 @pytest.mark.parametrize("coeff, rule", [

@@ -106,6 +106,9 @@ def test_exit_status_says_what_went_wrong(tmp_path, capsys, monkeypatch):
     assert main(["sweep", str(tmp_path / "missing.toml")]) == 2
     assert main(["sweep", "--bogus"]) == 2
     assert main(["cg", str(tmp_path / "missing")]) == 2
+    assert main(["measure", str(tmp_path / "missing")]) == 2
+    assert main(["measure", str(tmp_path)]) == 2  # a folder that is no run
+    assert "not a ring-shear run folder" in capsys.readouterr().err
     p = tmp_path / "ok.json"
     p.write_text(json.dumps({"law": {"type": "Luding", "k1": 100, "kp": 500, "kc": 0, "phi_f": 0.05},
                              "sweep": {"chi": {"min": 0.1, "max": 1, "points": 3}}}))

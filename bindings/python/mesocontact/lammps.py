@@ -294,7 +294,8 @@ def export_ring(run_folder, out, run_time=None, output_interval=None, include=No
     run_folder : path
         A ring-shear run folder (config.toml, checkpoint.bin).
     out : path
-        The folder to write in.lammps, data.lammps and setup.json (the run's, as a full ring) to.
+        The folder to write in.lammps, data.lammps, setup.json (the run's, as a full ring) and
+        source_config.toml (the run's config.toml) to.
     run_time, output_interval : float, optional
         Seconds of shearing in LAMMPS and between dumps [s] (default: the run's).
     include : path, optional
@@ -389,6 +390,12 @@ write_restart end.restart
                  f"from {os.path.abspath(run_folder)} at t = {sim.time:.6g} s]")
     with _files.written(os.path.join(out, "setup.json")) as f:
         json.dump(sj, f, indent=1)
+    # the configuration it continues (mesocontact measure reads the law and the set-up from it)
+    with open(cfg_path) as f:
+        source = f.read()
+    with _files.written(os.path.join(out, "source_config.toml")) as f:
+        f.write(f"# the configuration of {os.path.abspath(run_folder)}, which this LAMMPS run continues from "
+                f"t = {sim.time:.6g} s as a full ring\n" + source)
     return RingExport(folder=out, deck=os.path.join(out, "in.lammps"), data=data, copies=copies, atoms=len(xs),
                       steps=steps, output_steps=every, start_time=sim.time)
 

@@ -500,14 +500,15 @@ def measure(run, setup):
     notes = []
     m = {"steady": False}
     opts = cg.options(os.path.join(run, "setup.json"), width="1d")
-    sw = cg.steady_window(run, opts)
+    items = cg.snapshots_of(run)  # files of a bulk run; dicts of a LAMMPS ring run (read once)
+    sw = cg.steady_window(items, opts)
     # averaged: the steady window, and never the first half of the shearing (late times only, sec. 4.2)
     half = setup.settle_time + 0.5 * setup.run_time
     window = (max(sw.window[0], half), sw.window[1])
     m.update(steady=bool(sw.steady), steady_from=sw.window[0], window_start=window[0], window_end=window[1])
     # the window's snapshots, read once: the fields (the whole window's and each block's), the contact
     # network, the floor layer and the radii use them
-    snaps = [bulk.read_snapshot(p) for p in cg.snapshots_in(cg.snapshots_of(run), window)]
+    snaps = [bulk.read_snapshot(p) if isinstance(p, (str, os.PathLike)) else p for p in cg.snapshots_in(items, window)]
     ds = cg.coarse_grain(snaps, opts, quiet=True)
     m["snapshots_averaged"] = int(len(ds.attrs["times"]))
     d = float(ds.attrs["mean_diameter"])
@@ -550,6 +551,33 @@ def measure(run, setup):
     _plot_point(ds, band, os.path.join(run, "fields.png"), setup.name)
     m["notes"] = "; ".join(notes)
     return m
+
+
+def measure_folder(run):
+    """`measure` of one run folder outside a study: a bulk ring-shear run (config.toml beside its
+    snapshots) or a LAMMPS ring run (``mesocontact export-lammps``, after lmp ran it: its
+    source_config.toml, the set-up it continues, with the LAMMPS run's clock: the shearing from
+    t = 0 to its run_time, the full ring). Returns (setup, measurements dict)."""
+    from . import config, lammps
+
+    if lammps.is_ring_folder(run):
+        cfg = os.path.join(run, "source_config.toml")
+        if not os.path.exists(cfg):
+            raise ValueError(f"{run}: a LAMMPS ring folder without source_config.toml (exported before it was written): "
+                             "export it again")
+        with open(os.path.join(run, "setup.json")) as f:
+            sj = json.load(f)
+        setup = config.resolve(cfg).setup
+        setup.settle_time, setup.run_time = 0.0, float(sj["run_time"])  # the LAMMPS clock (ring_snapshots)
+        g = setup.geometry
+        g.wedge_angle = float(sj["geometry"]["wedge_angle"])
+        setup.geometry = g
+    else:
+        cfg = os.path.join(run, "config.toml")
+        if not os.path.exists(cfg):
+            raise ValueError(f"{run}: not a ring-shear run folder (no config.toml) nor a LAMMPS ring folder")
+        setup = config.resolve(cfg).setup
+    return setup, measure(run, setup)
 
 
 class _BandNetwork:

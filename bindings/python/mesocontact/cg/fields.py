@@ -209,9 +209,10 @@ def options(setup=None, *, coordinates="rz", kernel="gauss", width="1d", cutoff=
 def snapshots_of(source):
     """The snapshots a source stands for, in time order: a list of items that `sums` takes.
 
-    A run folder gives its ``snapshots/*.bin``; a file, a snapshot dict (bulk.read_snapshot) or a
-    live ``bulk.Simulation`` stands for itself; a list is flattened. Missing paths raise
-    FileNotFoundError.
+    A run folder gives its ``snapshots/*.bin``, a LAMMPS ring run's folder (``mesocontact
+    export-lammps``, after lmp ran it) its dumps as snapshot dicts (`mesocontact.lammps.ring_snapshots`);
+    a file, a snapshot dict (bulk.read_snapshot) or a live ``bulk.Simulation`` stands for itself; a
+    list is flattened. Missing paths raise FileNotFoundError.
     """
     if isinstance(source, (list, tuple)):
         out = []
@@ -223,6 +224,10 @@ def snapshots_of(source):
         if os.path.isdir(p):
             files = sorted(glob.glob(os.path.join(p, "snapshots", "*.bin"))) or sorted(glob.glob(os.path.join(p, "*.bin")))
             if not files:
+                from .. import lammps  # on demand: the cg reads bulk runs without it
+
+                if lammps.is_ring_folder(p):
+                    return lammps.ring_snapshots(p)
                 raise FileNotFoundError(f"{p} holds no snapshots (snapshots/*.bin)")
             return files
         if not os.path.exists(p):

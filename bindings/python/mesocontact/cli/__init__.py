@@ -258,7 +258,7 @@ def _sweep(args):
 
 
 # The commands with parsers of their own, each the name of its module in this package.
-_OWN_PARSERS = ("ringshear", "cg", "study", "agglomerate", "export-lammps")
+_OWN_PARSERS = ("ringshear", "cg", "study", "agglomerate", "export-lammps", "measure")
 
 
 def main(argv=None):
@@ -322,6 +322,9 @@ def main(argv=None):
     ex = sub.add_parser("export-lammps", help="a ring-shear run folder's state as a full ring for LAMMPS with "
                                               "pair_style mesocontact; see export-lammps --help", add_help=False)
     ex.add_argument("rest", nargs=argparse.REMAINDER)
+    me = sub.add_parser("measure", help="a study point's measurement of one run folder (bulk or LAMMPS ring); see "
+                                        "measure --help", add_help=False)
+    me.add_argument("rest", nargs=argparse.REMAINDER)
     try:
         args = ap.parse_args(argv)
         if args.command == "sweep" and not args.config and not (args.chi or args.v):

@@ -13,6 +13,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "compute.h"
 #include "error.h"
 #include "fix_dummy.h"
 #include "fix_neigh_history.h"
@@ -61,8 +62,9 @@ struct TypedKernel final : PairMesocontact::Kernel {
 
   int ntypes;
   std::vector<Law> laws;  // [i * (ntypes + 1) + j]
+  bool uniform = false;   // every type pair has the same law: no per-pair look-up of types
 
-  TypedKernel(int n, std::vector<Law> l) : ntypes(n), laws(std::move(l)) {}
+  TypedKernel(int n, std::vector<Law> l, bool same) : ntypes(n), laws(std::move(l)), uniform(same) {}
   const Law& law(int i, int j) const {
     return laws[static_cast<std::size_t>(i * (ntypes + 1) + j)];
   }
@@ -81,6 +83,13 @@ struct TypedKernel final : PairMesocontact::Kernel {
   }
 
   void compute(PairMesocontact& p, const PairMesocontact::View& at, bool update) override {
+    if (uniform) run<true>(p, at, update);
+    else run<false>(p, at, update);
+  }
+
+  template <bool Uniform>
+  void run(PairMesocontact& p, const PairMesocontact::View& at, bool update) {
+    const Law& one = law(1, 1);
     double** x = at.x;
     double** v = at.v;
     double** f = at.f;
@@ -100,15 +109,15 @@ struct TypedKernel final : PairMesocontact::Kernel {
 
     for (int ii = 0; ii < inum; ++ii) {
       const int i = ilist[ii];
-      const int itype = type[i];
-      double* last = at.last + 4 * static_cast<std::ptrdiff_t>(at.offset[i]);
+      const int itype = Uniform ? 1 : type[i];
+      double* last = at.last ? at.last + 4 * static_cast<std::ptrdiff_t>(at.offset[i]) : nullptr;
       int* touch = firsttouch[i];
       double* rows = firstvalue[i];
       const int* jlist = firstneigh[i];
       const int jnum = numneigh[i];
       for (int jj = 0; jj < jnum; ++jj) {
         const int j = jlist[jj] & NEIGHMASK;
-        const Law& l = law(itype, type[j]);
+        const Law& l = Uniform ? one : law(itype, type[j]);
         const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
         const double reach = radius[i] + radius[j] + l.range;
         // apart and out of range: a fresh row, no force (single() reads the untouched flag as that)
@@ -118,7 +127,7 @@ struct TypedKernel final : PairMesocontact::Kernel {
         const mc::ContactForces c = forces(l, dt, h, x, v, omega, radius, i, j);
         R::store(l, h, update, touch[jj] == 0, row);
         touch[jj] = h.normal.phase != Model::Phase::apart;
-        last[4 * jj] = c.on_i.x, last[4 * jj + 1] = c.on_i.y, last[4 * jj + 2] = c.on_i.z, last[4 * jj + 3] = c.normal;
+        if (last) last[4 * jj] = c.on_i.x, last[4 * jj + 1] = c.on_i.y, last[4 * jj + 2] = c.on_i.z, last[4 * jj + 3] = c.normal;
         f[i][0] += c.on_i.x, f[i][1] += c.on_i.y, f[i][2] += c.on_i.z;
         torque[i][0] += c.torque_i.x, torque[i][1] += c.torque_i.y, torque[i][2] += c.torque_i.z;
         if (newton_pair || j < nlocal) {
@@ -139,10 +148,11 @@ struct TypedKernel final : PairMesocontact::Kernel {
 // arguments (as the bulk's make_system); all type pairs must share them.
 std::unique_ptr<PairMesocontact::Kernel> make_kernel(int ntypes, const std::vector<std::vector<mc::ContactLaw>>& laws) {
   const mc::ContactLaw& first = laws[1][1];
-  bool resisting = false;
+  bool resisting = false, same = true;
   for (int i = 1; i <= ntypes; ++i)
     for (int j = 1; j <= ntypes; ++j) {
       resisting = resisting || mc::resists(laws[i][j]);
+      same = same && mc::words(laws[i][j]) == mc::words(first);
       if (laws[i][j].normal.model(mc::Pair(1.0, 1.0)).index() != first.normal.model(mc::Pair(1.0, 1.0)).index() ||
           laws[i][j].tangential.model().index() != first.tangential.model().index())
         throw std::invalid_argument("pair mesocontact: types " + std::to_string(i) + " " + std::to_string(j) + " have a " +
@@ -158,7 +168,7 @@ std::unique_ptr<PairMesocontact::Kernel> make_kernel(int ntypes, const std::vect
         for (int i = 0; i <= ntypes; ++i)
           for (int j = 0; j <= ntypes; ++j)  // row and column 0: unused (LAMMPS's types count from 1)
             compiled.push_back(mesocontact::lammps::CompiledLaw<M, F, R>::of(laws[std::max(i, 1)][std::max(j, 1)]));
-        return std::make_unique<TypedKernel<M, F, R>>(ntypes, std::move(compiled));
+        return std::make_unique<TypedKernel<M, F, R>>(ntypes, std::move(compiled), same);
       });
 }
 
@@ -281,6 +291,10 @@ void PairMesocontact::init_style() {
     if (ifix < 0) error->all(FLERR, "pair mesocontact: its FixNeighHistory is gone");
     fix_history_ = dynamic_cast<FixNeighHistory*>(modify->fix[ifix]);
   }
+  keep_forces_ = false;
+  for (int k = 0; k < modify->ncompute; ++k)
+    keep_forces_ = keep_forces_ || std::strcmp(modify->compute[k]->style, "pair/local") == 0 ||
+                   std::strcmp(modify->compute[k]->style, "group/group") == 0;
   // the largest radius of each type, for the cutoffs (init_one)
   const int n = atom->ntypes;
   for (int t = 1; t <= n; ++t) onerad_[t] = 0.0;
@@ -317,11 +331,12 @@ double PairMesocontact::radii2cut(double r1, double r2) {
 
 void PairMesocontact::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
-  // where each local atom's list entries start in last_
-  offset_.resize(static_cast<std::size_t>(atom->nmax));
-  int entries = 0;
-  for (int ii = 0; ii < list->inum; ++ii) offset_[list->ilist[ii]] = entries, entries += list->numneigh[list->ilist[ii]];
-  last_.resize(4 * static_cast<std::size_t>(entries));
+  if (keep_forces_) {  // where each local atom's list entries start in last_
+    offset_.resize(static_cast<std::size_t>(atom->nmax));
+    int entries = 0;
+    for (int ii = 0; ii < list->inum; ++ii) offset_[list->ilist[ii]] = entries, entries += list->numneigh[list->ilist[ii]];
+    last_.resize(4 * static_cast<std::size_t>(entries));
+  }
   // at a run's set-up LAMMPS re-evaluates the forces of the stored state: the springs stay
   kernel_->compute(*this, view(), update->setupflag == 0);
 }
@@ -329,7 +344,7 @@ void PairMesocontact::compute(int eflag, int vflag) {
 PairMesocontact::View PairMesocontact::view() {
   return {atom->x,      atom->v,   atom->f,     atom->omega, atom->torque, atom->radius,
           atom->type,   atom->nlocal, force->newton_pair, dt_, list, fix_history_->firstflag,
-          fix_history_->firstvalue, evflag != 0, last_.data(), offset_.data()};
+          fix_history_->firstvalue, evflag != 0, keep_forces_ ? last_.data() : nullptr, offset_.data()};
 }
 
 void PairMesocontact::reset_dt() { dt_ = update->dt; }
@@ -340,6 +355,9 @@ double PairMesocontact::single(int i, int j, int, int, double, double, double, d
   // this step's force of the pair (compute() kept it): the force on i, the normal force; zero
   // where i does not have j in its list or they are apart (compute() left the pair's flag unset:
   // an apart contact exerts no force, and compute() wrote no force for it)
+  if (!keep_forces_)
+    error->one(FLERR, "pair mesocontact: single() gives the forces a step's compute() kept, and they are kept only "
+                      "where a compute pair/local or group/group exists when the run starts");
   double f[4] = {0.0, 0.0, 0.0, 0.0};
   if (i < static_cast<int>(offset_.size()) && list != nullptr && fix_history_ != nullptr) {
     const int* jlist = list->firstneigh[i];

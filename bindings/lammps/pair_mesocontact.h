@@ -68,7 +68,7 @@ class PairMesocontact : public Pair {
     int** touch;
     double** rows;
     bool tally;  // the virial is wanted this step
-    double* last;       // per list entry: this step's force on i (3) [N] and normal force [N] (single)
+    double* last;       // per list entry: this step's force on i (3) [N] and normal force [N] (single); null: not kept
     const int* offset;  // i's first list entry in `last`
   };
   // the virial of one contact (Pair::ev_tally_xyz): f on i, del = x_i - x_j
@@ -87,6 +87,9 @@ class PairMesocontact : public Pair {
   // force of the step as compute() found it, with the half-step velocities of velocity Verlet
   std::vector<double> last_;
   std::vector<int> offset_;
+  // whether compute() keeps them: where a compute that calls single() (pair/local, group/group)
+  // exists when the run starts (init_style); elsewhere a step writes no per-entry forces
+  bool keep_forces_ = false;
   class FixDummy* fix_dummy_ = nullptr;
   class FixNeighHistory* fix_history_ = nullptr;
 

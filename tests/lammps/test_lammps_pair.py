@@ -376,3 +376,14 @@ def test_a_bad_law_stops_lammps_naming_the_rule(coeff, rule, tmp_path):
             f"pair_style mesocontact\npair_coeff * * {coeff}\nrun 0\n")
     with pytest.raises(RuntimeError, match=rule):
         lammps.run(deck, ranks=1, folder=str(tmp_path))
+
+
+def test_single_without_kept_forces_stops_lammps_saying_why(tmp_path):
+    """single() gives the forces compute() kept, kept only where a compute pair/local or
+    group/group exists at the run's start: pair_write without one stops LAMMPS naming the rule."""
+    deck = (lammps.header() + "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01\ncreate_box 1 box\n"
+            "create_atoms 1 single 0 0 0\ncreate_atoms 1 single 0.0021 0 0\nset atom * diameter 0.0022 density 2000\n"
+            "pair_style mesocontact\npair_coeff * * spring_dashpot k 100\nrun 0\n"
+            "pair_write 1 1 5 r 0.0015 0.0021 table.txt ENTRY\n")
+    with pytest.raises(RuntimeError, match="single"):
+        lammps.run(deck, ranks=1, folder=str(tmp_path))

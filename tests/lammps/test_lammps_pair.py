@@ -166,6 +166,25 @@ def test_restart_continues_bit_for_bit(tmp_path):
         assert np.array_equal(a[k], b[k]), k
 
 
+def walls_in_lammps(sim, data, law, dt, steps, fix_line, thermo_line, tmp_path):
+    """The packing of `data` with gravity and the walls of `fix_line`, `steps` steps in LAMMPS on 2
+    ranks against the bulk engine's `sim` (stepped alike): (LAMMPS's log, {x, v, w: the largest
+    difference over the bulk's largest value}); `thermo_line` prints at the last step."""
+    deck = (lammps.header() + f"read_data {data}\n{lammps.pair_lines(law)}\ntimestep {dt!r}\n"
+            "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\n"
+            f"fix g all gravity 9.81 vector 0 0 -1\n{fix_line}\n"
+            f"dump 1 all custom {steps} dump.atoms id x y z vx vy vz omegax omegay omegaz\n"
+            f"dump_modify 1 sort id format float %.17g\n{thermo_line}\nthermo_modify format float %.17g\n"
+            f"thermo {steps}\nrun {steps}\n")
+    out = lammps.run(deck, ranks=2, folder=str(tmp_path))
+    last = lammps.read_dump(str(tmp_path / "dump.atoms"))[-1]
+    order = np.argsort(sim.ids)
+    ours = {"x": sim.positions[order], "v": sim.velocities[order], "w": sim.spins[order]}
+    theirs = {"x": last.vectors("x", "y", "z"), "v": last.vectors("vx", "vy", "vz"),
+              "w": last.vectors("omegax", "omegay", "omegaz")}
+    return out.log, {k: np.abs(ours[k] - theirs[k]).max() / np.abs(ours[k]).max() for k in ours}
+
+
 @pytest.mark.parametrize("moving", [False, True])
 def test_plane_wall_as_the_bulk_engines(moving, tmp_path):
     """fix wall/mesocontact plane: a packing falling on a frictional floor (moving: sliding at
@@ -180,29 +199,16 @@ def test_plane_wall_as_the_bulk_engines(moving, tmp_path):
     sim = bulk.Simulation(law, bulk.Geometry("open"), dt, x, radii, density=RHO, velocities=v, spins=w,
                           gravity=(0, 0, -9.81), planes=[plane])
     sim.step(steps)
-    order = np.argsort(sim.ids)
     data = str(tmp_path / "in.data")
     lammps.write_data(data, x, radii, RHO, velocities=v, spins=w, box=((-0.01, 0.02), (-0.01, 0.02), (-0.01, 0.03)))
     vel = f" velocity {velocity[0]!r} {velocity[1]!r} {velocity[2]!r}" if moving else ""
-    deck = (lammps.header() + f"read_data {data}\n{lammps.pair_lines(law)}\ntimestep {dt!r}\n"
-            "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\n"
-            "fix g all gravity 9.81 vector 0 0 -1\n"
-            f"fix floor all wall/mesocontact plane 0 0 0 0 0 1{vel} law {law.words}\n"
-            f"dump 1 all custom {steps} dump.atoms id x y z vx vy vz omegax omegay omegaz\n"
-            "dump_modify 1 sort id format float %.17g\n"
-            "variable fz equal f_floor[3]\nthermo_style custom step v_fz\nthermo_modify format float %.17g\n"
-            f"thermo {steps}\nrun {steps}\n")
-    out = lammps.run(deck, ranks=2, folder=str(tmp_path))
-    last = lammps.read_dump(str(tmp_path / "dump.atoms"))[-1]
-    ours = {"x": sim.positions[order], "v": sim.velocities[order], "w": sim.spins[order]}
-    theirs = {"x": last.vectors("x", "y", "z"), "v": last.vectors("vx", "vy", "vz"),
-              "w": last.vectors("omegax", "omegay", "omegaz")}
-    for k in ("x", "v", "w"):
-        err = np.abs(ours[k] - theirs[k]).max() / np.abs(ours[k]).max()
+    out, errors = walls_in_lammps(sim, data, law, dt, steps, f"fix floor all wall/mesocontact plane 0 0 0 0 0 1{vel} law "
+                                  f"{law.words}", "variable fz equal f_floor[3]\nthermo_style custom step v_fz", tmp_path)
+    for k, err in errors.items():
         print(f"plane wall (moving={moving}) {k}: {err:.3e}")
         assert err < 1e-11, k
     # the floor carries the packing: its load (f_floor[3]) against the bulk engine's wall force
-    fz = float([ln for ln in out.log.splitlines() if ln.strip().startswith(str(steps) + " ")][-1].split()[1])
+    fz = float([ln for ln in out.splitlines() if ln.strip().startswith(str(steps) + " ")][-1].split()[1])
     floor = [s for s in sim.walls() if s.name == "floor"][0]
     assert abs(fz - floor.force[2]) < 1e-9 * abs(floor.force[2]) and floor.force[2] < 0
 
@@ -242,28 +248,16 @@ def test_ring_walls_as_the_bulk_engines(tmp_path):
                                              wedge_angle=theta, rotation_rate=omega),
                           dt, xs, rad, density=RHO, velocities=vs, spins=ws, gravity=(0, 0, -9.81))
     sim.step(steps)
-    order = np.argsort(sim.ids)
     data = str(tmp_path / "in.data")
     lammps.write_data(data, xs, rad, RHO, velocities=vs, spins=ws, box=((-0.05, 0.05), (-0.05, 0.05), (-0.01, 0.03)))
-    deck = (lammps.header() + f"read_data {data}\n{lammps.pair_lines(law)}\ntimestep {dt!r}\n"
-            "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\n"
-            "fix g all gravity 9.81 vector 0 0 -1\n"
-            f"fix walls all wall/mesocontact ring {ri!r} {ro!r} {rs!r} {omega!r} law {law.words}\n"
-            f"dump 1 all custom {steps} dump.atoms id x y z vx vy vz omegax omegay omegaz\n"
-            "dump_modify 1 sort id format float %.17g\n"
-            "thermo_style custom step " + " ".join(f"f_walls[{k}]" for k in range(1, 13)) +
-            f"\nthermo_modify format float %.17g\nthermo {steps}\nrun {steps}\n")
-    out = lammps.run(deck, ranks=2, folder=str(tmp_path))
-    last = lammps.read_dump(str(tmp_path / "dump.atoms"))[-1]
-    ours = {"x": sim.positions[order], "v": sim.velocities[order], "w": sim.spins[order]}
-    theirs = {"x": last.vectors("x", "y", "z"), "v": last.vectors("vx", "vy", "vz"),
-              "w": last.vectors("omegax", "omegay", "omegaz")}
-    assert np.abs(ours["x"] - xs).max() > 1e-6
-    for k in ("x", "v", "w"):
-        err = np.abs(ours[k] - theirs[k]).max() / np.abs(ours[k]).max()
+    out, errors = walls_in_lammps(sim, data, law, dt, steps, f"fix walls all wall/mesocontact ring {ri!r} {ro!r} {rs!r} "
+                                  f"{omega!r} law {law.words}", "thermo_style custom step " +
+                                  " ".join(f"f_walls[{k}]" for k in range(1, 13)), tmp_path)
+    assert np.abs(sim.positions[np.argsort(sim.ids)] - xs).max() > 1e-6  # the packings move
+    for k, err in errors.items():
         print(f"ring walls {k}: {err:.3e}")
         assert err < 1e-11, k
-    row = [float(z) for z in [ln for ln in out.log.splitlines() if ln.strip().startswith(str(steps) + " ")][-1].split()[1:]]
+    row = [float(z) for z in [ln for ln in out.splitlines() if ln.strip().startswith(str(steps) + " ")][-1].split()[1:]]
     for k, s in enumerate(sim.walls()):
         assert s.name == lammps.RING_WALL_NAMES[k] and s.contacts > 0, s.name
         f, tz = np.array(row[4 * k:4 * k + 3]), row[4 * k + 3]

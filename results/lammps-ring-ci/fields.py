@@ -32,6 +32,19 @@ FIELDS = ("omega", "volume_fraction", "pressure", "shear_stress", "friction", "s
           "fabric_deviatoric")
 
 
+def ring_blocks(folder, read, t_from, t_to, width):
+    """block_fields of a run folder's snapshots (`read`(folder, t_from) gives them), kept in the
+    folder as blocks_<t_from>_<t_to>_<width>.npz (the dumps are read once)."""
+    cache = os.path.join(folder, f"blocks_{t_from:g}_{t_to:g}_{width:g}.npz")
+    if os.path.exists(cache):
+        z = np.load(cache)
+        n = int(z["blocks"])
+        return [{k: z[k][b] for k in FIELDS} | {"r": z["r"], "z": z["z"]} for b in range(n)]
+    out = block_fields(read(folder, t_from), os.path.join(folder, "setup.json"), t_from, t_to, width)
+    np.savez(cache, blocks=len(out), r=out[0]["r"], z=out[0]["z"], **{k: np.array([b[k] for b in out]) for k in FIELDS})
+    return out
+
+
 def block_fields(snaps, setup, t_from, t_to, width):
     """Per block (t_from + k width, t_from + (k + 1) width]: the whole-ring cg fields (dict name -> (nr, nz))."""
     edges = np.arange(t_from, t_to + 1e-9, width)
@@ -70,6 +83,27 @@ def compare(a, b, nu):
     return rows
 
 
+def ensemble(l1, l2, b1, b2, nu):
+    """Two realisations of each engine (time-averaged block_fields lists): per field, the
+    engines' difference D = (L1 + L2)/2 - (B1 + B2)/2 per cell against its variance from the
+    realisations' spreads, var D = (L1 - L2)^2/4 + (B1 - B2)^2/4 (each engine's own, unpooled);
+    ratio = <D^2>/<var D> over the cells (about 1 where the engines agree: the difference is the
+    realisations' scatter), and the same for the field's mean over the cells."""
+    rows = []
+    for f in FIELDS:
+        L1, L2, B1, B2 = (np.mean([x[f] for x in blocks], axis=0) for blocks in (l1, l2, b1, b2))
+        ok = (nu > 0.3) & np.isfinite(L1) & np.isfinite(L2) & np.isfinite(B1) & np.isfinite(B2)
+        D = 0.5 * (L1 + L2 - B1 - B2)[ok]
+        var = 0.25 * ((L1 - L2)[ok] ** 2 + (B1 - B2)[ok] ** 2)
+        m = lambda a: float(np.mean(a))  # noqa: E731
+        rows.append({"field": f, "cells": int(ok.sum()), "ratio": m(D ** 2) / m(var),
+                     "rms_diff": m(D ** 2) ** 0.5, "rms_lammps_pair": m((L1 - L2)[ok] ** 2) ** 0.5,
+                     "rms_bulk_pair": m((B1 - B2)[ok] ** 2) ** 0.5, "mean_diff": m(D),
+                     "mean_diff_err": 0.5 * (m((L1 - L2)[ok]) ** 2 + m((B1 - B2)[ok]) ** 2) ** 0.5,
+                     "mean_value": m(0.5 * (B1 + B2)[ok])})
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("work")
@@ -80,6 +114,9 @@ def main():
     ap.add_argument("--block", type=float, default=1.0)
     ap.add_argument("--interval", type=float, default=0.1)
     ap.add_argument("--one-rank", action="store_true")
+    ap.add_argument("--realisations", action="store_true",
+                    help="also LAMMPS on 1 rank and the bulk half ring turned by one wedge (a second realisation "
+                         "of each engine): the ensemble test")
     o = ap.parse_args()
     T, t0 = o.seconds, (o.t_from if o.t_from is not None else o.seconds / 4)
     here = os.path.dirname(os.path.abspath(__file__))
@@ -87,14 +124,29 @@ def main():
     settled = rings.settle(o.work, o.sets)
     ring = rings.lammps_ring(settled, os.path.join(o.work, "ring"), T, o.interval, ranks=2)
     half = rings.bulk_half_ring(settled, ring, os.path.join(o.work, "half"), T, o.interval)
-    L = block_fields(rings.ring_snapshots(ring, t0), os.path.join(ring, "setup.json"), t0, T, o.block)
-    F = block_fields(rings.bulk_snapshots(half, t0), os.path.join(half, "setup.json"), t0, T, o.block)
+    L = ring_blocks(ring, rings.ring_snapshots, t0, T, o.block)
+    F = ring_blocks(half, rings.bulk_snapshots, t0, T, o.block)
     nu = np.mean([x["volume_fraction"] for x in F], axis=0)
     table = [("lammps_2_ranks-bulk_half_ring", r) for r in compare(L, F, nu)]
-    if o.one_rank:
+    if o.one_rank or o.realisations:
         ring1 = rings.lammps_ring(settled, os.path.join(o.work, "ring1"), T, o.interval, ranks=1)
-        L1 = block_fields(rings.ring_snapshots(ring1, t0), os.path.join(ring1, "setup.json"), t0, T, o.block)
+        L1 = ring_blocks(ring1, rings.ring_snapshots, t0, T, o.block)
         table += [("lammps_1_rank-lammps_2_ranks", r) for r in compare(L1, L, nu)]
+    if o.realisations:
+        half1 = rings.bulk_half_ring(settled, ring, os.path.join(o.work, "half1"), T, o.interval, turn=1)
+        F1 = ring_blocks(half1, rings.bulk_snapshots, t0, T, o.block)
+        table += [("bulk_half_ring_turned-bulk_half_ring", r) for r in compare(F1, F, nu)]
+        ens = ensemble(L1, L, F1, F, nu)
+        with open(os.path.join(here, f"ensemble_{tag}.csv"), "w") as f:
+            keys = list(ens[0])
+            f.write(",".join(keys) + "\n")
+            for r in ens:
+                f.write(",".join(f"{r[k]:.6g}" if isinstance(r[k], float) else str(r[k]) for k in keys) + "\n")
+        print("ensemble test (2 realisations per engine, time-averaged): <D^2>/<var D>, about 1 where they agree")
+        for r in ens:
+            print(f"  {r['field']:18s} cells {r['cells']:4d}  ratio {r['ratio']:6.2f}  rms D {r['rms_diff']:.3e}  "
+                  f"rms L1-L2 {r['rms_lammps_pair']:.3e}  rms B1-B2 {r['rms_bulk_pair']:.3e}  "
+                  f"mean D {r['mean_diff']:+.3e} +- {r['mean_diff_err']:.1e} (mean {r['mean_value']:.3e})")
     keys = list(table[0][1])
     with open(os.path.join(here, f"fields_{tag}.csv"), "w") as f:
         f.write("comparison," + ",".join(keys) + "\n")

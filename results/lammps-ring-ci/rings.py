@@ -46,16 +46,27 @@ def lammps_ring(settled, folder, seconds, interval, ranks=2):
     return folder
 
 
-def bulk_half_ring(settled, ring, folder, seconds, interval):
+def bulk_half_ring(settled, ring, folder, seconds, interval, turn=0):
     """The bulk engine on a periodic half ring (its widest wedge, pi): the half of the exported
-    state LAMMPS read (`ring`'s first dump frame) with 0 <= phi < pi. Its setup.json is the
-    settled run's with wedge_angle = pi."""
+    state LAMMPS read (`ring`'s first dump frame) with turn Theta <= phi < turn Theta + pi, turned
+    back by -turn Theta (turn = 0: the same bits as LAMMPS's first copies; turn = 1: the same state
+    but for the rounding of the rotation, another realisation once the rounding has grown). Its
+    setup.json is the settled run's with wedge_angle = pi."""
     if not os.path.exists(os.path.join(folder, "done")):
         os.makedirs(os.path.join(folder, "snapshots"), exist_ok=True)
         rc = config.resolve(os.path.join(settled, "config.toml")).setup
         fr = lammps.read_dump(os.path.join(ring, "dump.atoms"))[0]
-        half = np.mod(np.arctan2(fr["y"], fr["x"]), 2 * np.pi) < np.pi
-        fr = lammps.Frame(fr.step, fr.box, {k: v[half] for k, v in fr.columns.items()})
+        start = turn * rc.geometry.wedge_angle
+        half = np.mod(np.arctan2(fr["y"], fr["x"]) - start, 2 * np.pi) < np.pi
+        cols = {k: v[half] for k, v in fr.columns.items()}
+        if turn:
+            c, s = np.cos(-start), np.sin(-start)
+            for a, b in (("x", "y"), ("vx", "vy"), ("omegax", "omegay")):
+                cols[a], cols[b] = c * cols[a] - s * cols[b], s * cols[a] + c * cols[b]
+            phi = np.mod(np.arctan2(cols["y"], cols["x"]), 2 * np.pi)
+            if not np.all(phi < np.pi):  # a centre turned onto the edge by the rounding: back inside
+                raise ValueError(f"bulk_half_ring: a centre at phi = {phi.max():.17g} after the turn, outside [0, pi)")
+        fr = lammps.Frame(fr.step, fr.box, cols)
         kinds_of = {t: k for k, t in lammps.KIND_TYPES.items()}  # atom type -> the bulk engine's kind
         g = rc.geometry
         sim = bulk.Simulation(rc.law, bulk.Geometry("ring", inner_radius=g.inner_radius, outer_radius=g.outer_radius,

@@ -248,6 +248,9 @@ double FixWallMesocontact::memory_usage() {
 void FixWallMesocontact::grow_arrays(int nmax) {
   memory->grow(rows_, nmax, row_size_, "wall/mesocontact:rows");
   memory->grow(out_, nmax, out_size_, "wall/mesocontact:array");
+  // new rows of the per-atom array start as "no wall contact" (its rows are zero or hold a count)
+  for (int i = out_rows_; i < nmax; ++i) std::fill(out_[i], out_[i] + out_size_, 0.0);
+  out_rows_ = std::max(out_rows_, nmax);
   array_atom = out_;
 }
 
@@ -268,6 +271,7 @@ int FixWallMesocontact::pack_exchange(int i, double* buf) {
 
 int FixWallMesocontact::unpack_exchange(int nlocal, double* buf) {
   std::memcpy(rows_[nlocal], buf, sizeof(double) * row_size_);
+  std::fill(out_[nlocal], out_[nlocal] + out_size_, 0.0);  // the per-atom array: this step's, not carried
   return row_size_;
 }
 
@@ -287,6 +291,7 @@ void FixWallMesocontact::unpack_restart(int nlocal, int nth) {
                           " values per atom, this fix " + std::to_string(row_size_) +
                           " (another law kind or other walls)");
   std::memcpy(rows_[nlocal], &extra[nlocal][m + 1], sizeof(double) * row_size_);
+  std::fill(out_[nlocal], out_[nlocal] + out_size_, 0.0);
 }
 
 int FixWallMesocontact::size_restart(int) { return row_size_ + 1; }

@@ -72,6 +72,7 @@ class FixWallMesocontact : public Fix {
   double** rows_ = nullptr;    // [atom][wall * (1 + size) + k]; k = 0: whether the row holds a contact
   int out_size_ = 0;           // per atom: 8 per wall + 1 (the per-atom array)
   double** out_ = nullptr;     // [atom][8 w + k], [atom][8 W]: the per-atom array
+  int out_rows_ = 0;           // its rows set to zero so far (grow_arrays)
   double dt_ = 0.0;
   bigint time_origin_ = 0;     // the step the moving planes start from
   std::vector<double> load_, load_all_;

@@ -80,25 +80,33 @@ def packing(seed=7, n_side=5):
     return x, radii, v, w
 
 
+def step_in_lammps(sim, data, law, dt, steps, folder, ranks=2, forces="", output=""):
+    """The spheres of the data file `data`, `steps` steps in LAMMPS (velocity Verlet, the law's
+    pair lines, `forces`: more force lines, `output`: lines after the dump), against the bulk
+    engine's `sim` stepped alike: (LAMMPS's log, ours, theirs), the positions x, velocities v and
+    spins w of both by atom id."""
+    deck = (lammps.header() + f"read_data {data}\n{lammps.pair_lines(law)}\ntimestep {dt!r}\n"
+            "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\n" + forces +
+            f"dump 1 all custom {steps} dump.atoms id x y z vx vy vz omegax omegay omegaz\n"
+            "dump_modify 1 sort id format float %.17g\n" + output + f"run {steps}\n")
+    out = lammps.run(deck, ranks=ranks, folder=str(folder))
+    last = lammps.read_dump(os.path.join(str(folder), "dump.atoms"))[-1]
+    order = np.argsort(sim.ids)
+    ours = {"x": sim.positions[order], "v": sim.velocities[order], "w": sim.spins[order]}
+    theirs = {"x": last.vectors("x", "y", "z"), "v": last.vectors("vx", "vy", "vz"),
+              "w": last.vectors("omegax", "omegay", "omegaz")}
+    return out.log, ours, theirs
+
+
 def run_both(law, steps, tmp_path, ranks=2, dt=1e-5):
     x, radii, v, w = packing()
     sim = bulk.Simulation(law, bulk.Geometry("open"), dt, x, radii, density=RHO, velocities=v, spins=w,
                           gravity=(0, 0, 0), max_impact_speed=1.0)
     sim.step(steps)
-    order = np.argsort(sim.ids)
-    ours = {"x": sim.positions[order], "v": sim.velocities[order], "w": sim.spins[order]}
     os.makedirs(str(tmp_path), exist_ok=True)
     data = os.path.join(str(tmp_path), "in.data")
     lammps.write_data(data, x, radii, RHO, velocities=v, spins=w)
-    deck = (lammps.header() + f"read_data {data}\n{lammps.pair_lines(law)}\ntimestep {dt!r}\n"
-            "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\n"
-            f"dump 1 all custom {steps} dump.atoms id x y z vx vy vz omegax omegay omegaz\n"
-            "dump_modify 1 sort id format float %.17g\n"
-            f"run {steps}\n")
-    lammps.run(deck, ranks=ranks, folder=str(tmp_path))
-    last = lammps.read_dump(os.path.join(str(tmp_path), "dump.atoms"))[-1]
-    theirs = {"x": last.vectors("x", "y", "z"), "v": last.vectors("vx", "vy", "vz"),
-              "w": last.vectors("omegax", "omegay", "omegaz")}
+    _, ours, theirs = step_in_lammps(sim, data, law, dt, steps, tmp_path, ranks=ranks)
     return x, ours, theirs
 
 
@@ -170,19 +178,10 @@ def walls_in_lammps(sim, data, law, dt, steps, fix_line, thermo_line, tmp_path):
     """The packing of `data` with gravity and the walls of `fix_line`, `steps` steps in LAMMPS on 2
     ranks against the bulk engine's `sim` (stepped alike): (LAMMPS's log, {x, v, w: the largest
     difference over the bulk's largest value}); `thermo_line` prints at the last step."""
-    deck = (lammps.header() + f"read_data {data}\n{lammps.pair_lines(law)}\ntimestep {dt!r}\n"
-            "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\n"
-            f"fix g all gravity 9.81 vector 0 0 -1\n{fix_line}\n"
-            f"dump 1 all custom {steps} dump.atoms id x y z vx vy vz omegax omegay omegaz\n"
-            f"dump_modify 1 sort id format float %.17g\n{thermo_line}\nthermo_modify format float %.17g\n"
-            f"thermo {steps}\nrun {steps}\n")
-    out = lammps.run(deck, ranks=2, folder=str(tmp_path))
-    last = lammps.read_dump(str(tmp_path / "dump.atoms"))[-1]
-    order = np.argsort(sim.ids)
-    ours = {"x": sim.positions[order], "v": sim.velocities[order], "w": sim.spins[order]}
-    theirs = {"x": last.vectors("x", "y", "z"), "v": last.vectors("vx", "vy", "vz"),
-              "w": last.vectors("omegax", "omegay", "omegaz")}
-    return out.log, {k: np.abs(ours[k] - theirs[k]).max() / np.abs(ours[k]).max() for k in ours}
+    log, ours, theirs = step_in_lammps(sim, data, law, dt, steps, tmp_path,
+                                       forces=f"fix g all gravity 9.81 vector 0 0 -1\n{fix_line}\n",
+                                       output=f"{thermo_line}\nthermo_modify format float %.17g\nthermo {steps}\n")
+    return log, {k: np.abs(ours[k] - theirs[k]).max() / np.abs(ours[k]).max() for k in ours}
 
 
 @pytest.mark.parametrize("moving", [False, True])

@@ -450,8 +450,8 @@ def ring_snapshots(folder, dt=None):
         part["kind"] = np.vectorize(kinds.get)(fr["type"].astype(int))
         part["id"] = ids - 1
         rows = local.get(fr.step, np.zeros((0, 7)))
-        if len(rows):  # pairs in contact or in an attractive range (pair/local lists every pair in the cutoff)
-            rows = rows[(rows[:, 6] > 0.0) | (rows[:, 5] != 0.0)]
+        if len(rows):  # pair/local lists every pair in the cutoff
+            rows = rows[_in_contact(rows[:, 6], rows[:, 5])]
         i, j = index[rows[:, 0].astype(np.int64)], index[rows[:, 1].astype(np.int64)]
         con = np.zeros(len(rows), dtype=[("first", "i8"), ("second", "i8"), ("force", "f8", 3), ("branch", "f8", 3),
                                          ("overlap", "f8"), ("normal_force", "f8")])
@@ -464,6 +464,12 @@ def ring_snapshots(folder, dt=None):
         out.append({"time": (fr.step - first) * dt, "rotation_rate": omega, "particles": part, "contacts": con,
                     "walls": list(RING_WALL_NAMES)})
     return out
+
+
+def _in_contact(overlap, normal_force):
+    """Which rows are contacts as the bulk engine lists them (its phase not apart): overlapping,
+    or in an attractive range with a force."""
+    return (overlap > 0.0) | (normal_force != 0.0)
 
 
 def _wall_contacts(frame, index, dtype, step):
@@ -482,7 +488,7 @@ def _wall_contacts(frame, index, dtype, step):
     parts = []
     for w in range(RING_WALLS):
         q = rows[:, 1 + 8 * w:1 + 8 * (w + 1)]
-        on = (q[:, 6] > 0.0) | (q[:, 7] != 0.0)  # in contact or in an attractive range, as the pairs
+        on = _in_contact(q[:, 6], q[:, 7])
         c = np.zeros(int(on.sum()), dtype=dtype)
         c["first"], c["second"] = index[ids[on]], -1 - w
         c["force"], c["branch"] = q[on, 0:3], q[on, 3:6]

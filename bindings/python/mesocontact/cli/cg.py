@@ -3,7 +3,7 @@ netCDF, the band's fit and fields.png."""
 import argparse
 import os
 
-from .. import _files, cg, lammps
+from .. import _files, cg
 
 
 def main(argv=None):
@@ -35,11 +35,9 @@ def main(argv=None):
         if not os.path.exists(p):
             raise FileNotFoundError(f"{p}: no such run folder or snapshot file (a run folder holds snapshots/*.bin and "
                                     "setup.json, as mesocontact ringshear writes it)")
-    lammps_run = len(a.run) == 1 and lammps.is_ring_folder(a.run[0])
-    if lammps_run:  # a LAMMPS ring run (mesocontact export-lammps): its dumps as snapshots
-        src = lammps.ring_snapshots(a.run[0])
-    cg.snapshots_of(src)  # FileNotFoundError (exit 2) before anything else
-    setup = a.setup or (os.path.join(a.run[0], "setup.json") if lammps_run else cg.setup_of(src))
+    # FileNotFoundError (exit 2) before anything else; a LAMMPS ring run's dumps are read here, once
+    items = cg.snapshots_of(src)
+    setup = a.setup or cg.setup_of(src)
     if setup is None:
         ap.error("no setup.json found next to the snapshots: pass --setup")
     window = None
@@ -50,19 +48,19 @@ def main(argv=None):
             window = ()
         if len(window) != 2 or not window[0] <= window[1]:
             ap.error(f"--window must be 'steady', 'all' or T0,T1 with T0 <= T1 [s], got {a.window!r}")
-        cg.snapshots_in(cg.snapshots_of(src), window)  # refused from the headers, before anything is written
+        cg.snapshots_in(items, window)  # refused from the headers, before anything is written
     opts = cg.options(setup, coordinates=a.coordinates, kernel=a.kernel, width=a.width, spacing=a.spacing, method=a.method)
     out = a.out or os.path.join(a.run[0] if os.path.isdir(a.run[0]) else os.path.dirname(a.run[0]), "cg")
     os.makedirs(out, exist_ok=True)
     if a.window == "steady":
         if a.coordinates != "rz":  # the band is found in (r, z)
-            sw = cg.steady_window(src, cg.options(setup, coordinates="rz", width=a.width))
+            sw = cg.steady_window(items, cg.options(setup, coordinates="rz", width=a.width))
         else:
-            sw = cg.steady_window(src, opts)
+            sw = cg.steady_window(items, opts)
         window = sw.window
         if not a.quiet:
             print(f"steady window {window[0]:.4g}-{window[1]:.4g} s ({'band stopped moving' if sw.steady else 'NOT steady: the band still moves'})")
-    ds = cg.coarse_grain(src, opts, window=window, quiet=a.quiet)
+    ds = cg.coarse_grain(items, opts, window=window, quiet=a.quiet)
     cg.write_csv(ds, os.path.join(out, "fields.csv"))
     cg.write_vtk(ds, os.path.join(out, "fields.vtk"))
     if a.netcdf:

@@ -255,7 +255,7 @@ and mass.)doc")
              return l;
            }));
 
-  py::class_<Geometry>(m, "Geometry", "Domain: kind 'open', 'box' (periodic x, y; floor z = 0) or 'ring' (periodic wedge).")
+  py::class_<Geometry>(m, "Geometry", "Domain: kind 'open', 'box' (periodic x, y; floor z = 0) or 'ring' (a wedge periodic in phi, wedge_angle at most pi; wedge_angle = 2 pi: the full ring, no seam).")
       .def(py::init([](const std::string& kind, double lx, double ly, double ri, double ro, double rs, double theta, double omega,
                        bool walls) {
              Geometry g;
@@ -269,7 +269,7 @@ and mass.)doc")
       .def_readwrite("inner_radius", &Geometry::inner_radius)
       .def_readwrite("outer_radius", &Geometry::outer_radius)
       .def_readwrite("split_radius", &Geometry::split_radius)
-      .def_readwrite("wedge_angle", &Geometry::wedge_angle, "[rad]")
+      .def_readwrite("wedge_angle", &Geometry::wedge_angle, "Theta [rad]: a periodic wedge up to pi, 2 pi the full ring")
       .def_readwrite("rotation_rate", &Geometry::rotation_rate, "Omega [rad/s]")
       .def_readwrite("length_x", &Geometry::length_x)
       .def_readwrite("length_y", &Geometry::length_y)

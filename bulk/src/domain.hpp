@@ -1,6 +1,6 @@
 #pragma once
 // Periodic images of the bulk domain: a box periodic in x and y, or a wedge
-// 0 <= phi < Theta periodic in phi. An image is a pair of integers (a, b):
+// 0 <= phi < Theta periodic in phi (the full ring, Theta = 2 pi, has none: it is not periodic). An image is a pair of integers (a, b):
 // box: translation by (a Lx, b Ly); wedge: rotation by a Theta about z (b = 0).
 // Pair geometry is always taken in the frame of the pair's first particle:
 // rel = T(image) x_j - x_i; vectors of j (velocity, spin) are rotated by R(image).
@@ -19,7 +19,8 @@ struct Image {
 class Domain {
  public:
   explicit Domain(const Geometry& g) : g_(g) {
-    if (g.kind == Geometry::Kind::ring) {
+    if (g.full_ring()) g_.kind = Geometry::Kind::open;  // closed on itself: no images, no wrap
+    if (g_.kind == Geometry::Kind::ring) {
       c_ = std::cos(g.wedge_angle);
       s_ = std::sin(g.wedge_angle);
     }

@@ -18,6 +18,8 @@
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 #include <unistd.h>  // isatty: a progress bar on a terminal, lines into files
 
 namespace mesocontact::bulk {
@@ -67,7 +69,8 @@ const std::vector<SetupField>& setup_fields() {
       {"geometry.outer_radius", "m", "R_o, > R_i", geometry(&Geometry::outer_radius), positive},
       {"geometry.split_radius", "m", "R_s, where the bottom is split, R_i < R_s < R_o", geometry(&Geometry::split_radius),
        positive},
-      {"geometry.wedge_angle", "rad", "of the periodic wedge simulated", geometry(&Geometry::wedge_angle),
+      {"geometry.wedge_angle", "rad", "of the periodic wedge simulated, at most pi; 2 pi: the full ring (no seam)",
+       geometry(&Geometry::wedge_angle),
        interval(0.0, 2 * kPi, false, true)},
       {"geometry.rotation_rate", "rad/s", "Omega of the outer cylinder and bottom ring while shearing",
        geometry(&Geometry::rotation_rate), finite},
@@ -272,28 +275,41 @@ Particles fill(const RingShear& s) {
         theta * ro * wall_height, Kind::glued_rotating, [](const Vec3&) { return true; });
 
   // Mobile particles: as many as fill H at the solid fraction, on a jittered cubic
-  // lattice (spacing 2.1 a_max) from the floor up, kept clear of walls and of the seam.
+  // lattice (spacing 2.1 a_max) from the floor up, kept clear of walls and of the seam
+  // (a wedge lies in x >= 0 up to pi/2; the full ring, with no seam, spans x from -R_o).
   const double volume = 0.5 * theta * (ro * ro - ri * ri) * s.fill_height;
   const long target = std::max(1L, std::lround(s.solid_fraction * volume / radius.mean_volume()));
   const double spacing = 2.1 * radius.hi;
   const double jitter = 0.02 * radius.hi;
+  const bool seam = !g.full_ring();
+  const double x_first = seam && theta <= 0.5 * kPi + 1e-9 ? 0.0 : -std::floor(ro / spacing) * spacing;
   long added = 0;
   for (long layer = 0; added < target; ++layer) {
     if (layer > 100000) throw std::runtime_error("bulk: cannot place the particles (geometry too small)");
     const double z = 2.05 * radius.hi + layer * spacing;
-    long in_layer = 0;
-    for (double x = 0; x <= ro && added < target; x += spacing)
-      for (double y = -ro; y <= ro && added < target; y += spacing) {
+    std::vector<std::pair<double, double>> sites;  // the layer's lattice sites (x, y)
+    for (double x = x_first; x <= ro; x += spacing)
+      for (double y = -ro; y <= ro; y += spacing) {
         const double r = std::hypot(x, y), phi = std::atan2(y, x);
         if (r < ri + 1.05 * radius.hi + 0.5 * spacing || r > ro - 1.05 * radius.hi - 0.5 * spacing) continue;
         const double margin = 0.55 * spacing / r;
-        if (phi < margin || phi > theta - margin) continue;
-        const Vec3 pos{x + jitter * (2 * u01(rng) - 1), y + jitter * (2 * u01(rng) - 1), z + jitter * (2 * u01(rng) - 1)};
-        const Vec3 vel{0.05 * (2 * u01(rng) - 1), 0.05 * (2 * u01(rng) - 1), 0.05 * (2 * u01(rng) - 1)};
-        p.add(pos, radius(rng), s.density, Kind::mobile, vel);
-        ++added;
-        ++in_layer;
+        if (seam && (phi < margin || phi > theta - margin)) continue;
+        sites.emplace_back(x, y);
       }
+    // The full ring's last, partial layer must not pile up on one side (a granular surface keeps
+    // a tilt): its sites are taken in a random order (Fisher-Yates on the run's generator).
+    if (!seam)
+      for (std::size_t k = sites.size(); k > 1; --k)
+        std::swap(sites[k - 1], sites[std::min(k - 1, static_cast<std::size_t>(u01(rng) * static_cast<double>(k)))]);
+    long in_layer = 0;
+    for (const auto& [x, y] : sites) {
+      if (added >= target) break;
+      const Vec3 pos{x + jitter * (2 * u01(rng) - 1), y + jitter * (2 * u01(rng) - 1), z + jitter * (2 * u01(rng) - 1)};
+      const Vec3 vel{0.05 * (2 * u01(rng) - 1), 0.05 * (2 * u01(rng) - 1), 0.05 * (2 * u01(rng) - 1)};
+      p.add(pos, radius(rng), s.density, Kind::mobile, vel);
+      ++added;
+      ++in_layer;
+    }
     if (in_layer == 0) throw std::invalid_argument("bulk: the wedge is too small for one particle per layer");
   }
   return p;

@@ -494,9 +494,10 @@ class System final : public Engine {
                                     std::to_string(cutoff_) + " m (2 a_max + skin) wide");
     }
     if (g.kind == Geometry::Kind::ring) {
-      if (!(g.wedge_angle > 0.0 && g.wedge_angle <= std::numbers::pi))
-        throw std::invalid_argument("bulk: the wedge angle must be in (0, pi], got " + std::to_string(g.wedge_angle));
-      const double chord = 2.0 * g.inner_radius * std::sin(0.5 * g.wedge_angle);
+      if (!(g.wedge_angle > 0.0 && g.wedge_angle <= std::numbers::pi) && !g.full_ring())
+        throw std::invalid_argument("bulk: the wedge angle must be in (0, pi] (a periodic wedge) or 2 pi (the full ring), got " +
+                                    std::to_string(g.wedge_angle));
+      const double chord = g.full_ring() ? INFINITY : 2.0 * g.inner_radius * std::sin(0.5 * g.wedge_angle);
       if (!(chord >= cutoff_))
         throw std::invalid_argument("bulk: the wedge is too thin at the inner cylinder: chord 2 R_i sin(Theta/2) = " +
                                     std::to_string(chord) + " m must be at least the neighbour cutoff " +

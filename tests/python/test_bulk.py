@@ -84,6 +84,15 @@ def test_errors_are_value_errors():
         bulk.run(setup, "/tmp/never-written", quiet=True)
     with pytest.raises(RuntimeError, match="cannot open"):
         bulk.Simulation.load("/nonexistent/ck.bin")
+    # a ring is a periodic wedge up to pi, or the full ring: a wedge between is refused, saying so
+    one = np.array([[0.06, 0.01, 0.01]])
+    for theta in (3.5, 2 * np.pi + 1e-6):
+        with pytest.raises(ValueError, match=r"\(0, pi\] \(a periodic wedge\) or 2 pi \(the full ring\)"):
+            bulk.Simulation(law, bulk.Geometry("ring", inner_radius=0.05, outer_radius=0.11, split_radius=0.085,
+                                               wedge_angle=theta), 1e-6, one, np.array([1e-3]))
+    full = bulk.Simulation(law, bulk.Geometry("ring", inner_radius=0.05, outer_radius=0.11, split_radius=0.085,
+                                              wedge_angle=2 * np.pi), 1e-6, one, np.array([1e-3]))
+    full.step(10)  # no seam: nothing to wrap
 
 
 def test_presets_state_their_reasons():

@@ -3,6 +3,7 @@
 #define BOOST_TEST_MODULE bulk
 #include <boost/test/included/unit_test.hpp>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -250,6 +251,82 @@ BOOST_AUTO_TEST_CASE(the_periodic_wedge_is_invariant_under_moving_the_seam) {
   BOOST_TEST_MESSAGE("largest difference (m, or scaled velocities) " << worst);
   BOOST_TEST(worst < 1e-9);
   BOOST_TEST(std::fabs(seam.energies().elastic - middle.energies().elastic) <= 1e-8 * middle.energies().elastic);
+}
+
+BOOST_AUTO_TEST_CASE(the_full_ring_is_the_periodic_wedge_repeated) {
+  // The full ring (Theta = 2 pi: no images, no seam) holding 12 copies of a 30 deg wedge's
+  // packing, each turned by k Theta, steps as the periodic wedge: each copy's particles keep
+  // the wedge's (r, z, |v|, |w|, w_z) to the rounding of the turn, grown over the run, and
+  // the ring has 12 times the wedge's contacts and elastic energy.
+  const Config c = open_wedge();
+  const double theta = c.geometry.wedge_angle;
+  Simulation wedge(c, cluster(70, 6 * kA, {0.05, 0.0, 0.01}, 9, 0.1));  // straddling the seam
+  const Particles& start = wedge.particles();
+  std::vector<std::size_t> at(start.size());
+  for (std::size_t i = 0; i < start.size(); ++i) at[start.id[i]] = i;
+  const int copies = 12;
+  Particles ring;
+  for (int k = 0; k < copies; ++k) {
+    const double co = std::cos(k * theta), si = std::sin(k * theta);
+    auto rot = [&](Vec3 v) { return Vec3{co * v.x - si * v.y, si * v.x + co * v.y, v.z}; };
+    for (std::size_t id = 0; id < start.size(); ++id) {
+      const std::size_t i = at[id];
+      ring.add(rot(start.position[i]), start.radius[i], start.density[i], start.kind[i], rot(start.velocity[i]),
+               rot(start.spin[i]));
+    }
+  }
+  Config full = c;
+  full.geometry.wedge_angle = 2.0 * std::numbers::pi;
+  Simulation whole(full, ring);
+  wedge.step(3000);
+  whole.step(3000);
+  BOOST_TEST(whole.contacts().size() == copies * wedge.contacts().size());
+  BOOST_TEST(std::fabs(whole.energies().elastic - copies * wedge.energies().elastic) <=
+             1e-8 * copies * wedge.energies().elastic);
+  const Particles& w = wedge.particles();
+  const Particles& f = whole.particles();
+  const std::size_t n = w.size();
+  for (int k = 0; k < copies; ++k) {
+    Particles copy;  // copy k of the ring, ids as in the wedge
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (f.id[i] / n == static_cast<std::size_t>(k))
+        copy.add(f.position[i], f.radius[i], f.density[i], f.kind[i], f.velocity[i], f.spin[i]),
+            copy.id.back() = static_cast<std::uint32_t>(f.id[i] % n);
+    BOOST_REQUIRE(copy.size() == n);
+    const double worst = test_support::largest_axisymmetric_difference(w, copy, true);
+    BOOST_TEST_MESSAGE("copy " << k << ": largest difference (m, or scaled velocities) " << worst);
+    BOOST_TEST(worst < 1e-9);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_full_ring_fills_all_round) {
+  // The ci preset on Theta = 2 pi: about 2 pi / Theta_ci times the wedge's mobile particles,
+  // spread evenly over the four quadrants, glued particles on the whole floor and cylinders.
+  auto s = bulk::preset("ci");
+  const Particles wedge = bulk::fill(s);
+  const double theta = s.geometry.wedge_angle;
+  s.geometry.wedge_angle = 2.0 * std::numbers::pi;
+  const Particles ring = bulk::fill(s);
+  std::array<int, 4> quadrant{};
+  int mobile = 0, mobile_wedge = 0;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    if (ring.kind[i] != Kind::mobile) continue;
+    ++mobile;
+    const double phi = std::atan2(ring.position[i].y, ring.position[i].x) + std::numbers::pi;
+    ++quadrant[std::min<std::size_t>(3, static_cast<std::size_t>(phi / (0.5 * std::numbers::pi)))];
+  }
+  for (std::size_t i = 0; i < wedge.size(); ++i) mobile_wedge += wedge.kind[i] == Kind::mobile;
+  const double ratio = mobile / (mobile_wedge * 2.0 * std::numbers::pi / theta);
+  BOOST_TEST_MESSAGE("full ring: " << mobile << " mobile particles, " << ratio << " of the wedge's times 2 pi/Theta");
+  BOOST_TEST(std::fabs(ratio - 1.0) < 0.01);
+  for (int q : quadrant) BOOST_TEST(std::fabs(q - 0.25 * mobile) < 0.05 * mobile);
+  Config c;
+  c.geometry = s.geometry;
+  c.law = s.law;
+  c.time_step = s.time_step;
+  Simulation sim(c, ring);  // accepted: no chord to check, no seam
+  sim.step(10);
+  BOOST_TEST(sim.particles().size() == ring.size());
 }
 
 BOOST_AUTO_TEST_CASE(a_rigidly_rotating_packing_stays_rigid_across_the_seam) {

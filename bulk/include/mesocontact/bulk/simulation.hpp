@@ -21,7 +21,8 @@
 // Periodicity: none; a box periodic in x and y (a floor at z = 0); or a wedge
 // 0 <= phi < Theta about the z axis, periodic in phi (images rotate positions,
 // velocities, spins and the tangential spring). Particles are wrapped back at
-// rebuilds and the history follows them.
+// rebuilds and the history follows them. A ring with Theta = 2 pi is the full ring:
+// closed on itself, it has no images and no seam.
 //
 // Parallelism: OpenMP over pairs and particles; a run repeats bit for bit at a given
 // thread count, not across thread counts (the per-thread force sums are added in another
@@ -29,6 +30,7 @@
 //
 // Units: SI (m, kg, s, N).
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -58,8 +60,12 @@ struct Geometry {
   // cylinder and of the bottom beyond the split. Smooth walls back the glued particles:
   // the floor z = 0 and the two cylinders.
   double inner_radius = 0.0147, outer_radius = 0.11, split_radius = 0.085;
+  // Theta in (0, pi] is a periodic wedge; Theta = 2 pi (within 1e-9 rad) the full ring.
   double wedge_angle = 0, rotation_rate = 0;
   bool walls = true;  // the smooth floor/cylinder walls (box: the floor)
+  [[nodiscard]] bool full_ring() const {
+    return kind == Kind::ring && std::fabs(wedge_angle - 6.283185307179586) <= 1e-9;
+  }
 };
 
 // "open", "box", "ring": the geometry kinds as the bindings and checkpoints spell them.

@@ -46,7 +46,8 @@ target_include_directories(mesocontact_lammps SYSTEM PRIVATE "${_lmp_src}")
 # the bulk engine's walls (header-only geometry: bulk/src/walls.hpp) for fix wall/mesocontact
 target_include_directories(mesocontact_lammps PRIVATE ${PROJECT_SOURCE_DIR}/bulk/src ${PROJECT_SOURCE_DIR}/bulk/include)
 target_compile_definitions(mesocontact_lammps PRIVATE LAMMPS_SMALLBIG OMPI_SKIP_MPICXX)
-target_link_libraries(mesocontact_lammps PRIVATE mesocontact::contact MPI::MPI_CXX "${MESOCONTACT_LAMMPS_LIBRARY}")
+# and the bulk engine's vector pair pass (bulk/src/pair_block.hpp: its kernels and their dispatch)
+target_link_libraries(mesocontact_lammps PRIVATE mesocontact::contact mesocontact::bulk MPI::MPI_CXX "${MESOCONTACT_LAMMPS_LIBRARY}")
 # Only the registration functions are exported (register.cpp): the kernels' inline functions
 # stay inside the library, inlined and never called through the PLT
 set_target_properties(mesocontact_lammps PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -24,9 +24,11 @@
 #include "neigh_request.h"
 #include "neighbor.h"
 #include "update.h"
+#include "utils.h"
 
 #include "contact_rows.hpp"
 #include "mesocontact/contact/contact_forces.hpp"
+#include "pair_block.hpp"  // the bulk engine's vector pair pass (bulk/src/pair_block.hpp)
 #include "mesocontact/contact/contact_law_words.hpp"
 
 using namespace LAMMPS_NS;
@@ -46,6 +48,8 @@ struct PairMesocontact::Kernel {
   // (!update) the rows keep their springs and take only the normal law's state of the present
   // overlap (the same state where the run continues one: the update is idempotent).
   virtual void compute(PairMesocontact& pair, const PairMesocontact::View& at, bool update) = 0;
+  // which pass compute() runs: "scalar", or the vector pass's instruction set ("avx2", "avx512")
+  [[nodiscard]] virtual const char* pass() const = 0;
   [[nodiscard]] virtual int history_size() const = 0;
   virtual void transfer(const double* source, double* target) const = 0;
   [[nodiscard]] virtual double range(int itype, int jtype) const = 0;  // the attractive range beyond contact [m]
@@ -57,6 +61,7 @@ template <class Model, class Friction, class Resist>
 struct TypedKernel final : PairMesocontact::Kernel {
   using R = mesocontact::lammps::Rows<Model, Friction, Resist>;
   using History = typename R::History;
+  using TState = typename R::TState;
   using Law = mesocontact::lammps::CompiledLaw<Model, Friction, Resist>;
   static constexpr int kSize = R::kSize;
 
@@ -64,7 +69,30 @@ struct TypedKernel final : PairMesocontact::Kernel {
   std::vector<Law> laws;  // [i * (ntypes + 1) + j]
   bool uniform = false;   // every type pair has the same law: no per-pair look-up of types
 
-  TypedKernel(int n, std::vector<Law> l, bool same) : ntypes(n), laws(std::move(l)), uniform(same) {}
+  // The vector pair pass (bulk/src/pair_block.hpp), where the CPU has it, every type pair has the
+  // same law and the law has no rolling or torsion part: its kernels compute what the scalar
+  // kernel computes, in the same order (the same bits); MESOCONTACT_SIMD=off forces the scalar one.
+  static constexpr bool kLanesFit = !Resist::enabled && (std::is_same_v<Friction, mc::CoulombFriction> ||
+                                                         std::is_same_v<Friction, mc::MindlinFriction>);
+  const mesocontact::bulk::detail::LaneKernels* lanes = nullptr;
+  std::unique_ptr<mesocontact::bulk::detail::PairBlock> block;
+  // per lane of the block: what the scatter needs beside the block's columns
+  struct Lane {
+    int i, j;
+    double* row;
+    int* touch;
+    double* last;
+    bool fresh;
+  };
+  Lane lane[mesocontact::bulk::detail::kBlockPairs];
+  typename R::NState state[mesocontact::bulk::detail::kBlockPairs];
+
+  TypedKernel(int n, std::vector<Law> l, bool same) : ntypes(n), laws(std::move(l)), uniform(same) {
+    if constexpr (kLanesFit)
+      if (uniform) lanes = mesocontact::bulk::detail::lane_kernels();
+    if (lanes) block = std::make_unique<mesocontact::bulk::detail::PairBlock>();
+  }
+  [[nodiscard]] const char* pass() const override { return lanes ? lanes->name : "scalar"; }
   const Law& law(int i, int j) const {
     return laws[static_cast<std::size_t>(i * (ntypes + 1) + j)];
   }
@@ -83,8 +111,105 @@ struct TypedKernel final : PairMesocontact::Kernel {
   }
 
   void compute(PairMesocontact& p, const PairMesocontact::View& at, bool update) override {
+    if constexpr (kLanesFit)
+      if (lanes) return run_lanes(p, at, update);
     if (uniform) run<true>(p, at, update);
     else run<false>(p, at, update);
+  }
+
+  // run<true> on lanes: every listed pair that is not apart gathered into the block without a
+  // branch (written at the block's end, which advances past it only if it is not apart), the
+  // geometry and the tangential part on lanes, each pair's normal law as run<true> evaluates it,
+  // and the rows, forces and torques written in list order: run<true>'s bits.
+  void run_lanes(PairMesocontact& p, const PairMesocontact::View& at, bool update) {
+    using mesocontact::bulk::detail::kBlockPairs;
+    using mesocontact::bulk::detail::PairBlock;
+    const Law& l = law(1, 1);
+    PairBlock& b = *block;
+    double** x = at.x;
+    double** v = at.v;
+    double** omega = at.omega;
+    const double* radius = at.radius;
+    const int inum = at.list->inum;
+    const int* ilist = at.list->ilist;
+    const int* numneigh = at.list->numneigh;
+    int** firstneigh = at.list->firstneigh;
+    const TState fresh_spring = R::TRule::fresh();
+    auto put = [](PairBlock::Columns& c, std::size_t k, double a, double y, double z) {
+      c[0][k] = a, c[1][k] = y, c[2][k] = z;
+    };
+    std::size_t count = 0;
+    for (int ii = 0; ii < inum; ++ii) {
+      const int i = ilist[ii];
+      double* last = at.last ? at.last + 4 * static_cast<std::ptrdiff_t>(at.offset[i]) : nullptr;
+      int* touch = at.touch[i];
+      double* rows = at.rows[i];
+      const int* jlist = firstneigh[i];
+      const int jnum = numneigh[i];
+      const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ai = radius[i];
+      for (int jj = 0; jj < jnum; ++jj) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double dx = x[j][0] - xi, dy = x[j][1] - yi, dz = x[j][2] - zi;
+        const double reach = ai + radius[j] + l.range;
+        const bool fresh = touch[jj] == 0;
+        const bool apart = fresh & (dx * dx + dy * dy + dz * dz >= reach * reach);
+        double* row = rows + static_cast<std::ptrdiff_t>(kSize) * jj;
+        const std::size_t k = count;
+        lane[k] = {i, j, row, touch + jj, last ? last + 4 * jj : nullptr, fresh};
+        put(b.rel, k, dx, dy, dz);
+        put(b.vi, k, v[i][0], v[i][1], v[i][2]), put(b.vj, k, v[j][0], v[j][1], v[j][2]);
+        put(b.wi, k, omega[i][0], omega[i][1], omega[i][2]), put(b.wj, k, omega[j][0], omega[j][1], omega[j][2]);
+        b.ai[k] = ai, b.aj[k] = radius[j];
+        const double* sp = row + R::kNormal;
+        put(b.spring, k, fresh ? fresh_spring.x : sp[0], fresh ? fresh_spring.y : sp[1], fresh ? fresh_spring.z : sp[2]);
+        count += static_cast<std::size_t>(!apart);
+        if (count == kBlockPairs) b.count = count, block_forces(p, at, update, l), count = 0;
+      }
+    }
+    if (count > 0) b.count = count, block_forces(p, at, update, l);
+  }
+
+  void block_forces(PairMesocontact& p, const PairMesocontact::View& at, bool update, const Law& l) {
+    using mesocontact::bulk::detail::PairBlock;
+    PairBlock& b = *block;
+    const std::size_t n = b.count, width = static_cast<std::size_t>(lanes->width);
+    const std::size_t padded = (n + width - 1) / width * width;
+    auto pad = [&](auto&... column) {  // the padding lanes copy the last pair
+      for (std::size_t k = n; k < padded; ++k) ((column[k] = column[n - 1]), ...);
+    };
+    auto pad3 = [&](auto&... columns) { (pad(columns[0], columns[1], columns[2]), ...); };
+    pad3(b.rel, b.vi, b.vj, b.wi, b.wj, b.spring), pad(b.ai, b.aj);
+    lanes->geometry(b);
+    for (std::size_t k = 0; k < n; ++k) {  // each pair's normal law, as contact_forces evaluates it
+      const double ai = b.ai[k], aj = b.aj[k];
+      state[k] = lane[k].fresh ? l.model.far_apart() : Model::restore_history(lane[k].row);
+      const Model m = l.model.for_reduced_radius(2.0 * ai * aj / (ai + aj));
+      b.fn[k] = mc::normal_force(m, state[k], b.d[k], b.vn[k]);
+      b.kt[k] = mc::tangential_stiffness(l.friction, l.friction_on, ai, aj, b.d[k]);
+    }
+    pad(b.fn, b.kt);
+    if constexpr (std::is_same_v<Friction, mc::CoulombFriction>) lanes->coulomb(l.friction, l.friction_on, at.dt, b);
+    else if constexpr (std::is_same_v<Friction, mc::MindlinFriction>) lanes->mindlin(l.friction, l.friction_on, at.dt, b);
+    double** f = at.f;
+    double** torque = at.torque;
+    const int nlocal = at.nlocal, newton_pair = at.newton_pair;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Lane& q = lane[k];
+      History h{state[k], TState{b.spring[0][k], b.spring[1][k], b.spring[2][k]}, {}};
+      R::store(l, h, update, q.fresh, q.row);
+      *q.touch = h.normal.phase != Model::Phase::apart;
+      const double fx = b.force[0][k], fy = b.force[1][k], fz = b.force[2][k];
+      if (q.last) q.last[0] = fx, q.last[1] = fy, q.last[2] = fz, q.last[3] = b.fn[k];
+      const int i = q.i, j = q.j;
+      f[i][0] += fx, f[i][1] += fy, f[i][2] += fz;
+      torque[i][0] += b.torque_i[0][k], torque[i][1] += b.torque_i[1][k], torque[i][2] += b.torque_i[2][k];
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= fx, f[j][1] -= fy, f[j][2] -= fz;
+        torque[j][0] += b.torque_j[0][k], torque[j][1] += b.torque_j[1][k], torque[j][2] += b.torque_j[2][k];
+      }
+      if (at.tally) p.tally(i, j, nlocal, newton_pair, fx, fy, fz, -b.rel[0][k], -b.rel[1][k], -b.rel[2][k]);
+    }
+    b.count = 0;
   }
 
   template <bool Uniform>
@@ -269,11 +394,18 @@ void PairMesocontact::build_kernel() {
   size_history_ = kernel_->history_size();
 }
 
+const char* PairMesocontact::pair_pass() const { return kernel_ ? kernel_->pass() : "none"; }
+
 void PairMesocontact::init_style() {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "pair mesocontact requires atom_style sphere (radius, rmass, omega, torque)");
   if (comm->ghost_velocity == 0) error->all(FLERR, "pair mesocontact requires comm_modify vel yes");
   build_kernel();
+  if (comm->me == 0)
+    utils::logmesg(lmp, std::string("pair mesocontact: the ") +
+                            (std::strcmp(kernel_->pass(), "scalar") == 0 ? "scalar kernel"
+                                                                        : std::string("vector pair pass (") + kernel_->pass() + ")") +
+                            " computes the forces\n");
   const int irequest = neighbor->request(this, instance_me);
   neighbor->requests[irequest]->size = 1;
   neighbor->requests[irequest]->history = 1;

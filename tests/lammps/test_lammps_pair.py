@@ -343,6 +343,30 @@ def test_ring_export_runs_and_reads_back(tmp_path):
     dv = np.abs(a.vectors("vx", "vy", "vz") - b.vectors("vx", "vy", "vz")).max()
     print(f"ring, 1 rank against 2 after 1000 steps: |dx| {dx:.3e} m, |dv| {dv:.3e} m/s")
     assert dx < 1e-12 and dv < 1e-9
+    # the bulk engine on the full ring (wedge_angle 2 pi: the very cell LAMMPS runs), from the state
+    # LAMMPS read, steps as LAMMPS: the pairs, the glued particles turning with the bottom and the
+    # outer cylinder (fix move rotate), the walls behind them; round-off apart
+    from mesocontact import config
+
+    rc = config.resolve(str(settled / "config.toml")).setup
+    fr = lammps.read_dump(str(ring / "dump.atoms"))[0]
+    kinds_of = {t: k for k, t in lammps.KIND_TYPES.items()}
+    g = rc.geometry
+    whole = bulk.Simulation(rc.law, bulk.Geometry("ring", inner_radius=g.inner_radius, outer_radius=g.outer_radius,
+                                                  split_radius=g.split_radius, wedge_angle=2 * np.pi,
+                                                  rotation_rate=g.rotation_rate),
+                            dt, fr.vectors("x", "y", "z"), fr["radius"], density=rc.density,
+                            velocities=fr.vectors("vx", "vy", "vz"), spins=fr.vectors("omegax", "omegay", "omegaz"),
+                            kinds=[kinds_of[int(t)] for t in fr["type"]], gravity=(0, 0, -rc.gravity), threads=1)
+    whole.step(1000)
+    order = np.argsort(whole.ids)
+    dx = np.abs(whole.positions[order] - b.vectors("x", "y", "z")).max()
+    dv = np.abs(whole.velocities[order] - b.vectors("vx", "vy", "vz")).max()
+    moved = np.abs(b.vectors("x", "y", "z") - fr.vectors("x", "y", "z")).max()
+    print(f"ring, the bulk engine's full ring against LAMMPS after 1000 steps: |dx| {dx:.3e} m, |dv| {dv:.3e} m/s "
+          f"(moved {moved:.3e} m)")
+    assert moved > 1e-4
+    assert dx < 1e-12 and dv < 1e-9
     # and the command line coarse-grains the LAMMPS folder as it does a bulk run folder
     subprocess.run([sys.executable, "-m", "mesocontact", "cg", str(ring), "--window", "all", "--quiet"], check=True)
     assert (ring / "cg" / "fields.csv").exists() and (ring / "cg" / "band.csv").exists()
@@ -380,3 +404,31 @@ def test_single_without_kept_forces_stops_lammps_saying_why(tmp_path):
             "pair_write 1 1 5 r 0.0015 0.0021 table.txt ENTRY\n")
     with pytest.raises(RuntimeError, match="single"):
         lammps.run(deck, ranks=1, folder=str(tmp_path))
+
+
+@pytest.mark.parametrize("name", ["frictional", "hertz_mindlin"])
+def test_the_vector_pass_gives_the_scalar_kernels_bits(name, tmp_path, monkeypatch):
+    """The pair style's vector pass (the bulk engine's lanes) and its scalar kernel: the same bits
+    over 300 steps on 2 ranks (MESOCONTACT_SIMD=off forces the scalar one; the log says which ran)."""
+    law = PACKING_LAWS[name]
+    x, radii, v, w = packing()
+    data = str(tmp_path / "in.data")
+    lammps.write_data(data, x, radii, RHO, velocities=v, spins=w)
+    deck = (lammps.header() + f"read_data {data}\n{lammps.pair_lines(law)}\ntimestep 1e-5\n"
+            "neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\n"
+            "dump 1 all custom 300 dump.atoms id x y z vx vy vz omegax omegay omegaz fx fy fz\n"
+            "dump_modify 1 sort id format float %.17g\nrun 300\n")
+    frames, passes = {}, {}
+    for simd in ("off", "auto"):
+        monkeypatch.setenv("MESOCONTACT_SIMD", simd)
+        out = lammps.run(deck, ranks=2, folder=str(tmp_path / simd))
+        passes[simd] = [ln for ln in out.log.splitlines() if ln.startswith("pair mesocontact: the ")]
+        frames[simd] = lammps.read_dump(str(tmp_path / simd / "dump.atoms"))[-1]
+    assert passes["off"] == ["pair mesocontact: the scalar kernel computes the forces"]
+    if passes["auto"] == passes["off"]:
+        pytest.skip("this CPU has no vector pass (neither AVX2 nor AVX-512): only the scalar kernel ran")
+    assert "vector pair pass" in passes["auto"][0]
+    a, b = frames["off"], frames["auto"]
+    assert np.abs(a.vectors("x", "y", "z") - x).max() > 1e-6
+    for k in a.columns:
+        assert np.array_equal(a[k], b[k]), k

@@ -401,11 +401,13 @@ void PairMesocontact::init_style() {
     error->all(FLERR, "pair mesocontact requires atom_style sphere (radius, rmass, omega, torque)");
   if (comm->ghost_velocity == 0) error->all(FLERR, "pair mesocontact requires comm_modify vel yes");
   build_kernel();
-  if (comm->me == 0)
+  if (comm->me == 0 && reported_pass_ != kernel_->pass()) {  // once, and again where it changes
+    reported_pass_ = kernel_->pass();
     utils::logmesg(lmp, std::string("pair mesocontact: the ") +
                             (std::strcmp(kernel_->pass(), "scalar") == 0 ? "scalar kernel"
                                                                         : std::string("vector pair pass (") + kernel_->pass() + ")") +
                             " computes the forces\n");
+  }
   const int irequest = neighbor->request(this, instance_me);
   neighbor->requests[irequest]->size = 1;
   neighbor->requests[irequest]->history = 1;

@@ -95,6 +95,7 @@ class PairMesocontact : public Pair {
   // whether compute() keeps them: where a compute that calls single() (pair/local, group/group)
   // exists when the run starts (init_style); elsewhere a step writes no per-entry forces
   bool keep_forces_ = false;
+  std::string reported_pass_;  // the pass the log last named (init_style runs at every run)
   class FixDummy* fix_dummy_ = nullptr;
   class FixNeighHistory* fix_history_ = nullptr;
 

@@ -406,11 +406,21 @@ def test_single_without_kept_forces_stops_lammps_saying_why(tmp_path):
         lammps.run(deck, ranks=1, folder=str(tmp_path))
 
 
-@pytest.mark.parametrize("name", ["frictional", "hertz_mindlin"])
+# the laws the vector pass takes (no rolling or torsion part): the geometry and the tangential part
+# on lanes, the normal law per contact (the Luding law's branches and d_max among them)
+VECTOR_LAWS = {
+    "frictional": PACKING_LAWS["frictional"],
+    "hertz_mindlin": PACKING_LAWS["hertz_mindlin"],
+    "luding_coulomb": bulk.ContactLaw(mc.Luding(k1=100.0, kp=500.0, kc=50.0, phi_f=0.05, gamma=0.002),
+                                      mc.Coulomb(kt=200.0 / 7.0, gamma_t=5e-4, mu=0.5)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(VECTOR_LAWS))
 def test_the_vector_pass_gives_the_scalar_kernels_bits(name, tmp_path, monkeypatch):
     """The pair style's vector pass (the bulk engine's lanes) and its scalar kernel: the same bits
     over 300 steps on 2 ranks (MESOCONTACT_SIMD=off forces the scalar one; the log says which ran)."""
-    law = PACKING_LAWS[name]
+    law = VECTOR_LAWS[name]
     x, radii, v, w = packing()
     data = str(tmp_path / "in.data")
     lammps.write_data(data, x, radii, RHO, velocities=v, spins=w)

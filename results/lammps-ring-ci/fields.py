@@ -1,13 +1,15 @@
-"""Every coarse-grained field of LAMMPS's full ring against the bulk engine's half ring (and,
-with --one-rank, LAMMPS on 1 rank against 2), with errors from independent time blocks.
+"""Every coarse-grained field of LAMMPS's full ring against the bulk engine's half ring or full
+ring (and, with --one-rank, LAMMPS on 1 rank against 2), with errors from independent time blocks
+and from realisations.
 
     PYTHONPATH=build/python /usr/bin/python3 results/lammps-ring-ci/fields.py WORKDIR SECONDS [LABEL KEY=VALUE...]
-        [--from T0] [--block DT] [--interval DT] [--one-rank]
+        [--from T0] [--block DT] [--interval DT] [--one-rank] [--realisations] [--cell half|full]
 
 The ci preset (changed by the ringshear --set words KEY=VALUE, named LABEL in the output files)
 is settled once and sheared SECONDS from that state by LAMMPS on 2 ranks (full ring, 18 copies
-of the wedge) and by the bulk engine (periodic half ring, 9 copies) (rings.py; runs that exist
-in WORKDIR are reused). Each ring is coarse-grained whole (rz, the preset's kernel) per time block
+of the wedge) and by the bulk engine (--cell half: the periodic half ring, 9 copies, the default;
+--cell full: the full ring, 18 copies, the cell LAMMPS runs; the output files then end in _full)
+(rings.py; runs that exist in WORKDIR are reused). Each ring is coarse-grained whole (rz, the preset's kernel) per time block
 of DT seconds (default 1) from T0 (default SECONDS / 4) to SECONDS; per cell the block-mean
 difference D_b = L_b - F_b, its mean over the n blocks and that mean's standard error sd/sqrt(n)
 give t = mean/SE, Student-distributed with n - 1 degrees of freedom where the rings agree:
@@ -17,9 +19,12 @@ within a kernel width of each other are correlated: chi2/dof keeps its mean, not
 Also per field: the difference of the field's mean over those cells, against its block SE (a
 common shift of every cell, which the per-cell test is weak against), and the block SE with blocks
 twice as long over the block SE (about 1 where the blocks are independent; above where not).
-Writes fields_<SECONDS>s[_LABEL].csv and .png beside this file.
+Writes fields_<SECONDS>s[_LABEL][_full].csv and .png beside this file, with --realisations
+ensemble_*.csv, and cells_*.csv: every run of WORKDIR (the bulk wedge, half and full rings, LAMMPS
+on 1 and 2 ranks, those present) with each field's mean over the same cells and 3 to SECONDS s.
 """
 import argparse
+import json
 import os
 
 import numpy as np
@@ -83,25 +88,40 @@ def compare(a, b, nu):
     return rows
 
 
-def ensemble(l1, l2, b1, b2, nu):
-    """Two realisations of each engine (time-averaged block_fields lists): per field, the
-    engines' difference D = (L1 + L2)/2 - (B1 + B2)/2 per cell against its variance from the
-    realisations' spreads, var D = (L1 - L2)^2/4 + (B1 - B2)^2/4 (each engine's own, unpooled);
-    ratio = <D^2>/<var D> over the cells (about 1 where the engines agree: the difference is the
-    realisations' scatter), and the same for the field's mean over the cells."""
+def ensemble(ls, bs, nu):
+    """n realisations of each engine (lists of block_fields lists, each time-averaged): per
+    field, the engines' difference D = mean(L) - mean(B) per cell against its variance from the
+    realisations' spreads, var D = s_L^2/n_L + s_B^2/n_B (each engine's own sample variance,
+    unpooled; for two each, (L1 - L2)^2/4 + (B1 - B2)^2/4); ratio = <D^2>/<var D> over the cells
+    (about 1 where the engines agree: the difference is the realisations' scatter), and the same
+    for the field's mean over the cells."""
     rows = []
     for f in FIELDS:
-        L1, L2, B1, B2 = (np.mean([x[f] for x in blocks], axis=0) for blocks in (l1, l2, b1, b2))
-        ok = (nu > 0.3) & np.isfinite(L1) & np.isfinite(L2) & np.isfinite(B1) & np.isfinite(B2)
-        D = 0.5 * (L1 + L2 - B1 - B2)[ok]
-        var = 0.25 * ((L1 - L2)[ok] ** 2 + (B1 - B2)[ok] ** 2)
+        L = np.array([np.mean([x[f] for x in blocks], axis=0) for blocks in ls])
+        B = np.array([np.mean([x[f] for x in blocks], axis=0) for blocks in bs])
+        ok = (nu > 0.3) & np.all(np.isfinite(L), axis=0) & np.all(np.isfinite(B), axis=0)
+        L, B = L[:, ok], B[:, ok]
+        D = L.mean(0) - B.mean(0)
+        var = L.var(0, ddof=1) / len(L) + B.var(0, ddof=1) / len(B)
+        mL, mB = L.mean(1), B.mean(1)  # each realisation's mean over the cells
         m = lambda a: float(np.mean(a))  # noqa: E731
-        rows.append({"field": f, "cells": int(ok.sum()), "ratio": m(D ** 2) / m(var),
-                     "rms_diff": m(D ** 2) ** 0.5, "rms_lammps_pair": m((L1 - L2)[ok] ** 2) ** 0.5,
-                     "rms_bulk_pair": m((B1 - B2)[ok] ** 2) ** 0.5, "mean_diff": m(D),
-                     "mean_diff_err": 0.5 * (m((L1 - L2)[ok]) ** 2 + m((B1 - B2)[ok]) ** 2) ** 0.5,
-                     "mean_value": m(0.5 * (B1 + B2)[ok])})
+        rows.append({"field": f, "cells": int(ok.sum()), "realisations": f"{len(L)}+{len(B)}",
+                     "ratio": m(D ** 2) / m(var), "rms_diff": m(D ** 2) ** 0.5,
+                     "rms_lammps_sd": m(L.var(0, ddof=1)) ** 0.5, "rms_bulk_sd": m(B.var(0, ddof=1)) ** 0.5,
+                     "mean_diff": float(mL.mean() - mB.mean()),
+                     "mean_diff_err": float((mL.var(ddof=1) / len(mL) + mB.var(ddof=1) / len(mB)) ** 0.5),
+                     "mean_value": float(mB.mean())})
     return rows
+
+
+# LAMMPS's realisations beyond the first two (2 ranks, 1 rank): (folder, ranks, what changes in
+# the deck: rings.lammps_ring's keywords); the same physics, another rounding
+MORE_LAMMPS = (("ring2", 2, {"processors": "1 2 1"}), ("ring3", 2, {"newton": "off"}),
+               ("ring4", 1, {"newton": "off"}), ("ring5", 1, {"sort": "500 0.0"}),
+               ("ring6", 1, {"newton": "off", "sort": "500 0.0"}), ("ring7", 1, {"sort": "2000 0.0"}),
+               ("ring8", 2, {"processors": "2 1 1"}))
+# (a variant that gives the bits of one before it, as "processors 1 2 1" where LAMMPS chose that
+# grid for "* * 1", is skipped, saying so)
 
 
 def main():
@@ -114,38 +134,66 @@ def main():
     ap.add_argument("--block", type=float, default=1.0)
     ap.add_argument("--interval", type=float, default=0.1)
     ap.add_argument("--one-rank", action="store_true")
-    ap.add_argument("--realisations", action="store_true",
-                    help="also LAMMPS on 1 rank and the bulk half ring turned by one wedge (a second realisation "
-                         "of each engine): the ensemble test")
+    ap.add_argument("--realisations", type=int, nargs="?", const=2, default=0,
+                    help="N realisations of each engine (2 to 8; the flag alone: 2) for the ensemble test: "
+                         "LAMMPS on 2 ranks, on 1 rank, then as MORE_LAMMPS lists (another domain split, "
+                         "force sum or atom order); the bulk ring as read and turned by 1 to N - 1 wedges")
+    ap.add_argument("--cell", choices=("half", "full"), default="half",
+                    help="the bulk engine's cell: the periodic half ring or the full ring")
     o = ap.parse_args()
     T, t0 = o.seconds, (o.t_from if o.t_from is not None else o.seconds / 4)
     here = os.path.dirname(os.path.abspath(__file__))
-    tag = f"{T:g}s" + (f"_{o.label}" if o.label else "")
+    tag = f"{T:g}s" + (f"_{o.label}" if o.label else "") + ("_full" if o.cell == "full" else "")
+    span = np.pi if o.cell == "half" else 2 * np.pi
     settled = rings.settle(o.work, o.sets)
     ring = rings.lammps_ring(settled, os.path.join(o.work, "ring"), T, o.interval, ranks=2)
-    half = rings.bulk_half_ring(settled, ring, os.path.join(o.work, "half"), T, o.interval)
+    half = rings.bulk_ring(settled, ring, os.path.join(o.work, o.cell), T, o.interval, span=span)
     L = ring_blocks(ring, rings.ring_snapshots, t0, T, o.block)
     F = ring_blocks(half, rings.bulk_snapshots, t0, T, o.block)
     nu = np.mean([x["volume_fraction"] for x in F], axis=0)
-    table = [("lammps_2_ranks-bulk_half_ring", r) for r in compare(L, F, nu)]
+    table = [(f"lammps_2_ranks-bulk_{o.cell}_ring", r) for r in compare(L, F, nu)]
+    if o.realisations and not 2 <= o.realisations <= 2 + len(MORE_LAMMPS):
+        ap.error(f"--realisations {o.realisations}: 2 to {2 + len(MORE_LAMMPS)}")
     if o.one_rank or o.realisations:
         ring1 = rings.lammps_ring(settled, os.path.join(o.work, "ring1"), T, o.interval, ranks=1)
         L1 = ring_blocks(ring1, rings.ring_snapshots, t0, T, o.block)
         table += [("lammps_1_rank-lammps_2_ranks", r) for r in compare(L1, L, nu)]
     if o.realisations:
-        half1 = rings.bulk_half_ring(settled, ring, os.path.join(o.work, "half1"), T, o.interval, turn=1)
+        half1 = rings.bulk_ring(settled, ring, os.path.join(o.work, o.cell + "1"), T, o.interval, span=span, turn=1)
         F1 = ring_blocks(half1, rings.bulk_snapshots, t0, T, o.block)
-        table += [("bulk_half_ring_turned-bulk_half_ring", r) for r in compare(F1, F, nu)]
-        ens = ensemble(L1, L, F1, F, nu)
-        with open(os.path.join(here, f"ensemble_{tag}.csv"), "w") as f:
+        table += [(f"bulk_{o.cell}_ring_turned-bulk_{o.cell}_ring", r) for r in compare(F1, F, nu)]
+        ls, bs = [L, L1], [F, F1]
+        used = ["ring", "ring1"]
+        for name, ranks, change in MORE_LAMMPS:
+            if len(ls) == o.realisations:
+                break
+            blocks = ring_blocks(rings.lammps_ring(settled, os.path.join(o.work, name), T, o.interval, ranks=ranks,
+                                                   **change), rings.ring_snapshots, t0, T, o.block)
+            same = [u for u, b in zip(used, ls) if all(np.array_equal(x[f], y[f], equal_nan=True)
+                                                       for x, y in zip(blocks, b) for f in FIELDS)]
+            if same:  # e.g. the grid LAMMPS chose for "processors * * 1" anyway: the same bits
+                print(f"{name} ({change}) is the same run as {same[0]}, bit for bit: not another realisation")
+                continue
+            ls.append(blocks)
+            used.append(name)
+        if len(ls) < o.realisations:
+            raise SystemExit(f"only {len(ls)} distinct LAMMPS realisations in MORE_LAMMPS")
+        for k in range(2, o.realisations):
+            bs.append(ring_blocks(rings.bulk_ring(settled, ring, os.path.join(o.work, f"{o.cell}{k}"), T, o.interval,
+                                                  span=span, turn=k), rings.bulk_snapshots, t0, T, o.block))
+        print("LAMMPS's realisations:", ", ".join(used))
+        ens = ensemble(ls, bs, nu)
+        name = f"ensemble_{tag}.csv" if o.realisations == 2 else f"ensemble{o.realisations}_{tag}.csv"
+        with open(os.path.join(here, name), "w") as f:
             keys = list(ens[0])
             f.write(",".join(keys) + "\n")
             for r in ens:
                 f.write(",".join(f"{r[k]:.6g}" if isinstance(r[k], float) else str(r[k]) for k in keys) + "\n")
-        print("ensemble test (2 realisations per engine, time-averaged): <D^2>/<var D>, about 1 where they agree")
+        print(f"ensemble test ({o.realisations} realisations per engine, time-averaged): <D^2>/<var D>, "
+              "about 1 where they agree")
         for r in ens:
             print(f"  {r['field']:18s} cells {r['cells']:4d}  ratio {r['ratio']:6.2f}  rms D {r['rms_diff']:.3e}  "
-                  f"rms L1-L2 {r['rms_lammps_pair']:.3e}  rms B1-B2 {r['rms_bulk_pair']:.3e}  "
+                  f"rms sd LAMMPS {r['rms_lammps_sd']:.3e}  rms sd bulk {r['rms_bulk_sd']:.3e}  "
                   f"mean D {r['mean_diff']:+.3e} +- {r['mean_diff_err']:.1e} (mean {r['mean_value']:.3e})")
     keys = list(table[0][1])
     with open(os.path.join(here, f"fields_{tag}.csv"), "w") as f:
@@ -158,10 +206,66 @@ def main():
         print(f"{name:32s} {r['field']:18s} cells {r['cells']:4d}  chi2/dof {r['chi2_dof']:6.2f}  beyond {r['beyond_t975']:.3f}"
               f"  mean diff {r['mean_diff']:+.3e} +- {r['mean_diff_se']:.1e} (mean {r['mean_value']:.3e})"
               f"  SE(2x)/SE {r['se_ratio_2x']:.2f}")
-    plot(L, F, nu, T, t0, os.path.join(here, f"fields_{tag}.png"))
+    plot(L, F, nu, T, t0, os.path.join(here, f"fields_{tag}.png"), f"bulk, {o.cell} ring")
+    cells(o.work, t0, T, o.block, nu, os.path.join(here, f"cells_{tag}.csv"))
 
 
-def plot(L, F, nu, T, t0, path):
+def wedge_snapshots(folder, t_min):
+    """The bulk wedge's snapshots (rings.bulk_wedge: a resumed run, its clock from the start of
+    settling) at shearing time > t_min, their times counted from the start of shearing."""
+    with open(os.path.join(folder, "setup.json")) as f:
+        t0 = json.load(f)["settle_time"]
+    snaps = rings.bulk_snapshots(folder, t_min, t0)
+    for s in snaps:
+        s["time"] -= t0
+    return snaps
+
+
+RUNS = (("wedge", "bulk, the preset's periodic wedge", wedge_snapshots),
+        ("half", "bulk, periodic half ring", rings.bulk_snapshots),
+        ("half1", "bulk, periodic half ring turned by one wedge", rings.bulk_snapshots),
+        ("full", "bulk, full ring", rings.bulk_snapshots),
+        ("full1", "bulk, full ring turned by one wedge", rings.bulk_snapshots),
+        ("full2", "bulk, full ring turned by two wedges", rings.bulk_snapshots),
+        ("full3", "bulk, full ring turned by three wedges", rings.bulk_snapshots),
+        ("ring", "LAMMPS, full ring, 2 ranks", rings.ring_snapshots),
+        ("ring1", "LAMMPS, full ring, 1 rank", rings.ring_snapshots),
+        ("ring2", "LAMMPS, full ring, 2 ranks split 1 2 1", rings.ring_snapshots),
+        ("ring3", "LAMMPS, full ring, 2 ranks, newton off", rings.ring_snapshots),
+        ("full4", "bulk, full ring turned by four wedges", rings.bulk_snapshots),
+        ("full5", "bulk, full ring turned by five wedges", rings.bulk_snapshots),
+        ("full6", "bulk, full ring turned by six wedges", rings.bulk_snapshots),
+        ("full7", "bulk, full ring turned by seven wedges", rings.bulk_snapshots),
+        ("ring4", "LAMMPS, full ring, 1 rank, newton off", rings.ring_snapshots),
+        ("ring5", "LAMMPS, full ring, 1 rank, atoms sorted every 500 steps", rings.ring_snapshots),
+        ("ring6", "LAMMPS, full ring, 1 rank, newton off, sorted every 500 steps", rings.ring_snapshots),
+        ("ring7", "LAMMPS, full ring, 1 rank, atoms sorted every 2000 steps", rings.ring_snapshots),
+        ("ring8", "LAMMPS, full ring, 2 ranks split 2 1 1", rings.ring_snapshots))
+
+
+def cells(work, t0, T, width, nu, path):
+    """Each run of `work` present (RUNS; the wedge's cg grid is the rings'), each field's mean over
+    the cells with nu > 0.3 that are finite in every run, time-averaged over t0-T: the engines and
+    the periodic cells side by side (one realisation per row)."""
+    have = [(k, what, read) for k, what, read in RUNS if os.path.exists(os.path.join(work, k, "setup.json"))]
+    means = {k: {f: np.mean([b[f] for b in ring_blocks(os.path.join(work, k), read, t0, T, width)], axis=0)
+                 for f in FIELDS} for k, _, read in have}
+    rows = []
+    for f in FIELDS:
+        ok = nu > 0.3
+        for k in means:
+            ok &= np.isfinite(means[k][f])
+        rows += [(k, what, f, int(ok.sum()), float(np.mean(means[k][f][ok]))) for k, what, _ in have]
+    with open(path, "w") as out:
+        out.write("run,what,field,cells,mean\n")
+        for k, what, f, n, m in rows:
+            out.write(f"{k},{what},{f},{n},{m:.6g}\n")
+    print("each run's mean over the common cells:")
+    for f in FIELDS:
+        print(f"  {f:18s} " + "  ".join(f"{k} {m:.4g}" for k, _, g, _, m in rows if g == f))
+
+
+def plot(L, F, nu, T, t0, path, bulk_name="bulk, half ring"):
     """omega, nu, p and mu against r at half the filling height: block means +- block SE."""
     import matplotlib
 
@@ -174,7 +278,7 @@ def plot(L, F, nu, T, t0, path):
     fig, axes = plt.subplots(2, 2, figsize=(8, 5.6), sharex=True)
     for ax, f, lab in zip(axes.flat, ("omega", "volume_fraction", "pressure", "friction"),
                           ("omega / Omega", "volume fraction", "pressure [Pa]", "mu = tau / p")):
-        for blocks, name, col in ((L, "LAMMPS, full ring, 2 ranks", "C0"), (F, "bulk, half ring", "C1")):
+        for blocks, name, col in ((L, "LAMMPS, full ring, 2 ranks", "C0"), (F, bulk_name, "C1")):
             v = np.array([b[f][:, iz] for b in blocks])
             ok = nu[:, iz] > 0.3
             ax.errorbar(r[ok], v.mean(0)[ok], yerr=(v.std(0, ddof=1) / np.sqrt(len(v)))[ok], color=col, lw=0.9,

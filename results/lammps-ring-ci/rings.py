@@ -1,6 +1,6 @@
 """The runs compare.py and fields.py read: the ci preset settled once by the bulk engine, then
-sheared from that state by the bulk engine on its periodic wedge and on a periodic half ring,
-and by LAMMPS (pair_style mesocontact, fix wall/mesocontact ring) on the full ring. Each run is
+sheared from that state by the bulk engine on its periodic wedge, on a periodic half ring and on
+the full ring, and by LAMMPS (pair_style mesocontact, fix wall/mesocontact ring) on the full ring. Each run is
 made once per folder and skipped where its output exists (delete the folder to redo it).
 """
 import json
@@ -34,11 +34,30 @@ def bulk_wedge(settled, folder, seconds):
     return folder
 
 
-def lammps_ring(settled, folder, seconds, interval, ranks=2):
-    """LAMMPS on the full ring (export_ring: the settled wedge's copies), `ranks` MPI ranks."""
+def lammps_ring(settled, folder, seconds, interval, ranks=2, processors=None, newton=None, sort=None):
+    """LAMMPS on the full ring (export_ring: the settled wedge's copies), `ranks` MPI ranks.
+    `processors` ("1 2 1"), `newton` ("off") and `sort` ("500 0.0": atom_modify sort, how often
+    LAMMPS reorders its atoms) replace the deck's: another domain split, force sum or atom order,
+    the same physics: another realisation once the rounding has grown."""
     if not os.path.exists(os.path.join(folder, "end.restart")):
         e = lammps.export_ring(settled, folder, run_time=seconds, output_interval=interval)
-        r = lammps.run(open(e.deck).read(), ranks=ranks, folder=folder, timeout=6 * 3600)
+        deck = open(e.deck).read()
+        if sort is not None:
+            deck = deck.replace("\natom_modify map array\n", f"\natom_modify map array sort {sort}\n", 1)
+            if f"sort {sort}" not in deck:
+                raise ValueError("lammps_ring: the deck has no 'atom_modify map array' line to add the sort to")
+        for key, value in (("processors", processors), ("newton", newton)):
+            if value is None:
+                continue
+            lines = deck.splitlines()
+            at = [k for k, ln in enumerate(lines) if ln.split()[:1] == [key]]
+            if len(at) != 1:
+                raise ValueError(f"lammps_ring: the deck has {len(at)} '{key}' lines, expected 1")
+            lines[at[0]] = f"{key} {value}"
+            deck = "\n".join(lines) + "\n"
+        with open(e.deck, "w") as f:
+            f.write(deck)
+        r = lammps.run(deck, ranks=ranks, folder=folder, timeout=6 * 3600)
         print(f"LAMMPS: {e.atoms} atoms, {e.steps} steps on {ranks} rank(s): {r.wall_seconds:.0f} s, "
               f"{r.rate():.3g} particle-steps/s")
         with open(os.path.join(folder, "wall_seconds"), "w") as f:
@@ -47,41 +66,48 @@ def lammps_ring(settled, folder, seconds, interval, ranks=2):
 
 
 def bulk_half_ring(settled, ring, folder, seconds, interval, turn=0):
-    """The bulk engine on a periodic half ring (its widest wedge, pi): the half of the exported
-    state LAMMPS read (`ring`'s first dump frame) with turn Theta <= phi < turn Theta + pi, turned
-    back by -turn Theta (turn = 0: the same bits as LAMMPS's first copies; turn = 1: the same state
-    but for the rounding of the rotation, another realisation once the rounding has grown). Its
-    setup.json is the settled run's with wedge_angle = pi."""
+    """The bulk engine on a periodic half ring (its widest periodic wedge, pi): bulk_ring with span pi."""
+    return bulk_ring(settled, ring, folder, seconds, interval, span=np.pi, turn=turn)
+
+
+def bulk_ring(settled, ring, folder, seconds, interval, span=np.pi, turn=0, threads=1):
+    """The bulk engine on the part turn Theta <= phi < turn Theta + span of the exported state
+    LAMMPS read (`ring`'s first dump frame), turned back by -turn Theta: span pi is the periodic
+    half ring, span 2 pi the full ring (no images: the very cell LAMMPS runs). turn = 0 gives the
+    same bits as LAMMPS's first copies; turn = 1 the same state but for the rounding of the
+    rotation, another realisation once the rounding has grown. Its setup.json is the settled
+    run's with wedge_angle = span."""
     if not os.path.exists(os.path.join(folder, "done")):
         os.makedirs(os.path.join(folder, "snapshots"), exist_ok=True)
         rc = config.resolve(os.path.join(settled, "config.toml")).setup
         fr = lammps.read_dump(os.path.join(ring, "dump.atoms"))[0]
         start = turn * rc.geometry.wedge_angle
-        half = np.mod(np.arctan2(fr["y"], fr["x"]) - start, 2 * np.pi) < np.pi
-        cols = {k: v[half] for k, v in fr.columns.items()}
+        part = np.mod(np.arctan2(fr["y"], fr["x"]) - start, 2 * np.pi) < span
+        cols = {k: v[part] for k, v in fr.columns.items()}
         if turn:
             c, s = np.cos(-start), np.sin(-start)
             for a, b in (("x", "y"), ("vx", "vy"), ("omegax", "omegay")):
                 cols[a], cols[b] = c * cols[a] - s * cols[b], s * cols[a] + c * cols[b]
             phi = np.mod(np.arctan2(cols["y"], cols["x"]), 2 * np.pi)
-            if not np.all(phi < np.pi):  # a centre turned onto the edge by the rounding: back inside
-                raise ValueError(f"bulk_half_ring: a centre at phi = {phi.max():.17g} after the turn, outside [0, pi)")
+            if span < 2 * np.pi and not np.all(phi < span):  # a centre turned onto the edge by the rounding
+                raise ValueError(f"bulk_ring: a centre at phi = {phi.max():.17g} after the turn, outside [0, {span:g})")
         fr = lammps.Frame(fr.step, fr.box, cols)
         kinds_of = {t: k for k, t in lammps.KIND_TYPES.items()}  # atom type -> the bulk engine's kind
         g = rc.geometry
         sim = bulk.Simulation(rc.law, bulk.Geometry("ring", inner_radius=g.inner_radius, outer_radius=g.outer_radius,
-                                                    split_radius=g.split_radius, wedge_angle=np.pi,
+                                                    split_radius=g.split_radius, wedge_angle=span,
                                                     rotation_rate=g.rotation_rate),
                               rc.time_step, fr.vectors("x", "y", "z"), fr["radius"], density=rc.density,
                               velocities=fr.vectors("vx", "vy", "vz"), spins=fr.vectors("omegax", "omegay", "omegaz"),
-                              kinds=[kinds_of[int(t)] for t in fr["type"]], gravity=(0, 0, -rc.gravity), threads=1)
+                              kinds=[kinds_of[int(t)] for t in fr["type"]], gravity=(0, 0, -rc.gravity),
+                              threads=threads)
         every = int(round(interval / rc.time_step))
         for k in range(1, int(round(seconds / interval)) + 1):
             sim.step(every)
             sim.write_snapshot(os.path.join(folder, "snapshots", f"snap_{k:06d}.bin"))
         with open(os.path.join(settled, "setup.json")) as f:
             sj = json.load(f)
-        sj["geometry"]["wedge_angle"] = np.pi
+        sj["geometry"]["wedge_angle"] = span
         with open(os.path.join(folder, "setup.json"), "w") as f:
             json.dump(sj, f, indent=1)
         with open(os.path.join(folder, "done"), "w") as f:

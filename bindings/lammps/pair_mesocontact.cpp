@@ -48,7 +48,9 @@ struct PairMesocontact::Kernel {
   // (!update) the rows keep their springs and take only the normal law's state of the present
   // overlap (the same state where the run continues one: the update is idempotent).
   virtual void compute(PairMesocontact& pair, const PairMesocontact::View& at, bool update) = 0;
-  // which pass compute() runs: "scalar", or the vector pass's instruction set ("avx2", "avx512")
+  // which pass compute() runs: "scalar", or the vector pass's instruction set ("avx2", "avx512":
+  // where the CPU has it, every type pair has the same law and it has no rolling or torsion part;
+  // MESOCONTACT_SIMD=off forces the scalar kernel); both give the same bits
   [[nodiscard]] virtual const char* pass() const = 0;
   [[nodiscard]] virtual int history_size() const = 0;
   virtual void transfer(const double* source, double* target) const = 0;
@@ -173,12 +175,7 @@ struct TypedKernel final : PairMesocontact::Kernel {
     using mesocontact::bulk::detail::PairBlock;
     PairBlock& b = *block;
     const std::size_t n = b.count, width = static_cast<std::size_t>(lanes->width);
-    const std::size_t padded = (n + width - 1) / width * width;
-    auto pad = [&](auto&... column) {  // the padding lanes copy the last pair
-      for (std::size_t k = n; k < padded; ++k) ((column[k] = column[n - 1]), ...);
-    };
-    auto pad3 = [&](auto&... columns) { (pad(columns[0], columns[1], columns[2]), ...); };
-    pad3(b.rel, b.vi, b.vj, b.wi, b.wj, b.spring), pad(b.ai, b.aj);
+    mesocontact::bulk::detail::pad_inputs(b, width);
     lanes->geometry(b);
     for (std::size_t k = 0; k < n; ++k) {  // each pair's normal law, as contact_forces evaluates it
       const double ai = b.ai[k], aj = b.aj[k];
@@ -187,7 +184,7 @@ struct TypedKernel final : PairMesocontact::Kernel {
       b.fn[k] = mc::normal_force(m, state[k], b.d[k], b.vn[k]);
       b.kt[k] = mc::tangential_stiffness(l.friction, l.friction_on, ai, aj, b.d[k]);
     }
-    pad(b.fn, b.kt);
+    mesocontact::bulk::detail::pad_law(b, width);
     if constexpr (std::is_same_v<Friction, mc::CoulombFriction>) lanes->coulomb(l.friction, l.friction_on, at.dt, b);
     else if constexpr (std::is_same_v<Friction, mc::MindlinFriction>) lanes->mindlin(l.friction, l.friction_on, at.dt, b);
     double** f = at.f;
@@ -394,7 +391,6 @@ void PairMesocontact::build_kernel() {
   size_history_ = kernel_->history_size();
 }
 
-const char* PairMesocontact::pair_pass() const { return kernel_ ? kernel_->pass() : "none"; }
 
 void PairMesocontact::init_style() {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)

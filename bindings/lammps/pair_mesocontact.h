@@ -56,11 +56,6 @@ class PairMesocontact : public Pair {
   double radii2cut(double, double) override;
   double memory_usage() override;
 
-  // which pass computes the forces: "scalar", or the vector pass's instruction set ("avx2",
-  // "avx512": where the CPU has it, every type pair has the same law and it has no rolling or
-  // torsion part; MESOCONTACT_SIMD=off forces the scalar kernel); both give the same bits
-  [[nodiscard]] const char* pair_pass() const;
-
   struct Kernel;  // the laws of all type pairs, compiled for their kinds of model (pair_mesocontact.cpp)
   // What a kernel reads and writes: the atoms, the list and its history rows, this step's dt.
   struct View {

@@ -7,6 +7,7 @@
 // the same sums, in the same order, as the scalar kernel.
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 
 #include "mesocontact/contact/tangential.hpp"
 
@@ -31,6 +32,20 @@ struct PairBlock {
   // out of the tangential kernel: the force on the first body and the torques on both
   alignas(64) Columns force, torque_i, torque_j;
 };
+
+// The padding lanes of a block of b.count pairs, up to the next multiple of `width`: copies of the
+// last pair. pad_inputs before the geometry kernel (the kinematics and springs), pad_law after the
+// per-pair normal law (its normal force and the spring's stiffness).
+inline void pad_columns(const PairBlock& b, std::size_t width, auto&... column) {
+  const std::size_t n = b.count, padded = (n + width - 1) / width * width;
+  for (std::size_t l = n; l < padded; ++l) ((column[l] = column[n - 1]), ...);
+}
+inline void pad_inputs(PairBlock& b, std::size_t width) {
+  for (PairBlock::Columns* c : {&b.rel, &b.vi, &b.vj, &b.wi, &b.wj, &b.spring})
+    pad_columns(b, width, (*c)[0], (*c)[1], (*c)[2]);
+  pad_columns(b, width, b.ai, b.aj);
+}
+inline void pad_law(PairBlock& b, std::size_t width) { pad_columns(b, width, b.fn, b.kt); }
 
 // The kernels of one instruction set (`width` lanes); each processes lanes [0, count rounded
 // up to the width), the padding lanes holding copies of a real pair.

@@ -761,13 +761,8 @@ class System final : public Engine {
   // One block of pair_range_lanes: the kernels and the laws, then the sums in pair order.
   template <bool Rotating>
   void block_forces(PairBlock& b, Vec3* F, Vec3* T, RunningSum& sum) {
-    const std::size_t n = b.count, lanes = (n + static_cast<std::size_t>(lanes_->width) - 1) /
-                                               static_cast<std::size_t>(lanes_->width) * static_cast<std::size_t>(lanes_->width);
-    auto pad = [&](auto&... column) {  // the padding lanes copy the last pair
-      for (std::size_t l = n; l < lanes; ++l) ((column[l] = column[n - 1]), ...);
-    };
-    auto pad3 = [&](auto&... columns) { (pad(columns[0], columns[1], columns[2]), ...); };
-    pad3(b.rel, b.vi, b.vj, b.wi, b.wj, b.spring), pad(b.ai, b.aj);
+    const std::size_t n = b.count, width = static_cast<std::size_t>(lanes_->width);
+    pad_inputs(b, width);
     lanes_->geometry(b);
     const Friction& fr = friction_;
     const bool on = friction_on_;
@@ -777,7 +772,7 @@ class System final : public Engine {
       b.fn[l] = normal_force(pair_model(q.i, q.j), q.h.normal, d, b.vn[l]);
       b.kt[l] = tangential_stiffness(fr, on, b.ai[l], b.aj[l], d);
     }
-    pad(b.fn, b.kt);
+    pad_law(b, width);
     if constexpr (std::is_same_v<Friction, contact::CoulombFriction>) lanes_->coulomb(fr, on, config.time_step, b);
     else if constexpr (std::is_same_v<Friction, contact::MindlinFriction>) lanes_->mindlin(fr, on, config.time_step, b);
     auto get = [](const PairBlock::Columns& c, std::size_t l) { return Vec3{c[0][l], c[1][l], c[2][l]}; };

@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,7 +65,7 @@ struct Geometry {
   double wedge_angle = 0, rotation_rate = 0;
   bool walls = true;  // the smooth floor/cylinder walls (box: the floor)
   [[nodiscard]] bool full_ring() const {
-    return kind == Kind::ring && std::fabs(wedge_angle - 6.283185307179586) <= 1e-9;
+    return kind == Kind::ring && std::fabs(wedge_angle - 2.0 * std::numbers::pi) <= 1e-9;
   }
 };
 

@@ -29,7 +29,7 @@ settled = rings.settle(work, sys.argv[4:])
 wedge = rings.bulk_wedge(settled, os.path.join(work, "wedge"), T)
 ring = rings.lammps_ring(settled, os.path.join(work, "ring"), T, 0.05, ranks=2)
 # the bulk engine on a periodic half ring (its widest wedge, pi: 9 of the 18 copies LAMMPS starts from)
-full = rings.bulk_half_ring(settled, ring, os.path.join(work, "full"), T, 0.05)
+half = rings.bulk_ring(settled, ring, os.path.join(work, "half"), T, 0.05, span=np.pi)
 setup = json.load(open(os.path.join(settled, "setup.json")))
 theta, t0 = setup["geometry"]["wedge_angle"], setup["settle_time"]
 copies = int(round(2 * np.pi / theta))
@@ -67,7 +67,7 @@ def sector(snap, k):
 
 
 snaps_l = rings.ring_snapshots(ring, T / 2)
-snaps_f = rings.bulk_snapshots(full, T / 2)
+snaps_f = rings.bulk_snapshots(half, T / 2)
 
 
 def by_sector(snaps, n=copies):

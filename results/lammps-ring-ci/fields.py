@@ -24,6 +24,7 @@ ensemble_*.csv, and cells_*.csv: every run of WORKDIR (the bulk wedge, half and 
 on 1 and 2 ranks, those present) with each field's mean over the same cells and 3 to SECONDS s.
 """
 import argparse
+import csv
 import json
 import os
 
@@ -115,11 +116,14 @@ def ensemble(ls, bs, nu):
 
 
 # LAMMPS's realisations beyond the first two (2 ranks, 1 rank): (folder, ranks, what changes in
-# the deck: rings.lammps_ring's keywords); the same physics, another rounding
-MORE_LAMMPS = (("ring2", 2, {"processors": "1 2 1"}), ("ring3", 2, {"newton": "off"}),
-               ("ring4", 1, {"newton": "off"}), ("ring5", 1, {"sort": "500 0.0"}),
-               ("ring6", 1, {"newton": "off", "sort": "500 0.0"}), ("ring7", 1, {"sort": "2000 0.0"}),
-               ("ring8", 2, {"processors": "2 1 1"}))
+# the deck: rings.lammps_ring's keywords, in words); the same physics, another rounding
+MORE_LAMMPS = (("ring2", 2, {"processors": "1 2 1"}, "split 1 2 1"),
+               ("ring3", 2, {"newton": "off"}, "newton off"),
+               ("ring4", 1, {"newton": "off"}, "newton off"),
+               ("ring5", 1, {"sort": "500 0.0"}, "atoms sorted every 500 steps"),
+               ("ring6", 1, {"newton": "off", "sort": "500 0.0"}, "newton off, sorted every 500 steps"),
+               ("ring7", 1, {"sort": "2000 0.0"}, "atoms sorted every 2000 steps"),
+               ("ring8", 2, {"processors": "2 1 1"}, "split 2 1 1"))
 # (a variant that gives the bits of one before it, as "processors 1 2 1" where LAMMPS chose that
 # grid for "* * 1", is skipped, saying so)
 
@@ -164,7 +168,7 @@ def main():
         table += [(f"bulk_{o.cell}_ring_turned-bulk_{o.cell}_ring", r) for r in compare(F1, F, nu)]
         ls, bs = [L, L1], [F, F1]
         used = ["ring", "ring1"]
-        for name, ranks, change in MORE_LAMMPS:
+        for name, ranks, change, _ in MORE_LAMMPS:
             if len(ls) == o.realisations:
                 break
             blocks = ring_blocks(rings.lammps_ring(settled, os.path.join(o.work, name), T, o.interval, ranks=ranks,
@@ -221,26 +225,16 @@ def wedge_snapshots(folder, t_min):
     return snaps
 
 
-RUNS = (("wedge", "bulk, the preset's periodic wedge", wedge_snapshots),
-        ("half", "bulk, periodic half ring", rings.bulk_snapshots),
-        ("half1", "bulk, periodic half ring turned by one wedge", rings.bulk_snapshots),
-        ("full", "bulk, full ring", rings.bulk_snapshots),
-        ("full1", "bulk, full ring turned by one wedge", rings.bulk_snapshots),
-        ("full2", "bulk, full ring turned by two wedges", rings.bulk_snapshots),
-        ("full3", "bulk, full ring turned by three wedges", rings.bulk_snapshots),
-        ("ring", "LAMMPS, full ring, 2 ranks", rings.ring_snapshots),
-        ("ring1", "LAMMPS, full ring, 1 rank", rings.ring_snapshots),
-        ("ring2", "LAMMPS, full ring, 2 ranks split 1 2 1", rings.ring_snapshots),
-        ("ring3", "LAMMPS, full ring, 2 ranks, newton off", rings.ring_snapshots),
-        ("full4", "bulk, full ring turned by four wedges", rings.bulk_snapshots),
-        ("full5", "bulk, full ring turned by five wedges", rings.bulk_snapshots),
-        ("full6", "bulk, full ring turned by six wedges", rings.bulk_snapshots),
-        ("full7", "bulk, full ring turned by seven wedges", rings.bulk_snapshots),
-        ("ring4", "LAMMPS, full ring, 1 rank, newton off", rings.ring_snapshots),
-        ("ring5", "LAMMPS, full ring, 1 rank, atoms sorted every 500 steps", rings.ring_snapshots),
-        ("ring6", "LAMMPS, full ring, 1 rank, newton off, sorted every 500 steps", rings.ring_snapshots),
-        ("ring7", "LAMMPS, full ring, 1 rank, atoms sorted every 2000 steps", rings.ring_snapshots),
-        ("ring8", "LAMMPS, full ring, 2 ranks split 2 1 1", rings.ring_snapshots))
+TURNS = ("", "one wedge", "two wedges", "three wedges", "four wedges", "five wedges", "six wedges", "seven wedges")
+# every run a WORKDIR may hold: (folder, what, its snapshot reader)
+RUNS = ((("wedge", "bulk, the preset's periodic wedge", wedge_snapshots),)
+        + tuple((f"{cell}{k or ''}", f"bulk, {what}" + (f" turned by {TURNS[k]}" if k else ""), rings.bulk_snapshots)
+                for cell, what, n in (("half", "periodic half ring", 2), ("full", "full ring", len(TURNS)))
+                for k in range(n))
+        + (("ring", "LAMMPS, full ring, 2 ranks", rings.ring_snapshots),
+           ("ring1", "LAMMPS, full ring, 1 rank", rings.ring_snapshots))
+        + tuple((name, f"LAMMPS, full ring, {ranks} rank{'s' if ranks > 1 else ''}, {what}", rings.ring_snapshots)
+                for name, ranks, _, what in MORE_LAMMPS))
 
 
 def cells(work, t0, T, width, nu, path):
@@ -256,10 +250,10 @@ def cells(work, t0, T, width, nu, path):
         for k in means:
             ok &= np.isfinite(means[k][f])
         rows += [(k, what, f, int(ok.sum()), float(np.mean(means[k][f][ok]))) for k, what, _ in have]
-    with open(path, "w") as out:
-        out.write("run,what,field,cells,mean\n")
-        for k, what, f, n, m in rows:
-            out.write(f"{k},{what},{f},{n},{m:.6g}\n")
+    with open(path, "w", newline="") as out:
+        w = csv.writer(out)  # `what` holds commas: quoted
+        w.writerow(("run", "what", "field", "cells", "mean"))
+        w.writerows((k, what, f, n, f"{m:.6g}") for k, what, f, n, m in rows)
     print("each run's mean over the common cells:")
     for f in FIELDS:
         print(f"  {f:18s} " + "  ".join(f"{k} {m:.4g}" for k, _, g, _, m in rows if g == f))

@@ -65,19 +65,22 @@ def lammps_ring(settled, folder, seconds, interval, ranks=2, processors=None, ne
     return folder
 
 
-def bulk_half_ring(settled, ring, folder, seconds, interval, turn=0):
-    """The bulk engine on a periodic half ring (its widest periodic wedge, pi): bulk_ring with span pi."""
-    return bulk_ring(settled, ring, folder, seconds, interval, span=np.pi, turn=turn)
-
-
 def bulk_ring(settled, ring, folder, seconds, interval, span=np.pi, turn=0, threads=1):
     """The bulk engine on the part turn Theta <= phi < turn Theta + span of the exported state
     LAMMPS read (`ring`'s first dump frame), turned back by -turn Theta: span pi is the periodic
     half ring, span 2 pi the full ring (no images: the very cell LAMMPS runs). turn = 0 gives the
     same bits as LAMMPS's first copies; turn = 1 the same state but for the rounding of the
     rotation, another realisation once the rounding has grown. Its setup.json is the settled
-    run's with wedge_angle = span."""
-    if not os.path.exists(os.path.join(folder, "done")):
+    run's with wedge_angle = span; a finished folder of another span is refused, not reused."""
+    if os.path.exists(os.path.join(folder, "done")):
+        if not os.path.exists(os.path.join(folder, "setup.json")):
+            raise ValueError(f"bulk_ring: {folder} is finished but has no setup.json (an older rings.py's): delete it to "
+                             "redo the run")
+        with open(os.path.join(folder, "setup.json")) as f:
+            had = json.load(f)["geometry"]["wedge_angle"]
+        if had != span:
+            raise ValueError(f"bulk_ring: {folder} holds a ring of span {had!r} rad, not {span!r}: another run's folder")
+    else:
         os.makedirs(os.path.join(folder, "snapshots"), exist_ok=True)
         rc = config.resolve(os.path.join(settled, "config.toml")).setup
         fr = lammps.read_dump(os.path.join(ring, "dump.atoms"))[0]
@@ -91,16 +94,7 @@ def bulk_ring(settled, ring, folder, seconds, interval, span=np.pi, turn=0, thre
             phi = np.mod(np.arctan2(cols["y"], cols["x"]), 2 * np.pi)
             if span < 2 * np.pi and not np.all(phi < span):  # a centre turned onto the edge by the rounding
                 raise ValueError(f"bulk_ring: a centre at phi = {phi.max():.17g} after the turn, outside [0, {span:g})")
-        fr = lammps.Frame(fr.step, fr.box, cols)
-        kinds_of = {t: k for k, t in lammps.KIND_TYPES.items()}  # atom type -> the bulk engine's kind
-        g = rc.geometry
-        sim = bulk.Simulation(rc.law, bulk.Geometry("ring", inner_radius=g.inner_radius, outer_radius=g.outer_radius,
-                                                    split_radius=g.split_radius, wedge_angle=span,
-                                                    rotation_rate=g.rotation_rate),
-                              rc.time_step, fr.vectors("x", "y", "z"), fr["radius"], density=rc.density,
-                              velocities=fr.vectors("vx", "vy", "vz"), spins=fr.vectors("omegax", "omegay", "omegaz"),
-                              kinds=[kinds_of[int(t)] for t in fr["type"]], gravity=(0, 0, -rc.gravity),
-                              threads=threads)
+        sim = lammps.bulk_simulation(lammps.Frame(fr.step, fr.box, cols), rc, wedge_angle=span, threads=threads)
         every = int(round(interval / rc.time_step))
         for k in range(1, int(round(seconds / interval)) + 1):
             sim.step(every)

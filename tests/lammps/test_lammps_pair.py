@@ -348,16 +348,9 @@ def test_ring_export_runs_and_reads_back(tmp_path):
     # outer cylinder (fix move rotate), the walls behind them; round-off apart
     from mesocontact import config
 
-    rc = config.resolve(str(settled / "config.toml")).setup
     fr = lammps.read_dump(str(ring / "dump.atoms"))[0]
-    kinds_of = {t: k for k, t in lammps.KIND_TYPES.items()}
-    g = rc.geometry
-    whole = bulk.Simulation(rc.law, bulk.Geometry("ring", inner_radius=g.inner_radius, outer_radius=g.outer_radius,
-                                                  split_radius=g.split_radius, wedge_angle=2 * np.pi,
-                                                  rotation_rate=g.rotation_rate),
-                            dt, fr.vectors("x", "y", "z"), fr["radius"], density=rc.density,
-                            velocities=fr.vectors("vx", "vy", "vz"), spins=fr.vectors("omegax", "omegay", "omegaz"),
-                            kinds=[kinds_of[int(t)] for t in fr["type"]], gravity=(0, 0, -rc.gravity), threads=1)
+    whole = lammps.bulk_simulation(fr, config.resolve(str(settled / "config.toml")).setup, threads=1)
+    assert whole.dt == dt
     whole.step(1000)
     order = np.argsort(whole.ids)
     dx = np.abs(whole.positions[order] - b.vectors("x", "y", "z")).max()

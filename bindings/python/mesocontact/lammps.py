@@ -24,7 +24,7 @@ import numpy as np
 from . import _files
 
 __all__ = ["available", "include_file", "header", "pair_lines", "write_data", "run", "LammpsRun", "read_dump", "Frame",
-           "export_ring", "RingExport", "ring_snapshots", "is_ring_folder"]
+           "export_ring", "RingExport", "ring_snapshots", "is_ring_folder", "bulk_simulation"]
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -398,6 +398,26 @@ write_restart end.restart
                 f"t = {sim.time:.6g} s as a full ring\n" + source)
     return RingExport(folder=out, deck=os.path.join(out, "in.lammps"), data=data, copies=copies, atoms=len(xs),
                       steps=steps, output_steps=every, start_time=sim.time)
+
+
+def bulk_simulation(frame, setup, wedge_angle=2.0 * np.pi, threads=0):
+    """The bulk engine holding a LAMMPS ring's atoms: a `Frame` of ``dump.atoms`` (id type x v omega
+    radius), on the ring of `setup` (a `bulk.RingShear`: the law, the geometry, the time step,
+    density, gravity) with `wedge_angle` [rad] (2 pi: the full ring, the cell LAMMPS runs; pi or
+    less: a periodic wedge, whose atoms the frame must hold). Atom types map back to the engine's
+    kinds (KIND_TYPES). Returns a `bulk.Simulation` at t = 0."""
+    from . import bulk
+
+    kinds_of = {t: k for k, t in KIND_TYPES.items()}
+    g = setup.geometry
+    return bulk.Simulation(setup.law, bulk.Geometry("ring", inner_radius=g.inner_radius, outer_radius=g.outer_radius,
+                                                    split_radius=g.split_radius, wedge_angle=wedge_angle,
+                                                    rotation_rate=g.rotation_rate),
+                           setup.time_step, frame.vectors("x", "y", "z"), frame["radius"], density=setup.density,
+                           velocities=frame.vectors("vx", "vy", "vz"),
+                           spins=frame.vectors("omegax", "omegay", "omegaz"),
+                           kinds=[kinds_of[int(t)] for t in frame["type"]], gravity=(0, 0, -setup.gravity),
+                           threads=threads)
 
 
 def _read_local(path):

@@ -41,10 +41,14 @@ class NeighbourList {
     Vec3 lo{INFINITY, INFINITY, INFINITY};
     for (const auto& y : x) lo = {std::min(lo.x, y.x), std::min(lo.y, y.y), std::min(lo.z, y.z)};
     std::vector<std::pair<std::uint64_t, std::uint32_t>> key(n);
+    // 21 bits per axis; a cell index beyond them, or of a non-finite position (which build()
+    // then refuses), is clamped before the cast (converting it unclamped is undefined)
+    auto index = [&](double d) {
+      const double q = d / cell;
+      return static_cast<std::uint64_t>(q >= 0.0 && q < 2097151.0 ? q : 2097151.0);
+    };
     for (std::size_t i = 0; i < n; ++i) {
-      const auto cx = static_cast<std::uint64_t>((x[i].x - lo.x) / cell);
-      const auto cy = static_cast<std::uint64_t>((x[i].y - lo.y) / cell);
-      const auto cz = static_cast<std::uint64_t>((x[i].z - lo.z) / cell);
+      const auto cx = index(x[i].x - lo.x), cy = index(x[i].y - lo.y), cz = index(x[i].z - lo.z);
       key[i] = {(cz << 42) | (cy << 21) | cx, static_cast<std::uint32_t>(i)};
     }
     std::sort(key.begin(), key.end());
@@ -77,10 +81,13 @@ class NeighbourList {
       lo = {std::min(lo.x, q.x.x), std::min(lo.y, q.x.y), std::min(lo.z, q.x.z)};
       hi = {std::max(hi.x, q.x.x), std::max(hi.y, q.x.y), std::max(hi.z, q.x.z)};
     }
-    auto dim = [&](double a, double b) { return std::max<long>(1, static_cast<long>((b - a) / cutoff) + 1); };
-    const long nx = dim(lo.x, hi.x), ny = dim(lo.y, hi.y), nz = dim(lo.z, hi.z);
-    if (static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz) > 1e8)
-      throw std::runtime_error("bulk: the particles spread over more than 1e8 neighbour cells (particles escaping?)");
+    // the cell counts in floating point first: a particle thrown far out would overflow a long
+    auto dim = [&](double a, double b) { return std::floor((b - a) / cutoff) + 1.0; };
+    const double cells_x = dim(lo.x, hi.x), cells_y = dim(lo.y, hi.y), cells_z = dim(lo.z, hi.z);
+    if (!(cells_x * cells_y * cells_z <= 1e8))
+      throw std::runtime_error("bulk: the particles spread over more than 1e8 neighbour cells at t = " +
+                               std::to_string(time) + " s (particles escaping?)");
+    const long nx = static_cast<long>(cells_x), ny = static_cast<long>(cells_y), nz = static_cast<long>(cells_z);
     const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
     auto cell_of = [&](const Vec3& y) {
       const long cx = std::min(nx - 1, static_cast<long>((y.x - lo.x) / cutoff));

@@ -333,6 +333,13 @@ void Simulation::set_velocities(const std::vector<Vec3>& v, const std::vector<Ve
   auto& p = impl_->engine->p;
   if (v.size() != p.size() || w.size() != p.size()) throw std::invalid_argument("bulk: velocity arrays differ in length");
   for (std::size_t i = 0; i < p.size(); ++i)
+    if (!(std::isfinite(v[i].x) && std::isfinite(v[i].y) && std::isfinite(v[i].z) && std::isfinite(w[i].x) &&
+          std::isfinite(w[i].y) && std::isfinite(w[i].z)))
+      throw std::invalid_argument("bulk: the velocity and spin of particle " + std::to_string(i) + " (id " +
+                                  std::to_string(p.id[i]) + ") must be finite, got v = (" + num(v[i].x) + ", " +
+                                  num(v[i].y) + ", " + num(v[i].z) + ") m/s, w = (" + num(w[i].x) + ", " + num(w[i].y) +
+                                  ", " + num(w[i].z) + ") rad/s");
+  for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == Kind::mobile) p.velocity[i] = v[i], p.spin[i] = w[i];
   impl_->engine->refresh();
 }

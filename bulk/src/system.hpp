@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -133,49 +134,63 @@ class System final : public Engine {
   }
 
   // ---- time stepping ----
+  // One parallel region for all `count` steps (velocity Verlet, simulation.hpp): each thread
+  // drifts its particles, the threads meet, each computes its pairs' forces, they meet again,
+  // and each completes its particles (walls, the threads' sums, the second half-kick). Two
+  // barriers per step, where three parallel regions (six fork and join points) were before;
+  // the particles' split (weighted by kind, particle_split_) is the same for the drift and the
+  // particle pass, so a thread's next drift reads only what it wrote itself. The bits depend
+  // only on the pair split (each particle's update is its own): the same for a given thread count.
   void step(long count) override {
-    const double dt = config.time_step, half = 0.5 * dt;
-    const Vec3 g = config.gravity;
-    const std::size_t n = p.size();
-    for (long s = 0; s < count && !stop.load(std::memory_order_relaxed); ++s) {
-      const double omega = config.geometry.rotation_rate;
-      const double co = std::cos(omega * dt), so = std::sin(omega * dt);
-      const double limit = 0.25 * config.skin * config.skin;
-      int moved_far = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved_far) num_threads(threads())
-      for (std::size_t i = 0; i < n; ++i) {
-        switch (p.kind[i]) {
-          case Kind::mobile:
-            p.velocity[i] += half * (inv_mass_[i] * force_[i] + g);
-            if (speed_limit_ > 0.0) {  // the filling's bounded insertion speed (ring_shear.hpp, settle_overlap)
-              const double v2 = dot(p.velocity[i], p.velocity[i]);
-              if (v2 > speed_limit_ * speed_limit_) p.velocity[i] = (speed_limit_ / std::sqrt(v2)) * p.velocity[i];
+    if (count <= 0 || stop.load(std::memory_order_relaxed)) return;
+    const double dt = config.time_step;
+    const bool planes = !config.planes.empty();
+    const int nt = std::max(1, threads());
+    split_particles(nt);  // O(n): the kinds may have moved (a sort, a checkpoint)
+    prepare_pair_split();
+    std::vector<unsigned char> moved(static_cast<std::size_t>(nt), 0);
+    std::exception_ptr error;
+    bool halt = false;
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      for (long s = 0; s < count; ++s) {
+        moved[static_cast<std::size_t>(t)] = drift(particle_split_[t], particle_split_[t + 1], dt);
+#pragma omp barrier
+        bool far = false;
+        for (unsigned char m : moved) far = far || m != 0;
+        if (far || planes) {
+#pragma omp single
+          {
+            try {
+              if (far) {
+                wrap_all();
+                rebuild();
+                split_particles(nt);  // the sort reorders the kinds
+                prepare_pair_split();
+              }
+              if (planes) advance_planes(dt);  // to where they are at t + dt, as the particles
+            } catch (...) {
+              error = std::current_exception();
             }
-            p.spin[i] += half * inv_inertia_[i] * torque_[i];
-            p.position[i] += dt * p.velocity[i];
-            break;
-          case Kind::glued_fixed: break;
-          case Kind::glued_rotating: {
-            const Vec3 x = p.position[i];
-            p.position[i] = {co * x.x - so * x.y, so * x.x + co * x.y, x.z};
-            p.velocity[i] = {-omega * p.position[i].y, omega * p.position[i].x, 0.0};
-            p.spin[i] = {0.0, 0.0, omega};
-            break;
-          }
+          }  // (a barrier)
+          if (error) break;
         }
-        const Vec3 moved = p.position[i] - ref_position_[i];
-        if (dot(moved, moved) > limit) moved_far |= 1;
+        if (static_cast<std::size_t>(t) < accumulators_.size()) pair_pass(static_cast<std::size_t>(t));
+        if (t == 0) halt = stop.load(std::memory_order_relaxed);
+#pragma omp barrier
+        const bool last = halt || s + 1 == count;
+        particle_pass(particle_split_[t], particle_split_[t + 1], true);  // with the second half-kick
+        if (planes) {
+#pragma omp barrier
+#pragma omp single
+          servo_planes();  // their velocities for the next step
+        }
+        if (t == 0) time += dt, ++steps;
+        if (last) break;
       }
-      if (moved_far != 0) {
-        wrap_all();
-        rebuild();
-      }
-      if (!config.planes.empty()) advance_planes(dt);  // to where they are at t + dt, as the particles
-      compute_forces(true);  // with the second half-kick
-      if (!config.planes.empty()) servo_planes();  // their velocities for the next step
-      time += dt;
-      ++steps;
     }
+    if (error) std::rethrow_exception(error);
   }
 
   std::vector<Vec3> forces() const override { return force_; }
@@ -794,58 +809,117 @@ class System final : public Engine {
     b.count = 0;
   }
 
-  // Forces of one step. Pairs are split into `threads` contiguous ranges; each thread adds
-  // its pairs' forces into its own accumulator (thread 0: force_/torque_ directly), then the
-  // accumulators are summed in thread order: identical results for a given thread count.
-  // kick = true also applies the second half-kick of velocity Verlet to each particle
-  // once its force is complete (one pass over the particles instead of two).
-  void compute_forces(bool kick = false) {
-    const std::size_t np = pairs_.size(), n = p.size();
+  // The particles' split between the threads: contiguous ranges of about equal work, a glued
+  // particle weighing a tenth of a mobile one (it has no walls, no kick and no drift: measured,
+  // docs/benchmarks.md). Only the particle loops use it; their bits do not depend on it.
+  void split_particles(int nt) {
+    const std::size_t n = p.size();
+    particle_split_.assign(static_cast<std::size_t>(nt) + 1, n);
+    particle_split_[0] = 0;
+    double total = 0.0;
+    auto weight = [&](std::size_t i) { return p.kind[i] == Kind::mobile ? 1.0 : 0.1; };
+    for (std::size_t i = 0; i < n; ++i) total += weight(i);
+    double sum = 0.0;
+    int t = 1;
+    for (std::size_t i = 0; i < n && t < nt; ++i) {
+      sum += weight(i);
+      while (t < nt && sum >= total * t / nt) particle_split_[static_cast<std::size_t>(t++)] = i + 1;
+    }
+  }
+
+  // The first half of a step for the particles [i0, i1): the half-kick and drift of the mobile
+  // ones, the glued ones' turn with the rotating bottom; whether one moved by more than half the
+  // skin since the neighbour list was built (1) or not (0).
+  unsigned char drift(std::size_t i0, std::size_t i1, double dt) {
+    const double half = 0.5 * dt;
+    const Vec3 g = config.gravity;
+    const double omega = config.geometry.rotation_rate;
+    const double co = std::cos(omega * dt), so = std::sin(omega * dt);
+    const double limit = 0.25 * config.skin * config.skin;
+    unsigned char moved_far = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      switch (p.kind[i]) {
+        case Kind::mobile:
+          p.velocity[i] += half * (inv_mass_[i] * force_[i] + g);
+          if (speed_limit_ > 0.0) {  // the filling's bounded insertion speed (ring_shear.hpp, settle_overlap)
+            const double v2 = dot(p.velocity[i], p.velocity[i]);
+            if (v2 > speed_limit_ * speed_limit_) p.velocity[i] = (speed_limit_ / std::sqrt(v2)) * p.velocity[i];
+          }
+          p.spin[i] += half * inv_inertia_[i] * torque_[i];
+          p.position[i] += dt * p.velocity[i];
+          break;
+        case Kind::glued_fixed: break;
+        case Kind::glued_rotating: {
+          const Vec3 x = p.position[i];
+          p.position[i] = {co * x.x - so * x.y, so * x.x + co * x.y, x.z};
+          p.velocity[i] = {-omega * p.position[i].y, omega * p.position[i].x, 0.0};
+          p.spin[i] = {0.0, 0.0, omega};
+          break;
+        }
+      }
+      const Vec3 moved = p.position[i] - ref_position_[i];
+      if (dot(moved, moved) > limit) moved_far = 1;
+    }
+    return moved_far;
+  }
+
+  // The pair split: min(threads, pairs/256 + 1) contiguous ranges of the sorted pairs, each
+  // with its own accumulator over the particles its pairs touch, [lo, hi] (its first i to its
+  // largest j). The accumulators are summed in range order, so that a run's bits depend on the
+  // thread count only through this split. Made again when the pairs change (rebuild).
+  void prepare_pair_split() {
+    const std::size_t np = pairs_.size();
+    const int nthreads = std::max(1, std::min<int>(threads(), static_cast<int>(np / 256 + 1)));
+    if (accumulators_.size() == static_cast<std::size_t>(nthreads) && spans_pairs_ == np) return;
+    accumulators_.resize(static_cast<std::size_t>(nthreads));
+    for (int t = 0; t < nthreads; ++t) {
+      Accumulator& acc = accumulators_[static_cast<std::size_t>(t)];
+      const std::size_t begin = np * static_cast<std::size_t>(t) / static_cast<std::size_t>(nthreads);
+      const std::size_t end = np * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nthreads);
+      acc.lo = begin < end ? pairs_[begin].i : 0;
+      acc.hi = acc.lo;
+      for (std::size_t k = begin; k < end; ++k) acc.hi = std::max<std::size_t>(acc.hi, pairs_[k].j);
+      acc.begin = begin, acc.end = end;
+      const std::size_t span = begin < end ? acc.hi - acc.lo + 1 : 0;
+      acc.force.resize(span), acc.torque.resize(span);
+    }
+    spans_pairs_ = np;
+  }
+
+  // The forces of the pair range t (prepare_pair_split) into its accumulator.
+  void pair_pass(std::size_t t) {
     bool adhesive_range = false;
     if constexpr (contact::PiecewiseLinear<Model>) adhesive_range = model_.adhesion().active();
-    const int nthreads = std::max(1, std::min<int>(threads(), static_cast<int>(np / 256 + 1)));
-    if (accumulators_.size() != static_cast<std::size_t>(nthreads) || spans_pairs_ != np) {
-      // Each thread's pairs touch the particles [lo, hi]: its first i to its largest j.
-      accumulators_.resize(static_cast<std::size_t>(nthreads));
-      for (int t = 0; t < nthreads; ++t) {
-        Accumulator& acc = accumulators_[static_cast<std::size_t>(t)];
-        const std::size_t begin = np * static_cast<std::size_t>(t) / static_cast<std::size_t>(nthreads);
-        const std::size_t end = np * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nthreads);
-        acc.lo = begin < end ? pairs_[begin].i : 0;
-        acc.hi = acc.lo;
-        for (std::size_t k = begin; k < end; ++k) acc.hi = std::max<std::size_t>(acc.hi, pairs_[k].j);
-        acc.begin = begin, acc.end = end;
-        const std::size_t span = begin < end ? acc.hi - acc.lo + 1 : 0;
-        acc.force.resize(span), acc.torque.resize(span);
-      }
-      spans_pairs_ = np;
+    Accumulator& acc = accumulators_[t];
+    std::fill(acc.force.begin(), acc.force.end(), Vec3{});
+    std::fill(acc.torque.begin(), acc.torque.end(), Vec3{});
+    // shifted base pointers: F[i] addresses acc.force[i - lo]
+    Vec3* F = acc.force.data() - acc.lo;
+    Vec3* T = acc.torque.data() - acc.lo;
+    if (lanes_) {
+      if (!acc.block) acc.block = std::make_unique<PairBlock>();  // by its thread (its memory near that core)
+      if (domain_.rotating_images()) pair_range_lanes<true>(acc.begin, acc.end, F, T, adhesive_range, *acc.block);
+      else pair_range_lanes<false>(acc.begin, acc.end, F, T, adhesive_range, *acc.block);
+    } else if (domain_.rotating_images()) {
+      pair_range<true>(acc.begin, acc.end, F, T, adhesive_range);
+    } else {
+      pair_range<false>(acc.begin, acc.end, F, T, adhesive_range);
     }
-#pragma omp parallel num_threads(nthreads)
-    {
-      Accumulator& acc = accumulators_[static_cast<std::size_t>(omp_get_thread_num())];
-      std::fill(acc.force.begin(), acc.force.end(), Vec3{});
-      std::fill(acc.torque.begin(), acc.torque.end(), Vec3{});
-      // shifted base pointers: F[i] addresses acc.force[i - lo]
-      Vec3* F = acc.force.data() - acc.lo;
-      Vec3* T = acc.torque.data() - acc.lo;
-      if (lanes_) {
-        if (!acc.block) acc.block = std::make_unique<PairBlock>();
-        if (domain_.rotating_images()) pair_range_lanes<true>(acc.begin, acc.end, F, T, adhesive_range, *acc.block);
-        else pair_range_lanes<false>(acc.begin, acc.end, F, T, adhesive_range, *acc.block);
-      } else if (domain_.rotating_images()) {
-        pair_range<true>(acc.begin, acc.end, F, T, adhesive_range);
-      } else {
-        pair_range<false>(acc.begin, acc.end, F, T, adhesive_range);
-      }
-    }
+  }
+
+  // The particles [i0, i1) once every pair range is done: the accumulators' sums in range order,
+  // the walls' contacts, the background damping; kick = true also applies the second half-kick
+  // of velocity Verlet (one pass over the particles instead of two).
+  void particle_pass(std::size_t i0, std::size_t i1, bool kick) {
+    bool adhesive_range = false;
+    if constexpr (contact::PiecewiseLinear<Model>) adhesive_range = model_.adhesion().active();
     const int nw = wall_count();
     const double omega = config.geometry.rotation_rate;
     const double half = 0.5 * config.time_step;
     const Vec3 g = config.gravity;
     const double gamma_b = config.background_damping, gamma_br = config.background_rotational_damping;
     const bool background = gamma_b > 0.0 || gamma_br > 0.0;
-#pragma omp parallel for schedule(static) num_threads(std::max(1, threads()))
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = i0; i < i1; ++i) {
       Vec3 f{}, t{};
       for (const Accumulator& acc : accumulators_)  // in thread order
         if (acc.begin < acc.end && i >= acc.lo && i <= acc.hi) {
@@ -905,6 +979,21 @@ class System final : public Engine {
       }
     }
   }
+
+  // The forces at the current positions (at the start, and refresh()): the pair pass, then the
+  // particle pass without a kick, as step() runs them.
+  void compute_forces() {
+    const int nt = std::max(1, threads());
+    split_particles(nt);
+    prepare_pair_split();
+#pragma omp parallel num_threads(nt)
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      if (t < accumulators_.size()) pair_pass(t);
+#pragma omp barrier
+      particle_pass(particle_split_[t], particle_split_[t + 1], false);
+    }
+  }
   void compute_forces_only() {
     // Re-evaluates forces without advancing the histories (after set_velocities).
     auto pairs = pairs_;
@@ -959,7 +1048,8 @@ class System final : public Engine {
   std::vector<Vec3> force_, torque_, ref_position_;
   std::vector<Pair> pairs_;
   std::vector<Vec3> pair_force_;  // force on the first particle, in its frame, last step
-  std::vector<Accumulator> accumulators_;  // one per thread of compute_forces
+  std::vector<Accumulator> accumulators_;  // one per pair range (prepare_pair_split)
+  std::vector<std::size_t> particle_split_;  // thread t's particles: [split[t], split[t + 1])
   std::size_t spans_pairs_ = static_cast<std::size_t>(-1);  // pair count the spans were made for
   std::vector<double> pair_normal_;
   std::vector<History> walls_;

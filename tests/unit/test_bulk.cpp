@@ -447,6 +447,30 @@ BOOST_AUTO_TEST_CASE(a_run_repeats_bit_for_bit_at_a_given_thread_count) {
   BOOST_TEST(a.energies().kinetic == b.energies().kinetic);
 }
 
+BOOST_AUTO_TEST_CASE(an_error_inside_the_threads_step_arrives_as_an_exception) {
+  // The steps run in one parallel region (system.hpp); a neighbour rebuild that fails there (a
+  // particle thrown out of the cell at 1e200 m/s) must end every thread and reach the caller as
+  // the rebuild's exception, on one thread and on two, not terminate the process.
+  for (int threads : {1, 2}) {
+    auto s = bulk::preset("ci");
+    Simulation sim(bulk::simulation_config(s, threads), bulk::fill(s));
+    sim.step(10);
+    std::vector<Vec3> v = sim.particles().velocity, w = sim.particles().spin;
+    std::size_t k = 0;
+    while (sim.particles().kind[k] != Kind::mobile) ++k;
+    v[k] = {1e200, 0.0, 0.0};
+    sim.set_velocities(v, w);
+    const long before = sim.steps();
+    BOOST_CHECK_EXCEPTION(sim.step(10), std::runtime_error, [](const std::runtime_error& e) {
+      BOOST_TEST_MESSAGE(e.what());
+      return std::string(e.what()).find("neighbour cells") != std::string::npos;
+    });
+    BOOST_TEST(sim.steps() == before);  // the step that failed is not counted
+    v[k] = {NAN, 0.0, 0.0};
+    BOOST_CHECK_THROW(sim.set_velocities(v, w), std::invalid_argument);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(bad_input_is_refused_with_a_reason) {
   Config c = open_config(100.0, 0.002, 0.0, 0.0);
   const Particles p = cluster(5, 5 * kA, {0, 0, 0}, 1);

@@ -27,6 +27,7 @@
 #include "domain.hpp"
 #include "neighbour_list.hpp"
 #include "pair_block.hpp"
+#include "step_phases.hpp"
 #include "walls.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 #include "mesocontact/contact/normal_law.hpp"
@@ -134,13 +135,17 @@ class System final : public Engine {
   }
 
   // ---- time stepping ----
-  // One parallel region for all `count` steps (velocity Verlet, simulation.hpp): each thread
-  // drifts its particles, the threads meet, each computes its pairs' forces, they meet again,
-  // and each completes its particles (walls, the threads' sums, the second half-kick). Two
-  // barriers per step, where three parallel regions (six fork and join points) were before;
-  // the particles' split (weighted by kind, particle_split_) is the same for the drift and the
-  // particle pass, so a thread's next drift reads only what it wrote itself. The bits depend
-  // only on the pair split (each particle's update is its own): the same for a given thread count.
+  // One parallel region for all `count` steps (velocity Verlet, simulation.hpp). A step is three
+  // phases of ranges (step_phases.hpp): the drift of each particle range, the forces of each pair
+  // range into its accumulator, and the completion of each particle range (the pair ranges'
+  // sums in range order, the walls, the second half-kick). Each thread claims its own range
+  // first, so that a thread's particles stay in its core's cache from phase to phase, and takes
+  // over a range another thread has not started (another process holds that core). The thread
+  // that completes a phase does what lies between phases: after the drift, the neighbour
+  // rebuild (when a particle moved by half the skin) and the planes' motion; after the
+  // particles, the planes' servo and the clock. The bits depend only on the ranges (each
+  // particle's update is its own; the accumulators are summed in range order): the same for a
+  // given thread count, whichever thread ran which range.
   void step(long count) override {
     if (count <= 0 || stop.load(std::memory_order_relaxed)) return;
     const double dt = config.time_step;
@@ -148,46 +153,56 @@ class System final : public Engine {
     const int nt = std::max(1, threads());
     split_particles(nt);  // O(n): the kinds may have moved (a sort, a checkpoint)
     prepare_pair_split();
-    std::vector<unsigned char> moved(static_cast<std::size_t>(nt), 0);
+    std::vector<unsigned char> moved(static_cast<std::size_t>(nt), 0);  // per particle range
+    StepPhases phases(nt);
     std::exception_ptr error;
     bool halt = false;
+    // phase ph = 1, 2, ...: step (ph - 1) / 3 of this call, part (ph - 1) % 3
+    auto open_next = [&](std::uint64_t ph) {
+      const long s = static_cast<long>((ph - 1) / 3);
+      switch ((ph - 1) % 3) {
+        case 0: {  // the drift is done
+          bool far = false;
+          for (unsigned char m : moved) far = far || m != 0;
+          try {
+            if (far) {
+              wrap_all();
+              rebuild();
+              split_particles(nt);  // the sort reorders the kinds
+              prepare_pair_split();
+            }
+            if (planes) advance_planes(dt);  // to where they are at t + dt, as the particles
+          } catch (...) {
+            error = std::current_exception();
+            phases.open(StepPhases::kEnd);
+            return;
+          }
+          break;
+        }
+        case 1: halt = stop.load(std::memory_order_relaxed); break;  // the pairs are done
+        default:  // the particles are done: the step is
+          if (planes) servo_planes();  // their velocities for the next step
+          time += dt, ++steps;
+          if (halt || s + 1 == count) {
+            phases.open(StepPhases::kEnd);
+            return;
+          }
+      }
+      phases.open(ph + 1);
+    };
 #pragma omp parallel num_threads(nt)
     {
       const int t = omp_get_thread_num();
-      for (long s = 0; s < count; ++s) {
-        moved[static_cast<std::size_t>(t)] = drift(particle_split_[t], particle_split_[t + 1], dt);
-#pragma omp barrier
-        bool far = false;
-        for (unsigned char m : moved) far = far || m != 0;
-        if (far || planes) {
-#pragma omp single
-          {
-            try {
-              if (far) {
-                wrap_all();
-                rebuild();
-                split_particles(nt);  // the sort reorders the kinds
-                prepare_pair_split();
-              }
-              if (planes) advance_planes(dt);  // to where they are at t + dt, as the particles
-            } catch (...) {
-              error = std::current_exception();
-            }
-          }  // (a barrier)
-          if (error) break;
+      for (std::uint64_t ph = phases.phase(); ph != StepPhases::kEnd; ph = phases.wait_past(ph)) {
+        const auto part = (ph - 1) % 3;
+        const int ranges = part == 1 ? static_cast<int>(accumulators_.size()) : nt;
+        for (int k; (k = phases.claim(ph, ranges, t)) >= 0;) {
+          const auto r = static_cast<std::size_t>(k);
+          if (part == 0) moved[r] = drift(particle_split_[r], particle_split_[r + 1], dt);
+          else if (part == 1) pair_pass(r);
+          else particle_pass(particle_split_[r], particle_split_[r + 1], true);  // with the second half-kick
+          if (phases.done(ranges)) open_next(ph);
         }
-        if (static_cast<std::size_t>(t) < accumulators_.size()) pair_pass(static_cast<std::size_t>(t));
-        if (t == 0) halt = stop.load(std::memory_order_relaxed);
-#pragma omp barrier
-        const bool last = halt || s + 1 == count;
-        particle_pass(particle_split_[t], particle_split_[t + 1], true);  // with the second half-kick
-        if (planes) {
-#pragma omp barrier
-#pragma omp single
-          servo_planes();  // their velocities for the next step
-        }
-        if (t == 0) time += dt, ++steps;
-        if (last) break;
       }
     }
     if (error) std::rethrow_exception(error);

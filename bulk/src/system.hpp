@@ -506,9 +506,8 @@ class System final : public Engine {
   };
 
   // threads = 0 (automatic): all cores, except below kSerialBelow particles, where a step
-  // takes tens of microseconds and the three thread barriers per step would dominate; when
-  // other processes hold the cores, a spinning barrier there costs a scheduler slice (ms)
-  // per step. An explicit thread count is always used as given.
+  // takes tens of microseconds and the three phase hand-overs per step (step_phases.hpp)
+  // would dominate. An explicit thread count is always used as given.
   static constexpr std::size_t kSerialBelow = 1000;
   [[nodiscard]] int threads() const {
     if (config.threads > 0) return config.threads;

@@ -38,6 +38,7 @@ add_executable(bench_bulk bench/bench_bulk.cpp)
 target_link_libraries(bench_bulk PRIVATE mesocontact::bulk)
 add_executable(test_bulk unit/test_bulk.cpp)
 target_link_libraries(test_bulk PRIVATE mesocontact::bulk mesocontact::collision mesocontact::analytics)
+target_include_directories(test_bulk PRIVATE ${PROJECT_SOURCE_DIR}/bulk/src)  # step_phases.hpp
 add_test(NAME test_bulk COMMAND test_bulk --log_level=message)
 add_executable(test_pair_lanes unit/test_pair_lanes.cpp)
 target_link_libraries(test_pair_lanes PRIVATE mesocontact::bulk)

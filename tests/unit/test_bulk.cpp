@@ -4,16 +4,21 @@
 #include <boost/test/included/unit_test.hpp>
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "mesocontact/bulk/ring_shear.hpp"
 #include "mesocontact/bulk/simulation.hpp"
 #include "mesocontact/analytics/hertz.hpp"
 #include "bulk_support.hpp"
 #include "support.hpp"
+#include "step_phases.hpp"  // bulk/src: the step's phases, tested on their own below
 
 using namespace mesocontact;
 using bulk::Config;
@@ -468,6 +473,56 @@ BOOST_AUTO_TEST_CASE(an_error_inside_the_threads_step_arrives_as_an_exception) {
     BOOST_TEST(sim.steps() == before);  // the step that failed is not counted
     v[k] = {NAN, 0.0, 0.0};
     BOOST_CHECK_THROW(sim.set_velocities(v, w), std::invalid_argument);
+  }
+}
+
+// The phases of a step (bulk/src/step_phases.hpp), on plain threads: every range runs exactly
+// once per phase, the phases open in order, and a thread that starts late finds its ranges
+// taken over by the running one (what keeps two threads at one thread's speed when another
+// process holds a core).
+BOOST_AUTO_TEST_CASE(the_step_phases_run_each_range_once_and_a_late_thread_is_taken_over) {
+  using mesocontact::bulk::detail::StepPhases;
+  constexpr int kRanges = 3, kPhases = 40;
+  auto work = [](double us) {  // a range's work
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double, std::micro>(us);
+    while (std::chrono::steady_clock::now() < end) {
+    }
+  };
+  for (const bool late : {false, true}) {
+    StepPhases phases(kRanges);
+    std::vector<std::array<std::atomic<int>, kRanges>> runs(kPhases + 1);
+    std::vector<std::array<int, kRanges>> by(kPhases + 1);
+    std::atomic<int> out_of_order{0};
+    auto run = [&](int t) {
+      for (std::uint64_t ph = phases.phase(); ph != StepPhases::kEnd; ph = phases.wait_past(ph)) {
+        for (int k; (k = phases.claim(ph, kRanges, t)) >= 0;) {
+          for (std::uint64_t q = 1; q < ph; ++q)  // every earlier phase complete
+            for (int r = 0; r < kRanges; ++r) out_of_order += runs[q][static_cast<std::size_t>(r)].load() != 1;
+          ++runs[ph][static_cast<std::size_t>(k)];
+          by[ph][static_cast<std::size_t>(k)] = t;
+          work(50.0);
+          if (phases.done(kRanges)) phases.open(ph == kPhases ? StepPhases::kEnd : ph + 1);
+        }
+      }
+    };
+    std::vector<std::thread> others;
+    for (int t = 1; t < kRanges; ++t)
+      others.emplace_back([&, t] {
+        if (late) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        run(t);
+      });
+    run(0);
+    for (auto& th : others) th.join();
+    int once = 0, by_zero = 0;
+    for (int ph = 1; ph <= kPhases; ++ph)
+      for (int r = 0; r < kRanges; ++r) {
+        once += runs[static_cast<std::size_t>(ph)][static_cast<std::size_t>(r)].load() == 1;
+        by_zero += by[static_cast<std::size_t>(ph)][static_cast<std::size_t>(r)] == 0;
+      }
+    BOOST_TEST(once == kPhases * kRanges);
+    BOOST_TEST(out_of_order.load() == 0);
+    // 40 phases of 3 ranges of 50 us take 6 ms on one thread, well before the others wake
+    if (late) BOOST_TEST(by_zero == kPhases * kRanges);
   }
 }
 

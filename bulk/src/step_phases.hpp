@@ -28,14 +28,15 @@ class StepPhases {
   static constexpr std::uint64_t kEnd = ~std::uint64_t{0};  // the phase after the last
 
   explicit StepPhases(int max_ranges)
-      : tags_(std::make_unique<Tag[]>(static_cast<std::size_t>(max_ranges))), max_ranges_(max_ranges) {}
+      : tags_(std::make_unique<Tag[]>(static_cast<std::size_t>(max_ranges))) {}
 
   // The current phase (1, 2, ...; kEnd: done).
   [[nodiscard]] std::uint64_t phase() const { return phase_.load(std::memory_order_acquire); }
 
   // A range of phase p not yet claimed, `own` first, claimed; -1 if none is left (or p is over).
+  // ranges <= max_ranges (the constructor's): System::step makes at most one range per thread.
   int claim(std::uint64_t p, int ranges, int own) {
-    for (int i = 0; i < ranges && i < max_ranges_; ++i) {
+    for (int i = 0; i < ranges; ++i) {
       const int k = (own + i) % ranges;
       std::atomic<std::uint64_t>& tag = tags_[static_cast<std::size_t>(k)].phase;
       std::uint64_t v = tag.load(std::memory_order_relaxed);
@@ -77,7 +78,6 @@ class StepPhases {
     std::atomic<std::uint64_t> phase{0};  // the last phase that claimed this range
   };
   std::unique_ptr<Tag[]> tags_;
-  int max_ranges_;
   alignas(64) std::atomic<std::uint64_t> phase_{1};
   alignas(64) std::atomic<int> done_{0};
 };

@@ -900,10 +900,16 @@ class System final : public Engine {
     spans_pairs_ = np;
   }
 
+  // Whether the law attracts beyond contact (a pair apart may still feel a force, so no pair
+  // or wall contact is skipped as apart without its distance).
+  [[nodiscard]] bool in_adhesive_range() const {
+    if constexpr (contact::PiecewiseLinear<Model>) return model_.adhesion().active();
+    return false;
+  }
+
   // The forces of the pair range t (prepare_pair_split) into its accumulator.
   void pair_pass(std::size_t t) {
-    bool adhesive_range = false;
-    if constexpr (contact::PiecewiseLinear<Model>) adhesive_range = model_.adhesion().active();
+    const bool adhesive_range = in_adhesive_range();
     Accumulator& acc = accumulators_[t];
     std::fill(acc.force.begin(), acc.force.end(), Vec3{});
     std::fill(acc.torque.begin(), acc.torque.end(), Vec3{});
@@ -925,8 +931,7 @@ class System final : public Engine {
   // the walls' contacts, the background damping; kick = true also applies the second half-kick
   // of velocity Verlet (one pass over the particles instead of two).
   void particle_pass(std::size_t i0, std::size_t i1, bool kick) {
-    bool adhesive_range = false;
-    if constexpr (contact::PiecewiseLinear<Model>) adhesive_range = model_.adhesion().active();
+    const bool adhesive_range = in_adhesive_range();
     const int nw = wall_count();
     const double omega = config.geometry.rotation_rate;
     const double half = 0.5 * config.time_step;
@@ -935,7 +940,7 @@ class System final : public Engine {
     const bool background = gamma_b > 0.0 || gamma_br > 0.0;
     for (std::size_t i = i0; i < i1; ++i) {
       Vec3 f{}, t{};
-      for (const Accumulator& acc : accumulators_)  // in thread order
+      for (const Accumulator& acc : accumulators_)  // in range order
         if (acc.begin < acc.end && i >= acc.lo && i <= acc.hi) {
           f += acc.force[i - acc.lo];
           t += acc.torque[i - acc.lo];

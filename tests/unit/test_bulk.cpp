@@ -467,7 +467,6 @@ BOOST_AUTO_TEST_CASE(an_error_inside_the_threads_step_arrives_as_an_exception) {
     sim.set_velocities(v, w);
     const long before = sim.steps();
     BOOST_CHECK_EXCEPTION(sim.step(10), std::runtime_error, [](const std::runtime_error& e) {
-      BOOST_TEST_MESSAGE(e.what());
       return std::string(e.what()).find("neighbour cells") != std::string::npos;
     });
     BOOST_TEST(sim.steps() == before);  // the step that failed is not counted
